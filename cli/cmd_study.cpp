@@ -8,6 +8,7 @@
 #include "studies/danby_golden.hpp"
 #include "studies/danby_output.hpp"
 #include "studies/danby_sweeps.hpp"
+#include "studies/zhang_whiten.hpp"
 
 #include <CLI/CLI.hpp>
 #include <fmt/core.h>
@@ -144,6 +145,35 @@ void add_danby(CLI::App& study) {
     c->callback([args] { run_danby(*args); });
 }
 
+void add_zhang_whiten(CLI::App& study) {
+    auto o = std::make_shared<studies::zw::Options>();
+    CLI::App* c = study.add_subcommand(
+        "zhang-whiten", "Zhang & Whiten (1998), examples 1 and 2: the table method against force "
+                        "summation and every classic scheme, scored against the reference");
+    c->add_option("-o,--output", o->out_dir, "output folder (default out/study-zhang-whiten)");
+    c->add_option("--example", o->examples, "examples to run, comma-separated (default 1,2)")
+        ->delimiter(',')
+        ->check(CLI::IsMember({1, 2}));
+    c->add_option("--scenes", o->scenes_dir,
+                  "folder holding zhang_whiten_1.toml and zhang_whiten_2.toml (default "
+                  "data/scenes)");
+    c->add_option("--table-cache", o->table_cache, "table cache folder (default build/tables)");
+    c->add_option("--accuracy", o->accuracy, "motion tables' requested accuracy (default 1e-5)")
+        ->check(CLI::Range(1e-9, 0.1));
+    c->add_option("--repeats", o->repeats, "wall-time repeats per run (median; default 3)")
+        ->check(CLI::Range(1, 100));
+    c->add_flag("!--no-classic", o->classic,
+                "only the paper's runs (table, table-curve, force summation)");
+    c->add_flag("!--no-plot", o->plot, "write the data, draw no figure");
+    c->callback([o] {
+        const studies::zw::StudyResult r = studies::zw::run_study(*o);
+        fmt::print("{}", studies::zw::summary_text(r));
+        if (!r.plot_message.empty()) fmt::print("{}\n", r.plot_message);
+        fmt::print("wrote {0}/runs.csv, {0}/series.csv, {0}/zhang-whiten.json and the figures\n",
+                   o->out_dir);
+    });
+}
+
 } // namespace
 
 void add_study_commands(CLI::App& app) {
@@ -151,11 +181,7 @@ void add_study_commands(CLI::App& app) {
     study->require_subcommand(1);
     add_danby(*study);
 
-    // ---- study zhang-whiten ------------------------------------------------
-    // Added by the table-method work: register its subcommand here, calling
-    // the study function declared in studies/zhang_whiten.hpp, e.g.
-    //     add_zhang_whiten(*study);   // defined above like add_danby
-    // -----------------------------------------------------------------------
+    add_zhang_whiten(*study);
 }
 
 } // namespace demlab::cli

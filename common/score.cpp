@@ -6,11 +6,8 @@
 #include <map>
 
 namespace demlab {
-namespace {
 
-// Reference position of body b at time t: cubic Hermite through the two
-// samples around t with their velocities (exact at sample times).
-Vec3 reference_position(const Trajectory& ref, std::size_t b, double t) {
+Vec3 interpolate_position(const Trajectory& ref, std::size_t b, double t) {
     const auto& ts = ref.t;
     auto it = std::lower_bound(ts.begin(), ts.end(), t);
     if (it == ts.end()) return ref.pos(ts.size() - 1, b);
@@ -23,6 +20,12 @@ Vec3 reference_position(const Trajectory& ref, std::size_t b, double t) {
     const double h01 = s * s * (3 - 2 * s), h11 = s * s * (s - 1);
     return h00 * ref.pos(j, b) + h10 * h * ref.vel(j, b) + h01 * ref.pos(i, b) +
            h11 * h * ref.vel(i, b);
+}
+
+namespace {
+
+Vec3 reference_position(const Trajectory& ref, std::size_t b, double t) {
+    return interpolate_position(ref, b, t);
 }
 
 double rel(double a, double b) {

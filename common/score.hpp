@@ -22,4 +22,9 @@ struct Errors {
 /// Episodes are matched per contact in order of onset.
 Errors score(const Result& run, const Result& reference);
 
+/// Position of body b at time t: cubic Hermite through the two samples
+/// around t with their velocities (exact at sample times; the last sample
+/// beyond the end).
+Vec3 interpolate_position(const Trajectory& ref, std::size_t b, double t);
+
 } // namespace demlab
