@@ -25,12 +25,14 @@
 #include <cmath>
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace demlab::cli {
 namespace {
 
 struct Args {
     std::string scene, method, dir, reference, startup = "rk4", restart = "never", gear = "auto";
+    std::vector<std::string> tables; // --table: files instead of the cache
     double dt = 0, sample = 0;
     double newton_tol = dem::Options{}.newton_tol;
     int newton_max_iter = dem::Options{}.newton_max_iter;
@@ -53,6 +55,10 @@ dem::Options options(const Args& a, const Scene& scene) {
     if (!(a.newton_tol > 0 && a.newton_tol < 1))
         throw InputError(
             fmt::format("--newton-tol: expected a number in (0, 1), got {}", a.newton_tol));
+    const dem::SchemeInfo* info = dem::find_scheme(a.method);
+    if (!a.tables.empty() && info->family != "table")
+        throw InputError(
+            fmt::format("--table: only for --method table or table-curve, not \"{}\"", a.method));
     if (a.newton_max_iter < 1)
         throw InputError(
             fmt::format("--newton-max-iter: expected at least 1, got {}", a.newton_max_iter));
@@ -146,14 +152,16 @@ void run(const Args& a) {
     nlohmann::json tables_json;
     if (const dem::SchemeInfo* info = dem::find_scheme(a.method); info && info->family == "table") {
         reference::TablePlan plan;
-        plan.curve = a.method == "table-curve";
+        plan.curve = dem::table_uses_curves(a.method);
         plan.dt = opt.dt;
         if (!opt.table_cache.empty()) plan.cache_dir = opt.table_cache;
+        plan.files = a.tables;
         auto ts = std::make_shared<const table::TableSet>(reference::prepare_tables(scene, plan));
         tables_json = {
             {"build_s", ts->build_seconds},
             {"load_s", ts->load_seconds},
             {"cache", plan.cache_dir.empty() ? reference::default_cache_dir() : plan.cache_dir}};
+        if (!plan.files.empty()) tables_json["files"] = plan.files;
         run_opt.tables = std::move(ts);
     }
     const Result r = dem::run(scene, run_opt);
@@ -207,6 +215,10 @@ void add_run_command(CLI::App& app) {
     cmd->add_option("-o,--output", args->dir, "output folder (default: out/<scene>-run-<method>)");
     cmd->add_option("--reference", args->reference,
                     "reference output folder (demlab reference): adds \"error\" to summary.json");
+    cmd->add_option("--table", args->tables,
+                    "table methods: table files to use instead of the cache (demlab table "
+                    "build), one per contact in scene order or one for all; each is checked "
+                    "against its contact");
     cmd->add_option("--sample", args->sample, "output sample interval, s (default: the scene's)");
     cmd->add_option("--startup", args->startup,
                     "multistep start-up: rk4 (RK4 steps) or low-order (the family's lower orders)")

@@ -48,6 +48,9 @@ std::span<const SchemeInfo> schemes();
 /// find_scheme and scheme_names include them.
 std::span<const SchemeInfo> table_schemes();
 const SchemeInfo* find_scheme(std::string_view name);
+/// True for the table methods that read normalised curves (table-curve,
+/// table-curve-strang); false for the motion-table ones and every other name.
+bool table_uses_curves(std::string_view method);
 /// "fe, se, rk2, ..." for error messages.
 std::string scheme_names();
 
@@ -90,6 +93,7 @@ struct Options {
     // contact (dem/table_run.hpp); built or read by the caller, since dem/
     // cannot build them (reference/table_cache.hpp does).
     std::shared_ptr<const table::TableSet> tables;
+    bool table_warnings = true; // print check_tables' warnings on stderr (studies collect them)
 };
 
 /// The state after one step, bodies in scene order (fixed bodies included).

@@ -46,6 +46,16 @@ const SchemeEntry table_entries[] = {
       "lookup)",
       "table", 0, false, 1},
      TableMethod{true}},
+    {{"table-strang", 0, 1, false,
+      "The 2-D motion table with gravity split symmetrically (half kick, table step, half "
+      "kick): second order where eqs. 15-16 are first",
+      "table", 0, false, 1},
+     TableMethod{false, true}},
+    {{"table-curve-strang", 0, 1, false,
+      "The normalised curve (z lookup) with gravity split symmetrically (half kick, table step, "
+      "half kick)",
+      "table", 0, false, 1},
+     TableMethod{true, true}},
 };
 
 const auto table_infos = [] {
@@ -83,6 +93,12 @@ const SchemeEntry* find_entry(std::string_view name) {
     for (const auto& e : table_entries)
         if (e.info.name == name) return &e;
     return nullptr;
+}
+
+bool table_uses_curves(std::string_view method) {
+    const SchemeEntry* e = find_entry(method);
+    const TableMethod* m = e ? std::get_if<TableMethod>(&e->coefficients) : nullptr;
+    return m && m->curve;
 }
 
 std::string scheme_names() {

@@ -24,8 +24,11 @@ Result kernel_table(const RunSetup& rs, TableMethod m) {
             "reads them: `demlab run` does, or `demlab table build` writes one)",
             m.curve ? "table-curve" : "table"));
     const table::TableSet& ts = *opt.tables;
-    for (const std::string& w : check_tables(scene, rs.dt, ts, m.curve))
-        fmt::print(stderr, "demlab: warning: {}\n", w);
+    if (opt.table_warnings)
+        for (const std::string& w : check_tables(scene, rs.dt, ts, m.curve))
+            fmt::print(stderr, "demlab: warning: {}\n", w);
+    else
+        check_tables(scene, rs.dt, ts, m.curve);
     State s;
     const auto sys = build_system<Ls...>(scene, s);
     using Sys = System<Ls...>;
@@ -40,6 +43,10 @@ Result kernel_table(const RunSetup& rs, TableMethod m) {
         std::vector<const CurveLookup*> ptrs;
         for (const auto& l : lookups)
             ptrs.push_back(&l);
+        if (m.strang) {
+            TableStepper<Sys, CurveLookup, true> stepper(sys, ptrs, rs.dt);
+            return drive(sys, stepper, s, rs);
+        }
         TableStepper<Sys, CurveLookup> stepper(sys, ptrs, rs.dt);
         return drive(sys, stepper, s, rs);
     }
@@ -51,8 +58,14 @@ Result kernel_table(const RunSetup& rs, TableMethod m) {
         if (!l) l = std::make_unique<MotionLookup>(t);
         ptrs.push_back(l.get());
     }
-    TableStepper<Sys, MotionLookup> stepper(sys, ptrs, rs.dt);
-    Result r = drive(sys, stepper, s, rs);
+    Result r;
+    if (m.strang) {
+        TableStepper<Sys, MotionLookup, true> stepper(sys, ptrs, rs.dt);
+        r = drive(sys, stepper, s, rs);
+    } else {
+        TableStepper<Sys, MotionLookup> stepper(sys, ptrs, rs.dt);
+        r = drive(sys, stepper, s, rs);
+    }
     for (const auto& [t, l] : unique)
         if (l->outside() > 0)
             fmt::print(stderr,

@@ -9,6 +9,12 @@
 //      simultaneous contacts of a body are summed;
 //   3. free motion with the constant non-contact acceleration g:
 //      X += V dt + dX_c + g dt^2/2,  V += dV_c + g dt.
+// With Strang = true (the "-strang" methods) gravity is split symmetrically
+// instead: V += g dt/2; the contact-only step of every pair from (X, V);
+// X += V dt + dX_c; V += dV_c + g dt/2. The positions are those of eq. 16
+// but each pair's lookup starts from the rate half a kick later, which makes
+// the composition second order in dt (eqs. 15-16 are first order whenever
+// gravity acts during a contact: the tables assume the contact acts alone).
 // Each pair's increment is computed as if it acted alone from the state at
 // the start of the step, as in the paper.
 #pragma once
@@ -23,7 +29,7 @@
 
 namespace demlab::dem {
 
-template <class Sys, class Lookup>
+template <class Sys, class Lookup, bool Strang = false>
 class TableStepper {
 public:
     /// lookups[c]: the lookup of scene contact c.
@@ -36,6 +42,10 @@ public:
         for (int i = 0; i < sys.n; ++i)
             dV_[i].setZero(), dX_[i].setZero();
         ++sys.rhs_evals; // one evaluation of every contact per step
+        const Vec3 g = sys.gravity;
+        if constexpr (Strang)
+            for (int i = 0; i < sys.nfree; ++i)
+                s.v[i] += (0.5 * dt) * g;
         const double t = static_cast<double>(steps_++) * dt_;
         sys.each_list([&](const auto& list) {
             for (const auto& p : list.items) {
@@ -51,10 +61,14 @@ public:
                 }
             }
         });
-        const Vec3 g = sys.gravity;
         for (int i = 0; i < sys.nfree; ++i) {
-            s.x[i] += s.v[i] * dt + dX_[i] + (0.5 * dt * dt) * g;
-            s.v[i] += dV_[i] + dt * g;
+            if constexpr (Strang) {
+                s.x[i] += s.v[i] * dt + dX_[i];
+                s.v[i] += dV_[i] + (0.5 * dt) * g;
+            } else {
+                s.x[i] += s.v[i] * dt + dX_[i] + (0.5 * dt * dt) * g;
+                s.v[i] += dV_[i] + dt * g;
+            }
         }
     }
 

@@ -138,7 +138,7 @@ Measurement measure(const Scene& scene, const std::string& method, double dt,
     if (info && info->family == "table") {
         // the tables of the (possibly hooked) scene the engine runs
         reference::TablePlan plan;
-        plan.curve = method == "table-curve";
+        plan.curve = dem::table_uses_curves(method);
         plan.dt = dt;
         if (!table_cache.empty()) plan.cache_dir = table_cache;
         plan.verbose = false;

@@ -107,7 +107,7 @@ void attach_tables(dem::Options& o, const Scene& scene) {
     const dem::SchemeInfo* info = dem::find_scheme(o.method);
     if (!info || info->family != "table") return;
     reference::TablePlan plan;
-    plan.curve = o.method == "table-curve";
+    plan.curve = dem::table_uses_curves(o.method);
     plan.dt = o.dt;
     plan.cache_dir = o.table_cache;
     plan.verbose = false;

@@ -22,7 +22,7 @@ namespace {
 // where force summation reaches the table method's accuracy.
 const std::vector<double> ladder_1 = {0.1,  0.05, 0.02, 0.01, 0.005, 0.002, 0.001,
                                       5e-4, 2e-4, 1e-4, 5e-5, 2e-5,  1e-5};
-const std::vector<double> ladder_2 = {1e-3, 5e-4, 2e-4, 1e-4, 5e-5, 2e-5, 1e-5};
+const std::vector<double> ladder_2 = {1e-3, 5e-4, 2e-4, 1e-4, 5e-5, 2e-5, 1e-5, 5e-6, 2e-6};
 
 double median(std::vector<double> v) {
     std::sort(v.begin(), v.end());
@@ -43,7 +43,7 @@ bool is_table(const std::string& method) {
 std::shared_ptr<const table::TableSet> tables_for(const Scene& scene, const Run& run,
                                                   const Options& opt) {
     reference::TablePlan plan;
-    plan.curve = run.method == "table-curve";
+    plan.curve = dem::table_uses_curves(run.method);
     plan.dt = run.dt;
     plan.table_dt = run.table_dt;
     plan.accuracy = opt.accuracy;
@@ -91,11 +91,12 @@ void measure(Run& run, const Example& ex, const Options& opt) {
         dem::Options eo;
         eo.method = run.method;
         eo.dt = run.dt;
+        eo.table_warnings = false; // collected in run.warnings
         if (is_table(run.method)) {
             eo.tables = tables_for(ex.scene, run, opt);
             record_tables(run, *eo.tables);
             run.warnings =
-                dem::check_tables(ex.scene, run.dt, *eo.tables, run.method == "table-curve");
+                dem::check_tables(ex.scene, run.dt, *eo.tables, dem::table_uses_curves(run.method));
         }
         std::vector<double> walls;
         Result r;
@@ -247,6 +248,9 @@ std::vector<Run> plan_runs(int example, bool classic) {
         add("table", dt, "paper");
     for (double dt : one ? std::vector<double>{0.1, 0.01, 0.001} : std::vector<double>{0.001})
         add("table-curve", dt, "curve");
+    // Not in the paper: gravity split symmetrically around the table step.
+    for (double dt : one ? std::vector<double>{0.1, 0.01, 0.001} : std::vector<double>{0.001})
+        add("table-strang", dt, "strang");
     // Their Fig. 9: a run step smaller than the table step.
     if (one) add("table", 0.005, "fig9", 0.01);
     for (double dt : one ? std::vector<double>{0.1, 0.01, 0.001, 1e-4} : std::vector<double>{1e-5})

@@ -175,8 +175,7 @@ plot::Figure displacement(const Example& ex, const std::vector<const Run*>& runs
 plot::Figure error_plot(const Example& ex, const std::vector<const Run*>& runs,
                         const std::string& what) {
     plot::Figure f;
-    f.title = fmt::format("Zhang & Whiten example {}: height error of {} (reference: CVODE)",
-                          ex.number, what);
+    f.title = fmt::format("Zhang & Whiten example {}: height error, {}", ex.number, what);
     f.xlabel = "time (s)";
     f.ylabel = "y - y_reference (m)";
     std::vector<std::string> ids;
@@ -190,10 +189,11 @@ plot::Figure error_plot(const Example& ex, const std::vector<const Run*>& runs,
                  r->error[b], "lines"});
     }
     const double end = ex.scene.end_time;
-    f.series.push_back({fmt::format("paper's envelope +-{:g} m", ex.envelope),
-                        {0, end, nan, 0, end},
-                        {ex.envelope, ex.envelope, nan, -ex.envelope, -ex.envelope},
-                        "lines"});
+    for (double sign : {1.0, -1.0})
+        f.series.push_back({fmt::format("paper's envelope {:+g} m", sign * ex.envelope),
+                            {0, end},
+                            {sign * ex.envelope, sign * ex.envelope},
+                            "lines"});
     if (std::isfinite(ex.t_multiple))
         f.series.push_back({"first multiple contact",
                             {ex.t_multiple, ex.t_multiple},
@@ -221,7 +221,7 @@ plot::Figure work_precision(const Example& ex) {
         if (fresh) {
             order.push_back(r.method);
             it->second.name = r.method;
-            it->second.highlight = r.method == "table" || r.method == "table-curve";
+            it->second.highlight = r.method.rfind("table", 0) == 0;
         }
         it->second.x.push_back(r.wall_s);
         it->second.y.push_back(e);
@@ -295,7 +295,8 @@ void write_outputs(const Options& opt, StudyResult& r) {
                                 p + "displacement.png"});
                 figs.push_back({error_plot(ex,
                                            {find(ex, "table", 0.1), find(ex, "table", 0.01),
-                                            find(ex, "table", 0.001), find(ex, "fe", 1e-4)},
+                                            find(ex, "table", 0.001), find(ex, "fe", 1e-4),
+                                            find(ex, "table-strang", 0.01)},
                                            "the table method and force summation"),
                                 p + "error-table.png"});
                 figs.push_back(
@@ -310,7 +311,9 @@ void write_outputs(const Options& opt, StudyResult& r) {
             } else {
                 figs.push_back(
                     {displacement(ex, {find(ex, "table", 0.001)}), p + "displacement.png"});
-                figs.push_back({error_plot(ex, {find(ex, "table", 0.001), find(ex, "fe", 1e-5)},
+                figs.push_back({error_plot(ex,
+                                           {find(ex, "table", 0.001), find(ex, "fe", 1e-5),
+                                            find(ex, "table-strang", 0.001)},
                                            "the table method and force summation"),
                                 p + "error-table.png"});
             }
