@@ -13,6 +13,7 @@
 //    (same Tsuji force function, same samples every 0.01 s, no episode
 //    tracking). BM_zw1_ratio times both inside each iteration and reports
 //    "ratio" = engine / hand loop, and "max_diff" between their samples.
+#include "bench_scenes.hpp"
 #include "common/geometry.hpp"
 #include "common/laws.hpp"
 #include "common/scene.hpp"
@@ -41,49 +42,11 @@ const NamedLaw laws[] = {
     {"general", General{1e5, 1.5, 50.0, 0.5, 1.0, EndRule::overlap}},
 };
 
-// 8 balls of 1 kg, radius 1, each on its own floor contact, started 50 %
-// above the static overlap (they oscillate and never leave contact).
-Scene resting_balls(const Law& law, int balls, double end_time) {
-    Scene s;
-    s.name = "resting";
-    s.dimension = 3;
-    s.end_time = end_time;
-    s.sample_dt = end_time;
-    s.gravity = Vec3(0, -9.81, 0);
-    Wall w;
-    w.id = "floor";
-    s.walls.push_back(w);
-    // static overlap: elastic(x) = m g
-    double lo = 0, hi = 1;
-    for (int i = 0; i < 100; ++i) {
-        const double mid = 0.5 * (lo + hi);
-        const double f = std::visit([&](const auto& l) { return l.elastic(mid); }, law);
-        (f > 9.81 ? hi : lo) = mid;
-    }
-    for (int i = 0; i < balls; ++i) {
-        Body b;
-        b.id = "b" + std::to_string(i);
-        b.mass = 1;
-        b.radius = 1;
-        b.x = Vec3(3.0 * i, 1.0 - 1.5 * lo, 0);
-        s.bodies.push_back(b);
-        Contact c;
-        c.a = i;
-        c.b = 0;
-        c.b_is_wall = true;
-        c.law = law;
-        c.m_eff = 1;
-        c.r_eff = 1;
-        s.contacts.push_back(c);
-    }
-    return s;
-}
-
-void BM_contact_step(benchmark::State& state, std::string scheme, const Law& law) {
+void BM_contact_step(benchmark::State& state, std::string scheme, const NamedLaw& law) {
     const int balls = 8;
     const double dt = 5e-4;
     const long steps = 2000;
-    const Scene scene = resting_balls(law, balls, steps * dt);
+    const Scene scene = bench::resting_balls(law.name, law.law, balls, steps * dt);
     dem::Options opt;
     opt.method = scheme;
     opt.dt = dt;
@@ -200,7 +163,7 @@ void register_all() {
         for (const auto& l : laws)
             benchmark::RegisterBenchmark(
                 ("BM_contact_step/" + std::string(s.name) + "/" + l.name).c_str(),
-                [name = std::string(s.name), law = l.law](benchmark::State& st) {
+                [name = std::string(s.name), law = l](benchmark::State& st) {
                     BM_contact_step(st, name, law);
                 })
                 ->Unit(benchmark::kMillisecond);
