@@ -13,4 +13,5 @@ void add_study_commands(CLI::App& app);    // study danby|zhang-whiten
 void add_tradeoff_command(CLI::App& app);  // tradeoff
 void add_demo_command(CLI::App& app);      // demo
 void add_regress_commands(CLI::App& app);  // regress record|check
+void add_stability_command(CLI::App& app); // stability
 } // namespace demlab::cli

@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
     add_tradeoff_command(app);
     add_demo_command(app);
     add_regress_commands(app);
+    add_stability_command(app);
     try {
         app.parse(argc, argv);
     } catch (const CLI::Success& e) {

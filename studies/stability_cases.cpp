@@ -1,0 +1,190 @@
+// Single collisions and engine runs that never throw for the engine's own
+// failures (studies/stability.hpp).
+#include "common/closed_forms.hpp"
+#include "common/errors.hpp"
+#include "common/geometry.hpp"
+#include "dem/engine.hpp"
+#include "reference/table_cache.hpp"
+#include "studies/stability.hpp"
+
+#include <fmt/core.h>
+
+#include <cmath>
+#include <memory>
+#include <numbers>
+
+namespace demlab::studies::stability {
+
+double effective_mass(const Collision& c) {
+    if (c.mass_ratio == 0) return c.m;
+    return demlab::effective_mass(c.m,
+                                  std::isinf(c.mass_ratio) ? infinite_mass : c.mass_ratio * c.m);
+}
+
+double collision_time(const Collision& c) {
+    // Linear: the undamped t_c = pi/omega, so that a = pi/(omega dt) at any damping.
+    if (const auto* l = std::get_if<Linear>(&c.law))
+        return std::numbers::pi * std::sqrt(effective_mass(c) / l->k);
+    return closed_form::estimated_collision_time(c.law, effective_mass(c), c.speed);
+}
+
+Scene collision_scene(const Collision& c) {
+    const double tc = collision_time(c);
+    const double t_i = 1.3183 * tc; // no simple fraction of t_c: N_FM varies with a
+    Scene s;
+    s.name = c.name;
+    s.source = "stability collision '" + c.name + "'";
+    s.dimension = 2;
+    s.end_time = t_i + 3 * tc;
+    s.sample_dt = s.end_time;
+    Body a;
+    a.id = "A";
+    a.mass = c.m;
+    a.radius = c.radius;
+    a.v = Vec3(0, -c.speed, 0);
+    Contact k;
+    k.a = 0;
+    k.law_name = c.law_name;
+    k.law = c.law;
+    k.m_eff = effective_mass(c);
+    if (c.mass_ratio == 0) {
+        a.x = Vec3(0, c.radius + c.speed * t_i, 0);
+        Wall w;
+        w.id = "W";
+        s.walls.push_back(w);
+        k.b = 0;
+        k.b_is_wall = true;
+        k.r_eff = c.radius;
+        s.bodies = {a};
+    } else {
+        a.x = Vec3(0, 2 * c.radius + c.speed * t_i, 0);
+        Body b;
+        b.id = "B";
+        b.radius = c.radius;
+        b.mass = std::isinf(c.mass_ratio) ? infinite_mass : c.mass_ratio * c.m;
+        k.b = 1;
+        k.r_eff = effective_radius(c.radius, c.radius);
+        s.bodies = {a, b};
+    }
+    s.contacts = {k};
+    return s;
+}
+
+Exact collision_exact(const Collision& c) {
+    const double m = effective_mass(c);
+    Exact e;
+    if (const auto* l = std::get_if<Linear>(&c.law)) {
+        e.restitution = closed_form::linear_restitution(m, l->k, l->c, l->end);
+        e.duration = closed_form::linear_duration(m, l->k, l->c, l->end);
+        e.max_overlap = closed_form::linear_max_overlap(m, l->k, l->c, c.speed);
+    } else if (const auto* p = std::get_if<PowerLaw>(&c.law)) {
+        e.restitution = 1;
+        e.duration = closed_form::power_collision_time(m, p->k, p->alpha, c.speed);
+        e.max_overlap = closed_form::power_max_overlap(m, p->k, p->alpha, c.speed);
+    } else if (const auto* t = std::get_if<Tsuji>(&c.law)) {
+        if (t->end == EndRule::overlap) e.restitution = closed_form::tsuji_restitution_claim(t->a);
+    }
+    return e;
+}
+
+bool outputs_finite(const Result& r) {
+    const Trajectory& tr = r.trajectory;
+    for (double t : tr.t)
+        if (!std::isfinite(t)) return false;
+    for (std::size_t i = 0; i < tr.x.size(); ++i)
+        if (!tr.x[i].allFinite() || !tr.v[i].allFinite()) return false;
+    for (const Episode& e : r.episodes) {
+        for (double q : {e.onset, e.max_overlap, e.t_max_overlap, e.impact_speed})
+            if (!std::isfinite(q)) return false;
+        const bool open = std::isnan(e.separation);
+        for (double q : {e.separation, e.rebound_speed, e.restitution})
+            if (std::isinf(q) || (!open && std::isnan(q))) return false;
+    }
+    for (const Event& e : r.events)
+        if (!std::isfinite(e.t)) return false;
+    return std::isfinite(r.cost.wall_s);
+}
+
+std::vector<std::string> all_methods() {
+    std::vector<std::string> out;
+    for (const auto& s : dem::schemes())
+        out.emplace_back(s.name);
+    out.emplace_back("table-curve");
+    out.emplace_back("table");
+    return out;
+}
+
+Outcome run_scene(const Scene& scene, const std::string& method, double dt, Result* out,
+                  const std::function<void(const Vec3& x, const Vec3& v, double t)>& observe) {
+    Outcome o;
+    try {
+        dem::Options eo;
+        eo.method = method;
+        eo.dt = dt;
+        const dem::SchemeInfo* info = dem::find_scheme(method);
+        if (info && info->family == "table") {
+            reference::TablePlan plan;
+            plan.curve = method == "table-curve";
+            plan.dt = dt;
+            plan.use_cache = false;
+            plan.verbose = false;
+            plan.accuracy = 1e-4; // motion tables: seconds per build (1e-5 by default)
+            eo.tables =
+                std::make_shared<const table::TableSet>(reference::prepare_tables(scene, plan));
+        }
+        Result r = observe
+                       ? dem::run(scene, eo,
+                                  [&](const dem::StepView& st) { observe(st.x[0], st.v[0], st.t); })
+                       : dem::run(scene, eo);
+        o.steps = r.cost.steps;
+        o.wall_s = r.cost.wall_s;
+        o.episodes = static_cast<int>(r.episodes.size());
+        o.finite = outputs_finite(r);
+        if (!o.finite) {
+            o.status = "non-finite";
+            o.message = "an output is NaN or infinite";
+        }
+        if (!r.episodes.empty()) {
+            o.max_overlap = r.episodes[0].max_overlap;
+            o.duration = r.episodes[0].duration();
+        }
+        if (out) *out = std::move(r);
+    } catch (const NumericalError& e) {
+        o.message = e.what();
+        o.status = o.message.find("blow-up") != std::string::npos  ? "blow-up"
+                   : o.message.find("Newton") != std::string::npos ? "newton"
+                                                                   : "numerical-error";
+    } catch (const InputError& e) {
+        o.status = "unsupported";
+        o.message = e.what();
+    }
+    return o;
+}
+
+Outcome run_collision(const Collision& c, const std::string& method, double a) {
+    const Scene s = collision_scene(c);
+    Result r;
+    Outcome o = run_scene(s, method, collision_time(c) / a, &r);
+    if (!o.ok()) return o;
+    const Trajectory& tr = r.trajectory;
+    const std::size_t last = tr.samples() - 1;
+    Vec3 xr = tr.pos(last, 0), vr = tr.vel(last, 0);
+    double gap = 0;
+    if (c.mass_ratio == 0) {
+        gap = xr.y() - c.radius;
+    } else {
+        xr -= tr.pos(last, 1);
+        vr -= tr.vel(last, 1);
+        gap = xr.norm() - 2 * c.radius;
+    }
+    o.restitution = vr.y() / c.speed;
+    if (!(gap > 0)) {
+        o.status = "no-separation";
+        o.message = fmt::format("{} at a = {:g}: the bodies still overlap ({:.3g} m) at the end, "
+                                "t = {:.6g} s",
+                                method, a, -gap, s.end_time);
+    }
+    return o;
+}
+
+} // namespace demlab::studies::stability
