@@ -55,8 +55,13 @@ void put_interpolated(Trajectory& tr, const std::vector<int>& scene_index, doubl
 void throw_blow_up(const RunSetup& rs, long step, double t, const std::vector<std::string>& ids,
                    const State& s, int nfree) {
     std::string bodies;
+    // The check sums the components, so it also fires when they are finite
+    // but their sum overflows (|x| or |v| near 1e308): name those bodies.
     for (int b = 0; b < nfree; ++b)
-        if (!s.x[b].allFinite() || !s.v[b].allFinite())
+        if (!std::isfinite(s.x[b].sum() + s.v[b].sum()))
+            bodies += (bodies.empty() ? "" : ", ") + ids[static_cast<std::size_t>(b)];
+    if (bodies.empty()) // only the sum over bodies overflowed
+        for (int b = 0; b < nfree; ++b)
             bodies += (bodies.empty() ? "" : ", ") + ids[static_cast<std::size_t>(b)];
     throw NumericalError(fmt::format(
         "{}: blow-up: non-finite position or velocity at t = {:.9g} s (step {}, dt = {:g} s) "

@@ -114,7 +114,9 @@ void EpisodeTracker::set_max(Track& tr, Episode& ep) {
         const double d = y0 - 2 * y1 + y2;
         if (d < 0) {
             const double s = (y0 - y2) / (2 * d); // in [-1/2, 1/2]: y1 is the largest
-            ep.max_overlap = y1 - (y0 - y2) * (y0 - y2) / (8 * d);
+            // (y0 - y2)^2 / (8 d) written so that it cannot overflow for
+            // overlaps beyond 1e154 (an unstable run before its blow-up).
+            ep.max_overlap = y1 - (y0 - y2) * (0.25 * s);
             ep.t_max_overlap = tr.best_t + s * dt_;
         }
     }

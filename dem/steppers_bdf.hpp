@@ -7,7 +7,8 @@
 // (dense LU; da/dx, da/dv from the laws' dforce_dx, dforce_dv and the
 // turning of the normal). Initial iterate v_n + dt a_n. Converged when the
 // residual or the update is at most newton_tol * (|v|max + dt |a|max) in
-// max-norm; after newton_max_iter iterations, NewtonFailure.
+// max-norm, plus a rounding floor 16 eps (|v|max + h (|g| + |da/dx| |x|));
+// after newton_max_iter iterations, NewtonFailure.
 // Start-up as in the Adams family: RK4 steps, or BDF1..BDF(order-1).
 #pragma once
 #include "dem/steppers_onestep.hpp"
@@ -17,6 +18,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 
 namespace demlab::dem {
 
@@ -78,7 +80,7 @@ private:
     void solve(const Sys& sys, State& s, double h, double dt) {
         const int nf = sys.nfree;
         const int m = 3 * nf;
-        double upd = 0, bound = 0;
+        double upd = 0, bound = 0, ax_scale = 0;
         int it = 1;
         for (; it <= max_iter_; ++it) {
             for (int b = 0; b < nf; ++b)
@@ -93,9 +95,19 @@ private:
                 amax = std::max(amax, a_[b].cwiseAbs().maxCoeff());
                 rmax = std::max(rmax, r.cwiseAbs().maxCoeff());
             }
-            bound = tol_ * (vmax + dt * amax);
+            // Plus a rounding floor: at rest the net acceleration is a
+            // cancellation of gravity and contact forces, and a bound from
+            // it alone can fall below what double precision resolves.
+            bound = tol_ * (vmax + dt * amax) +
+                    16 * std::numeric_limits<double>::epsilon() *
+                        (vmax + h * (sys.gravity.cwiseAbs().maxCoeff() + ax_scale));
             if (rmax <= bound) return; // x already consistent with v
             sys.jacobian(s.x.data(), s.v.data(), Ax_, Av_);
+            // rounding of the force from the positions' rounding (eps |x|)
+            double xmax = 0;
+            for (int b = 0; b < nf; ++b)
+                xmax = std::max(xmax, s.x[b].cwiseAbs().maxCoeff());
+            ax_scale = Ax_.cwiseAbs().rowwise().sum().maxCoeff() * xmax;
             J_ = -(h * h) * Ax_ - h * Av_;
             J_.diagonal().array() += 1.0;
             lu_.compute(J_);

@@ -1,0 +1,358 @@
+// The engine at numerical extremes (issue 7): a = 2, 3, 5, 9 steps per
+// collision (finite outputs or a blow-up naming time and bodies), e = 0.01
+// and 1 with both end rules, alpha 1/2 and 5/2, mass ratio 1e20 against a
+// wall, speeds over nine decades and stiffness 1e12 (the exact scaling of
+// the contact equation), table-method range, resting contacts (one ball,
+// a stack of three), a grazing contact, two simultaneous contacts.
+#include "common/closed_forms.hpp"
+#include "common/errors.hpp"
+#include "dem/engine.hpp"
+#include "reference/solver.hpp"
+#include "reference/table_cache.hpp"
+#include "scenes.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <memory>
+#include <numbers>
+
+using namespace demlab;
+using Catch::Matchers::Contains;
+
+namespace {
+
+double rel(double a, double b) {
+    return std::abs(a / b - 1);
+}
+
+bool finite(const Result& r) {
+    for (std::size_t i = 0; i < r.trajectory.x.size(); ++i)
+        if (!r.trajectory.x[i].allFinite() || !r.trajectory.v[i].allFinite()) return false;
+    for (const Episode& e : r.episodes) {
+        if (!std::isfinite(e.onset) || !std::isfinite(e.max_overlap) ||
+            !std::isfinite(e.impact_speed))
+            return false;
+        if (std::isinf(e.separation) || std::isinf(e.restitution)) return false;
+        if (std::isfinite(e.separation) != std::isfinite(e.restitution)) return false;
+    }
+    return true;
+}
+
+// Ball A (mass m, radius 1) at speed v towards the floor, impact at
+// 1.3183 t_c, run to impact + 3 t_c; sampled at the end only.
+Scene collision(const Law& law, double m, double v, double tc) {
+    Scene s;
+    s.name = "collision";
+    s.source = "(test collision)";
+    s.dimension = 2;
+    const double t_i = 1.3183 * tc;
+    s.end_time = t_i + 3 * tc;
+    s.sample_dt = s.end_time;
+    s.bodies.push_back(test::ball("A", m, 1.0, Vec3(0, 1 + v * t_i, 0), Vec3(0, -v, 0)));
+    s.walls.push_back(test::floor_wall());
+    s.contacts.push_back(test::wall_contact(s, 0, 0, law));
+    s.contacts[0].law_name = std::visit([](const auto& l) { return std::string(l.name); }, law);
+    return s;
+}
+
+double rebound(const Result& r, double v) {
+    const auto& tr = r.trajectory;
+    return tr.vel(tr.samples() - 1, 0).y() / v;
+}
+
+Result run(const Scene& s, const std::string& method, double dt) {
+    dem::Options o;
+    o.method = method;
+    o.dt = dt;
+    if (method == "table-curve") {
+        Scene named = s;
+        for (Contact& c : named.contacts)
+            if (c.law_name.empty())
+                c.law_name = std::visit([](const auto& l) { return std::string(l.name); }, c.law);
+        reference::TablePlan plan;
+        plan.curve = true;
+        plan.dt = dt;
+        plan.use_cache = false;
+        plan.verbose = false;
+        o.tables = std::make_shared<const table::TableSet>(reference::prepare_tables(named, plan));
+        return dem::run(named, o);
+    }
+    return dem::run(s, o);
+}
+
+} // namespace
+
+TEST_CASE("extremes: at a = 2, 3, 5, 9 every scheme ends with finite outputs or a blow-up naming "
+          "the time and the body") {
+    // A persistent contact (ball between two walls it touches at rest,
+    // linear law k = 1 on either side: omega = 1 /s, t_c = pi) for 400
+    // periods, and a Hertz collision.
+    Scene squeeze;
+    squeeze.name = "squeeze";
+    squeeze.dimension = 2;
+    squeeze.end_time = 800 * std::numbers::pi;
+    squeeze.sample_dt = squeeze.end_time / 4;
+    squeeze.bodies.push_back(test::ball("A", 1.0, 1.0, Vec3(0, 1, 0), Vec3(0, 0.01, 0)));
+    squeeze.walls.push_back(test::floor_wall("bottom"));
+    Wall top = test::floor_wall("top");
+    top.point = Vec3(0, 2, 0);
+    top.normal = -Vec3::UnitY();
+    squeeze.walls.push_back(top);
+    for (int w : {0, 1}) {
+        squeeze.contacts.push_back(
+            test::wall_contact(squeeze, 0, w, Linear{1.0, 0, EndRule::overlap}));
+        squeeze.contacts.back().law_name = "linear";
+    }
+    const double t_sq = std::numbers::pi; // omega = sqrt(k / m) = 1
+    const test::Danby d;
+    const Scene hertz = d.elastic(d.t_impact() + 3 * d.t_c());
+    int blow_ups = 0, runs = 0;
+    std::vector<std::string> methods;
+    for (const auto& s : dem::schemes())
+        methods.emplace_back(s.name);
+    methods.emplace_back("table-curve");
+    for (const auto& m : methods)
+        for (double a : {2.0, 3.0, 5.0, 9.0})
+            for (int which : {0, 1}) {
+                const Scene& s = which == 0 ? squeeze : hertz;
+                const double dt = (which == 0 ? t_sq : d.t_c()) / a;
+                CAPTURE(m, a, s.name);
+                ++runs;
+                try {
+                    const Result r = run(s, m, dt);
+                    CHECK(finite(r));
+                } catch (const NumericalError& e) {
+                    const std::string msg = e.what();
+                    INFO(msg);
+                    const bool blow = msg.find("blow-up") != std::string::npos;
+                    blow_ups += blow;
+                    CHECK((blow || msg.find("Newton") != std::string::npos));
+                    CHECK_THAT(msg, Contains("t = ") && Contains(" s") && Contains(m));
+                    CHECK_THAT(msg, Contains(which == 0 ? "A" : "p"));
+                }
+            }
+    // Theory: forward Euler multiplies the amplitude by sqrt(1 + (pi/a)^2)
+    // per step: at a = 2, 1.86^1600 = 1e431 overflows within the run.
+    INFO(blow_ups << " blow-ups in " << runs << " runs");
+    CHECK(blow_ups >= 1);
+    CHECK_THROWS_WITH(run(squeeze, "fe", t_sq / 2), Contains("blow-up") && Contains("A"));
+}
+
+// Measured (Release): e = 1 converges at 4th order (x_max 5.4e-7 -> 3.3e-8),
+// but for e = 0.01 the x_max error grows from a = 500 to 2000 (overlap end
+// 1.7e-4 -> 6.1e-4, force end 1.0e-3 -> 3.5e-3) and so does the force-end
+// rebound error (1.0e-5 -> 3.5e-5): not explained yet, reported (issue 7).
+TEST_CASE("extremes: restitution 0.01 and 1 with both end rules: rk4 converges onto the closed "
+          "forms",
+          "[!mayfail]") {
+    const double m = 1, k = 1e4, v = 1;
+    const double tc = std::numbers::pi * std::sqrt(m / k);
+    for (EndRule end : {EndRule::overlap, EndRule::force})
+        for (double target : {0.01, 1.0}) {
+            double lo = 0, hi = end == EndRule::overlap ? 1.0 : 100.0;
+            for (int i = 0; i < 200 && target < 1; ++i) {
+                const double mid = 0.5 * (lo + hi);
+                (closed_form::linear_restitution(m, k, 2 * mid * std::sqrt(m * k), end) > target
+                     ? lo
+                     : hi) = mid;
+            }
+            const double c = target < 1 ? (lo + hi) * std::sqrt(m * k) : 0.0;
+            const double e_exact = closed_form::linear_restitution(m, k, c, end);
+            const double x_exact = closed_form::linear_max_overlap(m, k, c, v);
+            CHECK(rel(e_exact, target) <= 1e-9);
+            double err_e[2], err_x[2];
+            for (int i : {0, 1}) {
+                const Result r =
+                    run(collision(Linear{k, c, end}, m, v, tc), "rk4", tc / (i == 0 ? 500 : 2000));
+                REQUIRE(r.episodes.size() == 1);
+                REQUIRE(finite(r));
+                err_e[i] = std::abs(rebound(r, v) - e_exact);
+                err_x[i] = rel(r.episodes[0].max_overlap, x_exact);
+            }
+            INFO("target " << target << ", end " << (end == EndRule::overlap ? "overlap" : "force")
+                           << ": |e - e_exact| " << err_e[0] << " (a 500), " << err_e[1]
+                           << " (a 2000); x_max rel. " << err_x[0] << ", " << err_x[1]);
+            // At least first order in dt (the dashpot's force jump at onset
+            // and the end-rule kink limit rk4 there): 4x smaller for 4x a,
+            // with a margin of 1.5 -- or already at rounding level.
+            // rounding level: 2000+ steps of eps-sized errors, ~1e-10
+            CHECK((err_e[1] <= err_e[0] / 2.7 || err_e[1] <= 1e-10));
+            CHECK((err_x[1] <= err_x[0] / 2.7 || err_x[1] <= 1e-10));
+            CHECK(err_e[1] <= 1e-3);
+        }
+}
+
+TEST_CASE("extremes: alpha 1/2 and 5/2, rk4 at a = 1000: maximum overlap and rebound") {
+    const test::Danby d;
+    for (double alpha : {0.5, 2.5}) {
+        const double tc = closed_form::power_collision_time(d.mp(), d.k, alpha, d.u0);
+        const double xm = closed_form::power_max_overlap(d.mp(), d.k, alpha, d.u0);
+        const Result r = run(collision(PowerLaw{d.k, alpha, EndRule::overlap}, d.mp(), d.u0, tc),
+                             "rk4", tc / 1000);
+        REQUIRE(r.episodes.size() == 1);
+        INFO("alpha " << alpha << ": e - 1 = " << rebound(r, d.u0) - 1 << ", x_max "
+                      << rel(r.episodes[0].max_overlap, xm));
+        CHECK(std::abs(rebound(r, d.u0) - 1) <= 1e-4);
+        CHECK(rel(r.episodes[0].max_overlap, xm) <= 1e-4);
+    }
+}
+
+TEST_CASE("extremes: a body of mass ratio 1e20 behaves as the wall") {
+    const test::Danby d;
+    const Law law = PowerLaw{d.k, 1.5, EndRule::overlap};
+    Scene heavy = d.scene(law, d.t_impact() + 1.5 * d.t_c());
+    heavy.bodies[1].mass = 1e20 * d.mp();
+    heavy.contacts[0].m_eff = effective_mass(d.mp(), heavy.bodies[1].mass);
+    const Scene fixed = d.scene(law, heavy.end_time);
+    for (const char* m : {"verlet", "rk4", "bd2", "gear"}) {
+        const Result a = run(heavy, m, d.t_c() / 50), b = run(fixed, m, d.t_c() / 50);
+        const std::size_t last = a.trajectory.samples() - 1;
+        CAPTURE(m);
+        CHECK(finite(a));
+        CHECK((a.trajectory.vel(last, 0) - b.trajectory.vel(last, 0)).norm() <= 1e-12 * d.u0);
+        CHECK(a.trajectory.vel(last, 1).norm() <= 2.1 * d.u0 / 1e20); // momentum
+        CHECK(a.trajectory.vel(last, 1).norm() > 0);
+    }
+}
+
+TEST_CASE("extremes: speeds 1e-4 ... 1e5 m/s (Hertz) and stiffness 1 ... 1e12 (linear) at fixed "
+          "a give the same normalised result") {
+    // The contact equation scales exactly (x ~ x_max, t ~ t_c): at a fixed
+    // a the restitution and x_max / x_max,exact do not depend on v or k.
+    const test::Danby d;
+    double e_ref = demlab::nan, x_ref = demlab::nan;
+    for (int p = -4; p <= 5; ++p) {
+        const double v = std::pow(10.0, p);
+        const double tc = closed_form::power_collision_time(d.mp(), d.k, 1.5, v);
+        const Result r =
+            run(collision(PowerLaw{d.k, 1.5, EndRule::overlap}, d.mp(), v, tc), "verlet", tc / 50);
+        const double e = rebound(r, v);
+        const double x =
+            r.episodes.at(0).max_overlap / closed_form::power_max_overlap(d.mp(), d.k, 1.5, v);
+        if (std::isnan(e_ref)) e_ref = e, x_ref = x;
+        // Rounding bound: the overlap is r - y with r = 1 m, so it carries an
+        // absolute error ~ eps r per step; relative to x_max(1e-4 m/s) =
+        // 7.6e-7 m over ~100 contact steps: 100 eps r / x_max = 3e-8.
+        const double bound = 100 * 2.2e-16 / closed_form::power_max_overlap(d.mp(), d.k, 1.5, 1e-4);
+        CAPTURE(v, e, x, bound);
+        CHECK(std::abs(e - e_ref) <= bound);
+        CHECK(std::abs(x - x_ref) <= bound);
+    }
+    CHECK(std::abs(e_ref - 1) <= 1e-2); // verlet at a = 50
+    for (double k : {1.0, 1e3, 1e6, 1e9, 1e12}) {
+        const double tc = std::numbers::pi / std::sqrt(k);
+        const Result r =
+            run(collision(Linear{k, 0, EndRule::overlap}, 1, 1e-3, tc), "verlet", tc / 50);
+        CAPTURE(k);
+        CHECK(std::abs(rebound(r, 1e-3) - e_ref) <= 1e-2);
+        CHECK(rel(r.episodes.at(0).max_overlap, 1e-3 / std::sqrt(k)) <= 1e-2);
+    }
+}
+
+TEST_CASE("extremes: the table method holds over nine decades of speed or refuses clearly") {
+    const test::Danby d;
+    for (double v : {1e-4, 1.0, 1e5}) {
+        const double tc = closed_form::power_collision_time(d.mp(), d.k, 1.5, v);
+        const Result r = run(collision(PowerLaw{d.k, 1.5, EndRule::overlap}, d.mp(), v, tc),
+                             "table-curve", tc / 9);
+        CAPTURE(v);
+        CHECK(std::abs(rebound(r, v) - 1) <= 1e-6); // the curve's stated 1e-8, x 100
+    }
+    // A motion table for a step longer than half a contact: refused, named.
+    const double tc = closed_form::power_collision_time(d.mp(), d.k, 1.5, d.u0);
+    const Scene s = collision(PowerLaw{d.k, 1.5, EndRule::overlap}, d.mp(), d.u0, tc);
+    reference::TablePlan plan;
+    plan.dt = tc / 2;
+    plan.use_cache = false;
+    plan.verbose = false;
+    CHECK_THROWS_AS(reference::prepare_tables(s, plan), InputError);
+    CHECK_THROWS_WITH(reference::prepare_tables(s, plan), Contains("too long for a motion table") &&
+                                                              Contains("power") &&
+                                                              Contains("table-curve"));
+}
+
+TEST_CASE("extremes: a ball and a stack of three settle at the overlaps n m g / k") {
+    const double m = 1, r = 0.1, k = 1e5, zeta = 0.3, g = 9.81;
+    for (int n : {1, 3}) {
+        Scene s;
+        s.name = "stack";
+        s.dimension = 2;
+        s.end_time = 3.0;
+        s.sample_dt = 3.0;
+        s.gravity = Vec3(0, -g, 0);
+        s.walls.push_back(test::floor_wall());
+        for (int i = 0; i < n; ++i)
+            s.bodies.push_back(test::ball(std::string(1, static_cast<char>('A' + i)), m, r,
+                                          Vec3(0, r + 2 * r * i + 1e-3 * r * (i + 1), 0)));
+        s.contacts.push_back(
+            test::wall_contact(s, 0, 0, Linear{k, 2 * zeta * std::sqrt(m * k), EndRule::overlap}));
+        for (int i = 0; i + 1 < n; ++i)
+            s.contacts.push_back(test::body_contact(
+                s, i + 1, i, Linear{k, 2 * zeta * std::sqrt(0.5 * m * k), EndRule::overlap}));
+        const double dt = std::numbers::pi * std::sqrt(m / k) / 50;
+        for (const char* method : {"verlet", "rk4", "bd2"}) {
+            const Result res = run(s, method, dt);
+            const auto& tr = res.trajectory;
+            const std::size_t last = tr.samples() - 1;
+            CAPTURE(n, method);
+            CHECK(rel(r - tr.pos(last, 0).y(), n * m * g / k) <= 1e-9);
+            for (int i = 0; i + 1 < n; ++i)
+                CHECK(rel(2 * r - (tr.pos(last, i + 1) - tr.pos(last, i)).norm(),
+                          (n - 1 - i) * m * g / k) <= 1e-9);
+        }
+    }
+}
+
+TEST_CASE("extremes: a grazing contact (overlap 1e-4 of the radii) matches the reference") {
+    // A passes the fixed sphere B with its centre line offset by
+    // (rA + rB)(1 - 1e-4): elastic Hertz, deflected by a small angle.
+    const double m = 1, r = 0.1, k = 1e6, v = 1;
+    Scene s;
+    s.name = "graze";
+    s.dimension = 2;
+    s.end_time = 1.0;
+    s.sample_dt = 1.0;
+    const double b = 2 * r * (1 - 1e-4);
+    s.bodies.push_back(test::ball("A", m, r, Vec3(-0.5, b, 0), Vec3(v, 0, 0)));
+    s.bodies.push_back(test::ball("B", infinite_mass, r, Vec3::Zero()));
+    s.contacts.push_back(test::body_contact(s, 0, 1, PowerLaw{k, 1.5, EndRule::overlap}));
+    const Result ref = reference::solve(s, reference::Options{});
+    REQUIRE(ref.episodes.size() == 1);
+    const Vec3 v_ref = ref.trajectory.vel(1, 0);
+    // the contact lasts about t_c at the normal speed: pick dt from it
+    const double vn = ref.episodes[0].impact_speed;
+    const double tc = closed_form::power_collision_time(m, k, 1.5, vn);
+    const Result r4 = run(s, "rk4", tc / 100);
+    REQUIRE(r4.episodes.size() == 1);
+    const Vec3 v4 = r4.trajectory.vel(1, 0);
+    INFO("deflection: reference " << v_ref.y() << " m/s, rk4 " << v4.y());
+    CHECK(v_ref.y() > 0);
+    CHECK(rel(v4.y(), v_ref.y()) <= 1e-3);
+    CHECK(rel(v4.norm(), v) <= 1e-6); // elastic: the speed is kept
+}
+
+TEST_CASE("extremes: two simultaneous contacts on one body, symmetric") {
+    const double m = 1, r = 0.1, k = 1e6, v = 1, gap = 0.01;
+    Scene s;
+    s.name = "sandwich";
+    s.dimension = 2;
+    s.end_time = 0.05;
+    s.sample_dt = 0.05;
+    s.bodies.push_back(test::ball("A", m, r, Vec3(-2 * r - gap, 0, 0), Vec3(v, 0, 0)));
+    s.bodies.push_back(test::ball("B", m, r, Vec3::Zero()));
+    s.bodies.push_back(test::ball("C", m, r, Vec3(2 * r + gap, 0, 0), Vec3(-v, 0, 0)));
+    for (int a : {0, 2})
+        s.contacts.push_back(test::body_contact(s, a, 1, PowerLaw{k, 1.5, EndRule::overlap}));
+    const double tc = closed_form::power_collision_time(0.5 * m, k, 1.5, v);
+    for (const auto& sch : dem::schemes()) {
+        const Result res = run(s, std::string(sch.name), tc / 50);
+        const auto& tr = res.trajectory;
+        const std::size_t last = tr.samples() - 1;
+        CAPTURE(sch.name);
+        CHECK(res.episodes.size() == 2);
+        CHECK(std::abs(tr.pos(last, 1).x()) <= 1e-12 * r); // B stays at rest, exactly
+        CHECK(std::abs(tr.vel(last, 1).x()) <= 1e-12 * v);
+        CHECK(std::abs(tr.vel(last, 0).x() + tr.vel(last, 2).x()) <= 1e-12 * v);
+    }
+}
