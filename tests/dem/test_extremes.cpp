@@ -41,12 +41,14 @@ bool finite(const Result& r) {
 
 // Ball A (mass m, radius 1) at speed v towards the floor, impact at
 // 1.3183 t_c, run to impact + 3 t_c; sampled at the end only.
-Scene collision(const Law& law, double m, double v, double tc) {
+// With dt > 0 the impact falls a quarter step after a step (N_FM = 0.25
+// whatever the step, so errors converge instead of following N_FM).
+Scene collision(const Law& law, double m, double v, double tc, double dt = 0) {
     Scene s;
     s.name = "collision";
     s.source = "(test collision)";
     s.dimension = 2;
-    const double t_i = 1.3183 * tc;
+    const double t_i = dt > 0 ? (std::floor(1.3183 * tc / dt) + 0.25) * dt : 1.3183 * tc;
     s.end_time = t_i + 3 * tc;
     s.sample_dt = s.end_time;
     s.bodies.push_back(test::ball("A", m, 1.0, Vec3(0, 1 + v * t_i, 0), Vec3(0, -v, 0)));
@@ -139,13 +141,8 @@ TEST_CASE("extremes: at a = 2, 3, 5, 9 every scheme ends with finite outputs or 
     CHECK_THROWS_WITH(run(squeeze, "fe", t_sq / 2), Contains("blow-up") && Contains("A"));
 }
 
-// Measured (Release): e = 1 converges at 4th order (x_max 5.4e-7 -> 3.3e-8),
-// but for e = 0.01 the x_max error grows from a = 500 to 2000 (overlap end
-// 1.7e-4 -> 6.1e-4, force end 1.0e-3 -> 3.5e-3) and so does the force-end
-// rebound error (1.0e-5 -> 3.5e-5): not explained yet, reported (issue 7).
 TEST_CASE("extremes: restitution 0.01 and 1 with both end rules: rk4 converges onto the closed "
-          "forms",
-          "[!mayfail]") {
+          "forms") {
     const double m = 1, k = 1e4, v = 1;
     const double tc = std::numbers::pi * std::sqrt(m / k);
     for (EndRule end : {EndRule::overlap, EndRule::force})
@@ -163,8 +160,8 @@ TEST_CASE("extremes: restitution 0.01 and 1 with both end rules: rk4 converges o
             CHECK(rel(e_exact, target) <= 1e-9);
             double err_e[2], err_x[2];
             for (int i : {0, 1}) {
-                const Result r =
-                    run(collision(Linear{k, c, end}, m, v, tc), "rk4", tc / (i == 0 ? 500 : 2000));
+                const double dt = tc / (i == 0 ? 500 : 2000);
+                const Result r = run(collision(Linear{k, c, end}, m, v, tc, dt), "rk4", dt);
                 REQUIRE(r.episodes.size() == 1);
                 REQUIRE(finite(r));
                 err_e[i] = std::abs(rebound(r, v) - e_exact);
@@ -174,8 +171,9 @@ TEST_CASE("extremes: restitution 0.01 and 1 with both end rules: rk4 converges o
                            << ": |e - e_exact| " << err_e[0] << " (a 500), " << err_e[1]
                            << " (a 2000); x_max rel. " << err_x[0] << ", " << err_x[1]);
             // At least first order in dt (the dashpot's force jump at onset
-            // and the end-rule kink limit rk4 there): 4x smaller for 4x a,
-            // with a margin of 1.5 -- or already at rounding level.
+            // limits rk4 there, and the error follows N_FM: hence the fixed
+            // N_FM): 4x smaller for 4x a, with a margin of 1.5 -- or already
+            // at rounding level.
             // rounding level: 2000+ steps of eps-sized errors, ~1e-10
             CHECK((err_e[1] <= err_e[0] / 2.7 || err_e[1] <= 1e-10));
             CHECK((err_x[1] <= err_x[0] / 2.7 || err_x[1] <= 1e-10));
