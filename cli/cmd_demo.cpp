@@ -17,7 +17,7 @@ void add_demo_command(CLI::App& app) {
     auto opt = std::make_shared<studies::DemoOptions>();
     CLI::App* cmd = app.add_subcommand(
         "demo", "The headline: zhang_whiten_1 and danby_damped through the reference, the table "
-                "method (when built in) and the classic schemes; cheapest method per target error");
+                "methods and the classic schemes; cheapest method per target error");
     cmd->add_option("--scenes", opt->scenes_dir,
                     "folder of the bundled scenes (default: data/scenes, relative to the current "
                     "folder: run from the repository root)")
@@ -25,6 +25,10 @@ void add_demo_command(CLI::App& app) {
     cmd->add_option("-o,--output", opt->out_dir, "output folder")->capture_default_str();
     cmd->add_option("--max-rungs", opt->max_rungs, "steps t_c/2 ... t_c/2^N at most")
         ->capture_default_str();
+    cmd->add_option("--methods", opt->methods,
+                    "methods, comma-separated (default: every classic scheme, table-curve, "
+                    "table-curve-strang; the motion-table methods build a table per step)")
+        ->delimiter(',');
     cmd->callback([opt] {
         const auto scenes = studies::run_demo(*opt);
         const std::string table = studies::demo_table(scenes, *opt);

@@ -26,6 +26,7 @@ struct Args {
     std::string measure;
     int repeats = 3;
     int max_rungs = studies::TradeoffOptions{}.max_rungs;
+    double table_accuracy = studies::TradeoffOptions{}.table_accuracy;
     bool quick = false;
     unsigned threads = 0;
 };
@@ -37,6 +38,9 @@ std::string point_text(const studies::TradeoffPoint& p) {
 }
 
 void run(const Args& a) {
+    if (!(a.table_accuracy >= 1e-9 && a.table_accuracy <= 0.1))
+        throw InputError(fmt::format("--table-accuracy: expected a number in [1e-9, 0.1], got {}",
+                                     a.table_accuracy));
     if (a.max_rungs < 1 || a.max_rungs > 24)
         throw InputError(fmt::format("--max-rungs: expected 1 ... 24, got {}", a.max_rungs));
     const Scene scene = read_scene(a.scene);
@@ -48,6 +52,7 @@ void run(const Args& a) {
     opt.repeats = a.repeats;
     opt.quick = a.quick;
     opt.max_rungs = a.max_rungs;
+    opt.table_accuracy = a.table_accuracy;
     opt.threads = a.threads;
     const studies::TradeoffResult r = studies::run_tradeoff(scene, opt);
 
@@ -100,6 +105,8 @@ void add_tradeoff_command(CLI::App& app) {
                     "steps t_c/2 ... t_c/2^N at most (t_c: collision time estimate)")
         ->capture_default_str();
     cmd->add_option("--threads", args->threads, "accuracy sweep threads (0: all cores)");
+    cmd->add_option("--table-accuracy", args->table_accuracy,
+                    "motion tables (table, table-strang): requested accuracy (default 1e-4)");
     cmd->add_flag("--quick", args->quick, "short ladder (at most 5 steps), one timing repeat");
     cmd->callback([args] { run(*args); });
 }

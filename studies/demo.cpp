@@ -4,6 +4,7 @@
 #include "common/errors.hpp"
 #include "common/output.hpp"
 #include "common/scene.hpp"
+#include "dem/engine.hpp"
 
 #include <fmt/core.h>
 
@@ -29,6 +30,17 @@ std::vector<DemoScene> run_demo(const DemoOptions& opt) {
         t.max_rungs = opt.max_rungs;
         t.repeats = opt.repeats;
         t.verbose = opt.verbose;
+        t.methods = opt.methods;
+        if (t.methods.empty()) {
+            // Every classic scheme and the table methods that read the
+            // normalised curve (built once per contact type, 0.04 s); the
+            // motion-table methods build a table per step (seconds each):
+            // `demlab tradeoff` runs them by default, the demo on request.
+            for (const dem::SchemeInfo& s : dem::schemes())
+                t.methods.emplace_back(s.name);
+            t.methods.emplace_back("table-curve");
+            t.methods.emplace_back("table-curve-strang");
+        }
         if (opt.verbose) fmt::print(stderr, "demo: {}\n", name);
         out.push_back({name, t.out_dir, run_tradeoff(scene, t)});
     }

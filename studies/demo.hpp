@@ -18,6 +18,8 @@ struct DemoOptions {
     int max_rungs = 11;
     int repeats = 1;
     int rows_per_target = 3; // cheapest methods shown (table methods always)
+    /// Methods (empty: every classic scheme, table-curve, table-curve-strang).
+    std::vector<std::string> methods;
     bool verbose = true;
 };
 

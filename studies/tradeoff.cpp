@@ -103,13 +103,14 @@ dem::Options engine_options(const std::string& method, double dt, const Tradeoff
 
 // The table methods read pre-integrated tables: built (or found in the
 // output folder's cache) once per method and step, before the run is timed.
-void attach_tables(dem::Options& o, const Scene& scene) {
+void attach_tables(dem::Options& o, const Scene& scene, double accuracy) {
     const dem::SchemeInfo* info = dem::find_scheme(o.method);
     if (!info || info->family != "table") return;
     reference::TablePlan plan;
     plan.curve = dem::table_uses_curves(o.method);
     plan.dt = o.dt;
     plan.cache_dir = o.table_cache;
+    plan.accuracy = accuracy;
     plan.verbose = false;
     o.tables = std::make_shared<const table::TableSet>(reference::prepare_tables(scene, plan));
 }
@@ -123,7 +124,7 @@ TradeoffPoint measure_point(const Scene& scene, const Result& ref, const std::st
     p.steps_per_collision = tc / dt;
     try {
         dem::Options eo = engine_options(method, dt, opt);
-        attach_tables(eo, scene);
+        attach_tables(eo, scene, opt.table_accuracy);
         Result r = dem::run(scene, eo);
         p.steps = r.cost.steps;
         p.force_evals = r.cost.force_evals;
@@ -172,8 +173,11 @@ std::vector<std::string> chosen_methods(const TradeoffOptions& opt) {
     std::vector<std::string> all;
     for (const dem::SchemeInfo& s : dem::schemes())
         all.emplace_back(s.name);
-    // The table methods build a table per step (seconds each): asked for
-    // by name (--methods table,table-curve), not by default.
+    // The table methods too: the curve ones read one normalised curve per
+    // contact type (built once, 0.04 s); the motion-table ones build a
+    // table per step of the ladder (seconds each, cached in out_dir/tables).
+    for (const dem::SchemeInfo& s : dem::table_schemes())
+        all.emplace_back(s.name);
     return all;
 }
 
@@ -268,7 +272,7 @@ TradeoffResult run_tradeoff(const Scene& input, const TradeoffOptions& opt) {
             TradeoffPoint& p = r.points[timed[j]];
             std::vector<double> w;
             dem::Options eo = engine_options(p.method, p.dt, opt);
-            attach_tables(eo, scene); // from the cache: not part of the timed run
+            attach_tables(eo, scene, opt.table_accuracy); // from the cache: not timed
             for (int k = 0; k < repeats; ++k) {
                 auto s = std::chrono::steady_clock::now();
                 (void)dem::run(scene, eo);

@@ -37,6 +37,10 @@ struct TradeoffOptions {
     double instability = 1.0;       // a relative error above this marks a point unstable
     unsigned threads = 0;           // accuracy sweep threads (0: all cores)
     reference::Options reference{};
+    /// Motion tables (table, table-strang): requested accuracy. One table is
+    /// built per step of the ladder (cached in out_dir/tables): 1e-4 takes
+    /// about 2.5 s CPU per table on example 1, 1e-5 about 10-90 s.
+    double table_accuracy = 1e-4;
     bool plot = true;
     bool verbose = true; // progress lines on stderr
 };

@@ -2,11 +2,13 @@
 // (fronts, choices per target, failures), the work-precision plots.
 #include "common/output.hpp"
 #include "common/plot.hpp"
+#include "dem/engine.hpp"
 #include "studies/tradeoff_detail.hpp"
 
 #include <fmt/core.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <map>
@@ -70,6 +72,39 @@ const char* measure_description(Measure m) {
     return "";
 }
 
+// The cheapest point meeting `target` among the table methods (table) or
+// the classic schemes (!table), by evaluations.
+std::optional<std::size_t> cheapest_family(const TradeoffResult& r,
+                                           const std::vector<ParetoPoint>& pts, bool table,
+                                           double target) {
+    std::optional<std::size_t> best;
+    std::vector<std::string> seen;
+    for (const TradeoffPoint& p : r.points) {
+        const dem::SchemeInfo* info = dem::find_scheme(p.method);
+        if (!info || (info->family == "table") != table) continue;
+        if (std::find(seen.begin(), seen.end(), p.method) != seen.end()) continue;
+        seen.push_back(p.method);
+        const auto i = cheapest_of(pts, p.method, target);
+        if (i && (!best || pts[*i].cost < pts[*best].cost)) best = i;
+    }
+    return best;
+}
+
+// Per target: the cheapest table-method point against the cheapest classic
+// point, with their cost ratios (classic / table).
+json table_vs_classic(const TradeoffResult& r, double target) {
+    const auto pts = pareto_points(r.points, false);
+    const auto t = cheapest_family(r, pts, true, target);
+    const auto c = cheapest_family(r, pts, false, target);
+    json j = {{"table", t ? point_json(r.points[*t]) : json(nullptr)},
+              {"classic", c ? point_json(r.points[*c]) : json(nullptr)}};
+    if (t && c) {
+        j["ratio_evals"] = r.points[*c].cost / r.points[*t].cost;
+        j["ratio_wall"] = jnum(r.points[*c].wall_s / r.points[*t].wall_s);
+    }
+    return j;
+}
+
 json result_json(const Scene& scene, const TradeoffOptions& opt, const TradeoffResult& r) {
     json targets = json::array();
     for (const Choice& c : r.choices) {
@@ -77,7 +112,8 @@ json result_json(const Scene& scene, const TradeoffOptions& opt, const TradeoffR
             {{"target", c.target},
              {"best", c.best ? point_json(r.points[*c.best]) : json(nullptr)},
              {"runner_up", c.runner_up ? point_json(r.points[*c.runner_up]) : json(nullptr)},
-             {"cost_ratio", jnum(c.cost_ratio)}});
+             {"cost_ratio", jnum(c.cost_ratio)},
+             {"table_vs_classic", table_vs_classic(r, c.target)}});
     }
     json methods = json::array();
     for (const MethodSummary& s : r.methods)

@@ -5,10 +5,12 @@
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace fs = std::filesystem;
 using demlab::test::run_demlab;
@@ -119,4 +121,55 @@ TEST_CASE("tradeoff: bad flags exit 2 naming the flag", "[tradeoff]") {
     r = run_demlab("tradeoff " + scene + " --measure speed");
     CHECK(r.status == 2);
     fs::remove_all(dir);
+}
+
+TEST_CASE("tradeoff sets the cheapest table method against the cheapest classic scheme per target",
+          "[tradeoff]") {
+    const fs::path dir = fresh_dir("tradeoff-table");
+    const std::string cmd =
+        "tradeoff " + source_path("data/scenes/zhang_whiten_1.toml") + " -o " + dir.string() +
+        " --methods verlet,table-curve-strang --max-rungs 7 --repeats 1 --threads 2 "
+        "--target-error 1e-2";
+    auto r = run_demlab(cmd);
+    INFO(r.output);
+    REQUIRE(r.status == 0);
+    const auto j = nlohmann::json::parse(slurp(dir / "tradeoff.json"));
+    REQUIRE(j["targets"].size() == 1);
+    const auto& tv = j["targets"][0]["table_vs_classic"];
+    REQUIRE(tv["table"].is_object());
+    REQUIRE(tv["classic"].is_object());
+    CHECK(tv["table"]["method"] == "table-curve-strang");
+    CHECK(tv["classic"]["method"] == "verlet");
+    for (const auto* side : {"table", "classic"})
+        CHECK(tv[side]["error"].get<double>() <= 1e-2);
+    CHECK(tv["ratio_evals"].get<double>() ==
+          Approx(tv["classic"]["cost"].get<double>() / tv["table"]["cost"].get<double>()));
+    // Every ok point of each family meeting the target (tradeoff.csv) costs
+    // at least as much as the one chosen.
+    std::istringstream csv(slurp(dir / "tradeoff.csv"));
+    std::string line;
+    std::getline(csv, line);
+    auto split = [](const std::string& l) {
+        std::vector<std::string> f;
+        std::stringstream ss(l);
+        for (std::string x; std::getline(ss, x, ',');)
+            f.push_back(x);
+        return f;
+    };
+    const auto head = split(line);
+    auto col = [&](const char* name) {
+        return static_cast<std::size_t>(std::find(head.begin(), head.end(), name) - head.begin());
+    };
+    const std::size_t im = col("method"), is = col("status"), ie = col("error"), ic = col("cost");
+    REQUIRE(ic < head.size());
+    int checked = 0;
+    while (std::getline(csv, line)) {
+        const auto f = split(line);
+        if (f.size() <= std::max({im, is, ie, ic}) || f[is] != "ok" || f[ie].empty()) continue;
+        if (!(std::stod(f[ie]) <= 1e-2)) continue;
+        const bool table = f[im].rfind("table", 0) == 0;
+        CHECK(std::stod(f[ic]) >= tv[table ? "table" : "classic"]["cost"].get<double>());
+        ++checked;
+    }
+    CHECK(checked >= 2);
 }
