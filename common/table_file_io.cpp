@@ -18,6 +18,7 @@
 #include <bit>
 #include <cstdint>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -103,6 +104,9 @@ void write_file(const std::string& path, json header, const Arrays& arrays) {
 class Reader {
 public:
     Reader(const std::string& path, std::string_view kind) : path_(path) {
+        std::error_code ec;
+        if (std::filesystem::is_directory(path, ec))
+            fail("is a folder, expected a table file written by `demlab table build`");
         std::ifstream in(path, std::ios::binary);
         if (!in) fail("cannot be opened (expected a table file written by `demlab table build`)");
         std::ostringstream ss;
@@ -137,9 +141,13 @@ public:
         if (kind.empty() ? (k != "curve" && k != "motion") : k != kind)
             fail(fmt::format("holds a '{}' table, expected a '{}' table", k,
                              kind.empty() ? "curve' or 'motion" : kind));
+        if (const double hv = number("format_version"); hv != format_version)
+            fail(fmt::format("header key 'format_version' = {}, expected {} like the version "
+                             "field (file edited or corrupted)",
+                             hv, format_version));
         const char* data = bytes.data() + prefix_bytes + hl;
         const std::size_t have = bytes.size() - prefix_bytes - hl;
-        const auto expect = static_cast<std::size_t>(number("data_bytes"));
+        const std::size_t expect = whole("data_bytes");
         if (have != expect)
             fail(fmt::format("{}: {} data bytes, header announces {}",
                              have < expect ? "truncated" : "trailing data", have, expect));
@@ -181,6 +189,15 @@ public:
         if (!n.is_number() || !std::isfinite(n.get<double>()))
             fail(fmt::format("header key '{}{}' is not a finite number", where, key));
         return n.get<double>();
+    }
+    /// A count: a whole number in [0, 2^53], checked before it is cast.
+    std::size_t whole(std::string_view key, const json* j = nullptr,
+                      std::string_view where = "") const {
+        const double d = number(key, j, where);
+        if (!(d >= 0 && d <= 0x1p53 && d == std::floor(d)))
+            fail(
+                fmt::format("header key '{}{}' = {}, expected a whole number >= 0", where, key, d));
+        return static_cast<std::size_t>(d);
     }
     double positive(std::string_view key, const json* j = nullptr,
                     std::string_view where = "") const {
@@ -230,10 +247,10 @@ public:
     Curve curve(const json& j, std::string_view where, const std::string& prefix) {
         Curve c;
         c.form = form(node(j, "normal_form", where), std::string(where) + "normal_form.");
-        const double n = number("samples", &j, where);
-        if (n < 4 || n != std::floor(n))
-            fail(fmt::format("header key '{}samples' = {}, expected an integer >= 4", where, n));
-        const auto count = static_cast<std::size_t>(n);
+        const std::size_t count = whole("samples", &j, where);
+        if (count < 4)
+            fail(
+                fmt::format("header key '{}samples' = {}, expected an integer >= 4", where, count));
         c.ended = flag("ended", j, where);
         c.t_peak = number("t_peak", &j, where);
         c.x_peak = number("x_peak", &j, where);
@@ -356,7 +373,7 @@ MotionTable read_motion_table(const std::string& path) {
     t.scale_dv = r.positive("scale_dv");
     t.scale_dx = r.positive("scale_dx");
     t.build_seconds = r.number("build_seconds");
-    t.integrations = static_cast<long>(r.number("integrations"));
+    t.integrations = static_cast<long>(r.whole("integrations"));
     t.curve = r.curve(r.node(h, "curve", ""), "curve.", "curve.");
     const double m = r.number("margin");
     if (m < 0 || m > 64 || m != std::floor(m))
