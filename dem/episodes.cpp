@@ -127,7 +127,9 @@ void EpisodeTracker::end_episode(Track& tr, double t_sep, double rate) {
     Episode& ep = out_->episodes[static_cast<std::size_t>(tr.episode)];
     ep.separation = t_sep;
     ep.rebound_speed = -rate;
-    ep.restitution = ep.rebound_speed / ep.impact_speed;
+    // A contact present at t = 0 at rest has no impact (speed 0): its
+    // restitution is undefined (NaN), not the +-inf of rebound / 0.
+    ep.restitution = ep.impact_speed > 0 ? ep.rebound_speed / ep.impact_speed : nan;
     out_->events.push_back({ep.separation, EventKind::separation, ep.contact});
     tr.episode = -1;
     tr.closing = false;

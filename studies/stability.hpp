@@ -48,7 +48,7 @@ Exact collision_exact(const Collision& c);
 /// numerical-error (other NumericalError, e.g. the table method off its
 /// curve), unsupported (InputError: the method refused the scene),
 /// non-finite (a NaN or infinity in an output; never expected), no-separation
-/// (a single collision that had not ended by the end of the run).
+/// (a single collision whose last episode was still open at the end of the run).
 struct Outcome {
     std::string status = "ok";
     std::string message;
@@ -63,7 +63,8 @@ struct Outcome {
 };
 
 /// Every number the run returned is finite, except the separation,
-/// rebound and restitution of an episode still open at the end.
+/// rebound and restitution of an episode still open at the end, and the
+/// restitution of an episode without impact (in contact at t = 0).
 bool outputs_finite(const Result& r);
 
 /// Runs `method` on the scene with dt (table methods: tables built in

@@ -97,8 +97,11 @@ bool outputs_finite(const Result& r) {
         for (double q : {e.onset, e.max_overlap, e.t_max_overlap, e.impact_speed})
             if (!std::isfinite(q)) return false;
         const bool open = std::isnan(e.separation);
-        for (double q : {e.separation, e.rebound_speed, e.restitution})
+        for (double q : {e.separation, e.rebound_speed})
             if (std::isinf(q) || (!open && std::isnan(q))) return false;
+        // restitution: NaN also for a contact at rest at t = 0 (no impact)
+        if (std::isinf(e.restitution) || (!open && e.impact_speed > 0 && std::isnan(e.restitution)))
+            return false;
     }
     for (const Event& e : r.events)
         if (!std::isfinite(e.t)) return false;
@@ -168,21 +171,16 @@ Outcome run_collision(const Collision& c, const std::string& method, double a) {
     if (!o.ok()) return o;
     const Trajectory& tr = r.trajectory;
     const std::size_t last = tr.samples() - 1;
-    Vec3 xr = tr.pos(last, 0), vr = tr.vel(last, 0);
-    double gap = 0;
-    if (c.mass_ratio == 0) {
-        gap = xr.y() - c.radius;
-    } else {
-        xr -= tr.pos(last, 1);
-        vr -= tr.vel(last, 1);
-        gap = xr.norm() - 2 * c.radius;
-    }
+    Vec3 vr = tr.vel(last, 0);
+    if (c.mass_ratio != 0) vr -= tr.vel(last, 1);
     o.restitution = vr.y() / c.speed;
-    if (!(gap > 0)) {
+    // Ended: the last episode closed (with end = "force" the bodies may
+    // still overlap geometrically while apart, so no gap test).
+    if (r.episodes.empty() || std::isnan(r.episodes.back().separation)) {
         o.status = "no-separation";
-        o.message = fmt::format("{} at a = {:g}: the bodies still overlap ({:.3g} m) at the end, "
-                                "t = {:.6g} s",
-                                method, a, -gap, s.end_time);
+        o.message = fmt::format("{} at a = {:g}: the contact of A had not ended at the end of "
+                                "the run, t = {:.6g} s",
+                                method, a, s.end_time);
     }
     return o;
 }

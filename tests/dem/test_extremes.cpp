@@ -34,7 +34,10 @@ bool finite(const Result& r) {
             !std::isfinite(e.impact_speed))
             return false;
         if (std::isinf(e.separation) || std::isinf(e.restitution)) return false;
-        if (std::isfinite(e.separation) != std::isfinite(e.restitution)) return false;
+        // restitution NaN: open episode, or no impact (in contact at t = 0)
+        if (std::isfinite(e.separation) && e.impact_speed > 0 && !std::isfinite(e.restitution))
+            return false;
+        if (std::isnan(e.separation) && !std::isnan(e.restitution)) return false;
     }
     return true;
 }
