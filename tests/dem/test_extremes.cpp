@@ -10,10 +10,12 @@
 #include "reference/solver.hpp"
 #include "reference/table_cache.hpp"
 #include "scenes.hpp"
+#include "support.hpp"
 
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <fstream>
 #include <memory>
 #include <numbers>
 
@@ -356,4 +358,35 @@ TEST_CASE("extremes: two simultaneous contacts on one body, symmetric") {
         CHECK(std::abs(tr.vel(last, 1).x()) <= 1e-12 * v);
         CHECK(std::abs(tr.vel(last, 0).x() + tr.vel(last, 2).x()) <= 1e-12 * v);
     }
+}
+
+TEST_CASE("demlab stability: bad flags exit 2 naming the flag; a quick part writes its files") {
+    auto r = test::run_demlab("stability --contacts 0");
+    CHECK(r.status == 2);
+    CHECK_THAT(r.output, Contains("--contacts"));
+    r = test::run_demlab("stability --methods rk3");
+    CHECK(r.status == 2);
+    CHECK_THAT(r.output, Contains("rk3") && Contains("verlet"));
+    r = test::run_demlab("stability --only everything");
+    CHECK(r.status == 2);
+    CHECK_THAT(r.output, Contains("--only"));
+    r = test::run_demlab("stability --only robustness --scenes /nonexistent-dir -o " +
+                         std::string("/tmp/demlab-test-stability"));
+    CHECK(r.status == 2);
+    CHECK_THAT(r.output, Contains("--scenes"));
+    // One method, robustness only (0.1 s): every row ok or a named failure.
+    const std::string dir = "/tmp/demlab-test-stability";
+    r = test::run_demlab("stability --only robustness --methods verlet,bd1 --scenes " +
+                         test::source_path("data/scenes") + " -o " + dir);
+    INFO(r.output);
+    REQUIRE(r.status == 0);
+    CHECK_THAT(r.output, Contains("80 runs") && Contains("0 with a non-finite output"));
+    std::ifstream csv(dir + "/stability.csv");
+    std::string line;
+    int rows = 0;
+    std::getline(csv, line);
+    CHECK_THAT(line, Contains("section,case,method,a,dt,status"));
+    while (std::getline(csv, line))
+        ++rows;
+    CHECK(rows == 80);
 }
