@@ -14,6 +14,7 @@
 //    tracking). BM_zw1_ratio times both inside each iteration and reports
 //    "ratio" = engine / hand loop, and "max_diff" between their samples.
 #include "bench_scenes.hpp"
+#include "common/errors.hpp"
 #include "common/geometry.hpp"
 #include "common/laws.hpp"
 #include "common/scene.hpp"
@@ -52,9 +53,15 @@ void BM_contact_step(benchmark::State& state, std::string scheme, const NamedLaw
     opt.dt = dt;
     opt.record_trajectory = false;
     Result r;
-    for (auto _ : state) {
-        r = dem::run(scene, opt);
-        benchmark::DoNotOptimize(r.cost.steps);
+    try {
+        for (auto _ : state) {
+            r = dem::run(scene, opt);
+            benchmark::DoNotOptimize(r.cost.steps);
+        }
+    } catch (const NumericalError& e) {
+        // reported, not fatal to the other benchmarks
+        state.SkipWithError(e.what());
+        return;
     }
     if (r.episodes.size() != static_cast<std::size_t>(balls)) state.SkipWithError("left contact");
     const double per = static_cast<double>(r.cost.steps) * balls;

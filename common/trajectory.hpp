@@ -65,6 +65,12 @@ struct Cost {
     long jacobian_evals = 0; // implicit schemes: contact Jacobian evaluations
 };
 
+/// Output sample times of every solver: k * sample_dt for k = 0, 1, ...
+/// while below end_time (by more than 1e-12 relative), then end_time
+/// itself. The reference solver and the engine both sample at these times,
+/// bitwise, so scoring compares like with like.
+std::vector<double> sample_times(double end_time, double sample_dt);
+
 struct Result {
     Trajectory trajectory;
     std::vector<Episode> episodes;

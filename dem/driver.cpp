@@ -5,19 +5,6 @@
 
 namespace demlab::dem {
 
-std::vector<double> sample_times(double end_time, double sample_dt) {
-    // The reference solver's rule (reference/run.cpp), so that both sample at
-    // bitwise the same times: k * sample_dt below end_time, then end_time.
-    std::vector<double> t;
-    for (long k = 0;; ++k) {
-        const double ts = static_cast<double>(k) * sample_dt;
-        if (ts >= end_time * (1 - 1e-12)) break;
-        t.push_back(ts);
-    }
-    t.push_back(end_time);
-    return t;
-}
-
 namespace detail {
 
 long step_count(double end_time, double dt) {

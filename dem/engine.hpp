@@ -109,7 +109,7 @@ using StepObserver = std::function<void(const StepView&)>;
 /// Sample times of a run: k * sample_dt for k = 0, 1, ... while below
 /// end_time (by more than 1e-12 relative), then end_time itself; the same
 /// rule as the reference solver's.
-std::vector<double> sample_times(double end_time, double sample_dt);
+using demlab::sample_times; // common/trajectory.hpp
 
 /// Runs the scene (its contacts' laws must be fully specified: calibrate
 /// target restitutions first with reference::calibrate). Throws InputError

@@ -11,17 +11,6 @@
 
 namespace demlab::reference::detail {
 
-std::vector<double> sample_times(double end, double dt) {
-    std::vector<double> t;
-    for (long s = 0;; ++s) {
-        const double ts = static_cast<double>(s) * dt;
-        if (ts >= end * (1 - 1e-12)) break;
-        t.push_back(ts);
-    }
-    t.push_back(end);
-    return t;
-}
-
 namespace {
 
 // Weighted max norm in place of CVODE's weighted RMS norm (see

@@ -24,7 +24,7 @@ struct Hooks {
 Result integrate(const Scene& scene, const Options& opt, const Hooks& hooks,
                  Diagnostics* diag = nullptr);
 
-/// The output sample times 0, dt, 2 dt, ..., end (end included).
-std::vector<double> sample_times(double end, double dt);
+/// The output sample times (common/trajectory.hpp: the engine's too).
+using demlab::sample_times;
 
 } // namespace demlab::reference::detail
