@@ -201,6 +201,15 @@ table::MotionTable build_motion_table(const MotionSpec& s) {
     StepIntegrator step(s.law_name, s.law, s.m_eff, rtol, std::min(f_max * s.dt, s.v_max));
 
     const bool fixed = s.grid_dx > 0 || s.grid_dv > 0;
+    if (fixed) { // the node count, before it is cast to int
+        const double nx = s.grid_dx > 0 ? std::ceil(t.x_max / s.grid_dx) + 1 : 9;
+        const double nv = s.grid_dv > 0 ? std::ceil(2 * s.v_max / s.grid_dv) + 1 : 17;
+        if (!(nx * nv <= static_cast<double>(s.max_nodes)))
+            throw InputError(fmt::format(
+                "fixed grid spacing dx = {} m, dv = {} m/s needs {:.3g} x {:.3g} nodes for x <= "
+                "{} m, |v| <= {} m/s, more than the cap of {}",
+                s.grid_dx, s.grid_dv, nx, nv, t.x_max, s.v_max, s.max_nodes));
+    }
     const int cx =
         s.grid_dx > 0 ? std::max(3, static_cast<int>(std::ceil(t.x_max / s.grid_dx))) : 8;
     const int cv =
@@ -247,8 +256,10 @@ table::MotionTable build_motion_table(const MotionSpec& s) {
     t.margin = rc.table.margin;
     const double scale_dv = rc.scale_dv, scale_dx = rc.scale_dx;
 
+    // At least 3 cells (4 nodes) on each axis: the Catmull-Rom stencil
+    // reads 4 nodes (a coarse fixed grid gave 2 cells: reads past the array).
     DyadicGrid onset(
-        1.0, d, 4, 0, s.v_max, fixed ? cv / 2 + 1 : 8,
+        1.0, d, 4, 0, s.v_max, fixed ? std::max(3, cv / 2 + 1) : 8,
         [&](double sigma, double v) {
             const double x = -(1 - sigma) * v * s.dt;
             const StepResult r = step.step(x, v, s.dt);
