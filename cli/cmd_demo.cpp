@@ -2,6 +2,7 @@
 // zhang_whiten_1 and danby_damped through the trade-off tool and prints
 // the cheapest method per target error with the cost ratios.
 #include "cli/commands.hpp"
+#include "common/errors.hpp"
 #include "common/output.hpp"
 #include "studies/demo.hpp"
 
@@ -30,6 +31,8 @@ void add_demo_command(CLI::App& app) {
                     "table-curve-strang; the motion-table methods build a table per step)")
         ->delimiter(',');
     cmd->callback([opt] {
+        if (opt->max_rungs < 1 || opt->max_rungs > 24)
+            throw InputError(fmt::format("--max-rungs: expected 1 ... 24, got {}", opt->max_rungs));
         const auto scenes = studies::run_demo(*opt);
         const std::string table = studies::demo_table(scenes, *opt);
         fmt::print("demlab demo: cheapest methods per target error (evals: contact force or "

@@ -83,6 +83,14 @@ void run_record(const RecordArgs& a) {
     print_recorded(g);
 }
 
+// --jobs given must be at least 1 (left out: all cores).
+void check_jobs(const CLI::Option& opt, unsigned jobs) {
+    if (opt.count() > 0 && jobs < 1)
+        throw InputError(fmt::format("--jobs: expected at least 1 (leave it out for all cores), "
+                                     "got {}",
+                                     jobs));
+}
+
 std::vector<Golden> read_all(const std::vector<std::string>& files) {
     std::vector<Golden> cases;
     for (const auto& f : files)
@@ -160,24 +168,32 @@ void add_regress_commands(CLI::App& app) {
         "check", "Re-run golden cases; report each as ok, improved, regressed or stale. Exit 0: "
                  "none regressed, 1: some regressed, 2: a bad golden file");
     chk->add_option("files", ca->files, "Golden files")->required();
-    chk->add_option("-j,--jobs", ca->jobs, "Parallel jobs (default: all cores)");
+    CLI::Option* chk_jobs =
+        chk->add_option("-j,--jobs", ca->jobs, "Parallel jobs (default: all cores)");
     chk->add_option("--junit", ca->junit, "Write a JUnit XML report to this file");
     chk->add_option("--json", ca->json, "Write a JSON report to this file");
     chk->add_flag("-v,--verbose", ca->verbose, "Show every figure, not only those out of band");
     chk->add_flag("--fail-stale", ca->fail_stale, "Exit 1 when a case is stale too");
     chk->add_option("--cache", ca->cache, "Folder caching references between runs");
     chk->add_flag("--no-cache", ca->no_cache, "Solve every reference again, keep nothing");
-    chk->callback([ca] { run_check(*ca); });
+    chk->callback([ca, chk_jobs] {
+        check_jobs(*chk_jobs, ca->jobs);
+        run_check(*ca);
+    });
 
     auto ua = std::make_shared<CheckArgs>();
     CLI::App* upd = reg->add_subcommand(
         "update", "Re-record golden files in place with their own scene, method, step, "
                   "reference and band settings (after an intended change)");
     upd->add_option("files", ua->files, "Golden files")->required();
-    upd->add_option("-j,--jobs", ua->jobs, "Parallel jobs (default: all cores)");
+    CLI::Option* upd_jobs =
+        upd->add_option("-j,--jobs", ua->jobs, "Parallel jobs (default: all cores)");
     upd->add_option("--cache", ua->cache, "Folder caching references between runs");
     upd->add_flag("--no-cache", ua->no_cache, "Solve every reference again, keep nothing");
-    upd->callback([ua] { run_update(*ua); });
+    upd->callback([ua, upd_jobs] {
+        check_jobs(*upd_jobs, ua->jobs);
+        run_update(*ua);
+    });
 }
 
 } // namespace demlab::cli

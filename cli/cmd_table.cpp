@@ -14,9 +14,11 @@
 #include <fmt/core.h>
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <map>
 #include <memory>
 #include <optional>
+#include <utility>
 
 namespace demlab::cli {
 namespace {
@@ -86,8 +88,21 @@ Resolved from_scene(const BuildArgs& a) {
                                  a.contact, names));
 }
 
+void check_numbers(const BuildArgs& a) {
+    if (!(a.accuracy > 0 && a.accuracy < 1))
+        throw InputError(
+            fmt::format("--accuracy: expected a relative error in (0, 1), got {}", a.accuracy));
+    for (const auto& [flag, v] : {std::pair{"--grid-dx", a.grid_dx},
+                                  {"--grid-dv", a.grid_dv},
+                                  {"--vmax", a.v_max},
+                                  {"--dt", a.dt}})
+        if (!(v >= 0 && std::isfinite(v)))
+            throw InputError(fmt::format("{}: expected a number > 0, got {}", flag, v));
+}
+
 void build(const BuildArgs& a) {
     if (a.out.empty()) throw InputError("-o: the table file to write is needed");
+    check_numbers(a);
     const Resolved r = a.scene.empty() ? from_flags(a) : from_scene(a);
     if (a.curve) {
         const table::Curve c = reference::build_curve(r.law_name, r.law, r.m_eff);

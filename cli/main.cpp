@@ -9,9 +9,40 @@
 
 #include <cstdio>
 #include <exception>
+#include <string>
+
+namespace {
+
+// The option `name` of the deepest subcommand parsed that has one.
+const CLI::Option* find_option(const CLI::App* app, const std::string& name) {
+    for (const CLI::App* sub : app->get_subcommands())
+        if (const CLI::Option* o = find_option(sub, name)) return o;
+    return app->get_option_no_throw(name);
+}
+
+// CLI11 reports a value of the wrong type as "Could not convert: --dt = abc";
+// this says what was expected too ("--dt: expected a number, got "abc"").
+std::string failure_message(const CLI::App* app, const CLI::Error& e) {
+    const std::string what = e.what(), lead = "Could not convert: ";
+    const std::size_t eq = what.find(" = ");
+    if (e.get_name() != "ConversionError" || what.rfind(lead, 0) != 0 || eq == std::string::npos)
+        return CLI::FailureMessage::simple(app, e);
+    const std::string name = what.substr(lead.size(), eq - lead.size());
+    const CLI::Option* opt = find_option(app, name);
+    const std::string type = opt ? opt->get_type_name() : "";
+    const char* expected = type.find("FLOAT") != std::string::npos  ? "a number"
+                           : type.find("UINT") != std::string::npos ? "a whole number >= 0"
+                           : type.find("INT") != std::string::npos  ? "an integer"
+                                                                    : "a valid value";
+    return fmt::format("{}: expected {}, got \"{}\"\nRun with --help for more information.\n", name,
+                       expected, what.substr(eq + 3));
+}
+
+} // namespace
 
 int main(int argc, char** argv) {
     CLI::App app{"demlab: the speed/accuracy trade of DEM contact integration, made visible"};
+    app.failure_message(failure_message); // before the subcommands, which copy it
     app.set_version_flag("--version", std::string("demlab ") + demlab::version);
     app.require_subcommand(1);
     using namespace demlab::cli;

@@ -1,0 +1,135 @@
+// Bad table files through the command line: `demlab run --method table
+// --table FILE` and `demlab table show FILE` with a truncated file, a file
+// of another format version, a corrupted one, a folder, a file of the other
+// kind, and tables built for another law, parameter, mass, end rule or step
+// than the scene's contact. Each must exit 2 naming the file and what was
+// expected, and leave no output folder behind. One table and one curve are
+// built (coarse) for danby_elastic's contact; the other files are edits of
+// them.
+#include "bad_input.hpp"
+
+#include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
+
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <sstream>
+
+using demlab::test::expect_bad_input;
+using demlab::test::fresh_path;
+using demlab::test::run_demlab;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string slurp(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    std::ostringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+}
+
+std::string spit(const std::string& path, const std::string& bytes) {
+    std::ofstream(path, std::ios::binary | std::ios::trunc)
+        .write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    return path;
+}
+
+/// The file with its JSON header edited (the length field kept consistent).
+std::string edit_header(const std::string& b, const std::function<void(nlohmann::json&)>& f) {
+    std::uint64_t hl = 0;
+    std::memcpy(&hl, b.data() + 16, 8);
+    nlohmann::json h = nlohmann::json::parse(b.substr(24, hl));
+    f(h);
+    const std::string text = h.dump(1);
+    std::string out = b.substr(0, 24);
+    const std::uint64_t n = text.size();
+    std::memcpy(out.data() + 16, &n, 8);
+    return out + text + b.substr(24 + hl);
+}
+
+} // namespace
+
+TEST_CASE("bad tables: run --table and table show refuse every bad file by name") {
+    const fs::path dir = fresh_path("tables");
+    fs::create_directories(dir);
+    const std::string scene = demlab::test::source_path("data/scenes/danby_elastic.toml");
+    const std::string motion = (dir / "motion.dlt").string(), curve = (dir / "curve.dlt").string();
+    // Coarse tables for the scene's one contact at dt = 1e-5 s.
+    auto built = run_demlab("table build --scene " + scene +
+                            " --dt 1e-5 --grid-dx 0.2 --grid-dv 1 -o " + motion);
+    INFO(built.output);
+    REQUIRE(built.status == 0);
+    built = run_demlab("table build --scene " + scene + " --curve -o " + curve);
+    REQUIRE(built.status == 0);
+
+    // A fixed grid of 3 rate cells once gave an onset grid of 3 nodes: the
+    // build read past it (ASan) and wrote a file its reader refused.
+    const std::string coarse = (dir / "coarse.dlt").string();
+    built = run_demlab("table build --law linear --k 1000 --c 0 --mass 1 --dt 0.01 --vmax 1 "
+                       "--grid-dx 1e-2 --grid-dv 1 -o " +
+                       coarse);
+    CHECK(built.status == 0);
+    CHECK(run_demlab("table show " + coarse).status == 0);
+
+    // The good files are accepted (so the refusals below are the edits').
+    const std::string out = fresh_path("tables-ok");
+    auto ok =
+        run_demlab("run " + scene + " --method table --dt 1e-5 --table " + motion + " -o " + out);
+    INFO(ok.output);
+    CHECK(ok.status == 0);
+    CHECK(fs::exists(fs::path(out) / "summary.json"));
+    fs::remove_all(out);
+
+    const std::string good = slurp(motion);
+    auto file = [&](const std::string& name, const std::string& bytes) {
+        return spit((dir / name).string(), bytes);
+    };
+    std::string version = good;
+    version[8] = 2;
+    std::string flipped = good;
+    flipped[flipped.size() - 3] ^= 0x40;
+    const std::string t_half = file("half.dlt", good.substr(0, good.size() / 2));
+    const std::string t_prefix = file("prefix.dlt", good.substr(0, 10));
+    const std::string t_version = file("version.dlt", version);
+    const std::string t_flipped = file("flipped.dlt", flipped);
+    const std::string t_hversion =
+        file("hversion.dlt", edit_header(good, [](nlohmann::json& h) { h["format_version"] = 2; }));
+    const std::string t_k =
+        file("k.dlt", edit_header(good, [](nlohmann::json& h) { h["params"]["k"] = 2e5; }));
+    const std::string t_mass =
+        file("mass.dlt", edit_header(good, [](nlohmann::json& h) { h["m_eff"] = 1.0; }));
+    const std::string t_law =
+        file("law.dlt", edit_header(good, [](nlohmann::json& h) { h["law"] = "linear"; }));
+    const std::string t_end =
+        file("end.dlt", edit_header(good, [](nlohmann::json& h) { h["end"] = "force"; }));
+
+    const std::string run = "run " + scene + " -o {out} --method table --dt 1e-5 --table ";
+    expect_bad_input({
+        {run + t_half, {t_half, "truncated"}},
+        {run + t_prefix, {t_prefix, "truncated", "at least 24"}},
+        {run + t_version, {t_version, "format version 2, expected 1", "rebuild"}},
+        {run + t_hversion, {t_hversion, "format_version", "expected 1"}},
+        {run + t_flipped, {t_flipped, "checksum"}},
+        {run + t_k, {t_k, "does not match", "parameter k: table 200000, scene 100000"}},
+        {run + t_mass, {t_mass, "does not match", "effective mass: table 1 kg"}},
+        {run + t_law, {t_law, "does not match", "law: table 'linear', scene 'hertz'"}},
+        {run + t_end, {t_end, "does not match", "end rule: table 'force', scene 'overlap'"}},
+        {"run " + scene + " -o {out} --method table --dt 2e-5 --table " + motion,
+         {motion, "does not match", "step: table 1e-05 s", "2e-05 s"}},
+        {run + curve, {curve, "holds a 'curve' table, expected a 'motion' table"}},
+        {"run " + scene + " -o {out} --method table-curve --dt 1e-5 --table " + motion,
+         {motion, "holds a 'motion' table, expected a 'curve' table"}},
+        {run + "{dir}", {"{dir}", "is a folder"}},
+        {run + "{missing}", {"--table", "{missing}", "does not exist"}},
+        {run + "{scene}", {"{scene}", "not a demlab table file"}},
+        {run + motion + " --table " + motion, {"--table", "2 files for the 1 contacts"}},
+        {"table show " + t_half, {t_half, "truncated"}},
+        {"table show " + t_version, {t_version, "format version 2, expected 1"}},
+        {"table show " + t_flipped, {t_flipped, "checksum"}},
+    });
+    fs::remove_all(dir);
+}
