@@ -47,6 +47,11 @@ studies::danby::SweepOptions sweep_options(const DanbyArgs& a) {
     o.points = a.points;
     o.quick = a.quick;
     o.threads = a.threads;
+    if (a.free_steps < 1)
+        throw InputError(
+            fmt::format("--free-steps: expected a whole number >= 1, got {}", a.free_steps));
+    if (a.points < 0)
+        throw InputError(fmt::format("--points: expected a number >= 1, got {}", a.points));
     o.free_steps = a.free_steps;
     for (double n : a.nfms)
         if (!(std::abs(n) <= 0.5))
@@ -69,6 +74,14 @@ studies::danby::SweepOptions sweep_options(const DanbyArgs& a) {
     else
         throw InputError(
             fmt::format("--restart: expected never or contact-change, got \"{}\"", a.restart));
+    if (!(a.newton_tol > 0 && a.newton_tol < 1))
+        throw InputError(
+            fmt::format("--newton-tol: expected a number in (0, 1), got {}", a.newton_tol));
+    if (a.newton_max_iter < 1)
+        throw InputError(
+            fmt::format("--newton-max-iter: expected at least 1, got {}", a.newton_max_iter));
+    if (!(a.rtol > 0 && a.rtol < 1))
+        throw InputError(fmt::format("--rtol: expected a number in (0, 1), got {}", a.rtol));
     o.engine.newton_tol = a.newton_tol;
     o.engine.newton_max_iter = a.newton_max_iter;
     o.reference.rtol = a.rtol;

@@ -167,9 +167,7 @@ TEST_CASE("bad flags: study danby") {
     });
 }
 
-// Refused, but the message names an internal option, not the flag
-// (cli/cmd_study.cpp, reported to its owner); expected to fail until then.
-TEST_CASE("bad flags: study danby names the flag", "[!mayfail]") {
+TEST_CASE("bad flags: study danby names the flag") {
     const std::string d = "study danby -o {out} --quick --sweep dt ";
     expect_bad_input({
         {d + "--newton-tol 0", {"--newton-tol", "0"}},
