@@ -5,6 +5,7 @@
 #include <fmt/core.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <set>
@@ -122,6 +123,9 @@ std::vector<std::string> check_golden(const nlohmann::json& golden, const SweepR
 }
 
 nlohmann::json read_golden(const std::string& path) {
+    if (std::filesystem::is_directory(path))
+        throw InputError(fmt::format(
+            "{}: is a folder; expected a golden file (JSON) written by --write-golden", path));
     std::ifstream in(path);
     if (!in) throw InputError(fmt::format("{}: cannot read the golden file", path));
     std::stringstream ss;

@@ -173,5 +173,7 @@ TEST_CASE("bad flags: study danby names the flag") {
         {d + "--newton-tol 0", {"--newton-tol", "0"}},
         {d + "--newton-max-iter 0", {"--newton-max-iter", "0"}},
         {d + "--free-steps -1", {"--free-steps", "-1"}},
+        {"study danby --check-golden {dir}", {"is a folder", "golden file"}},
+        {"study danby --check-golden {missing}", {"cannot read the golden file"}},
     });
 }
