@@ -2,6 +2,8 @@
 #pragma once
 #include <array>
 #include <cstdio>
+#include <fstream>
+#include <sstream>
 #include <string>
 
 namespace demlab::test {
@@ -14,6 +16,14 @@ struct CommandResult {
     int status;
     std::string output; // stdout and stderr together
 };
+
+/// The whole content of a file (bytes as stored; "" when it cannot be read).
+inline std::string slurp(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
 
 /// Runs `demlab ARGS` through the shell; returns exit status and output.
 inline CommandResult run_demlab(const std::string& args) {

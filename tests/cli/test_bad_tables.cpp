@@ -8,6 +8,8 @@
 // them.
 #include "bad_input.hpp"
 
+#include "support.hpp"
+
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
@@ -23,14 +25,9 @@ using demlab::test::fresh_path;
 using demlab::test::run_demlab;
 namespace fs = std::filesystem;
 
-namespace {
+using demlab::test::slurp;
 
-std::string slurp(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    std::ostringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-}
+namespace {
 
 std::string spit(const std::string& path, const std::string& bytes) {
     std::ofstream(path, std::ios::binary | std::ios::trunc)

@@ -17,14 +17,9 @@ namespace fs = std::filesystem;
 using demlab::test::run_demlab;
 using demlab::test::source_path;
 
-namespace {
+using demlab::test::slurp;
 
-std::string slurp(const fs::path& p) {
-    std::ifstream in(p);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
+namespace {
 
 std::string first_line(const fs::path& p) {
     std::ifstream in(p);

@@ -3,6 +3,8 @@
 #include "common/errors.hpp"
 #include "common/output.hpp"
 
+#include "support.hpp"
+
 #include <catch2/catch.hpp>
 #include <filesystem>
 #include <fstream>
@@ -11,6 +13,8 @@
 
 using namespace demlab;
 namespace fs = std::filesystem;
+
+using demlab::test::slurp;
 
 namespace {
 Scene two_body_scene() {
@@ -23,12 +27,6 @@ Scene two_body_scene() {
     c.a = 0, c.b = 1;
     s.contacts = {c};
     return s;
-}
-std::string slurp(const fs::path& p) {
-    std::ifstream in(p);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
 }
 } // namespace
 

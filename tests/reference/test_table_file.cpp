@@ -4,6 +4,8 @@
 #include "common/table_file.hpp"
 #include "reference/table_builder.hpp"
 
+#include "support.hpp"
+
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
@@ -16,6 +18,8 @@
 
 using namespace demlab;
 namespace fs = std::filesystem;
+
+using demlab::test::slurp;
 
 namespace {
 
@@ -36,12 +40,6 @@ std::string temp_path(const std::string& name) {
     return (dir / name).string();
 }
 
-std::string slurp(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    std::ostringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-}
 void spit(const std::string& path, const std::string& bytes) {
     std::ofstream out(path, std::ios::binary | std::ios::trunc);
     out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));

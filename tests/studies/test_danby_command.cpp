@@ -10,14 +10,9 @@
 
 using demlab::test::run_demlab;
 
-namespace {
-std::string slurp(const std::filesystem::path& p) {
-    std::ifstream in(p);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
-} // namespace
+using demlab::test::slurp;
+
+namespace {} // namespace
 
 TEST_CASE("danby command: a quick N_FM sweep writes points, fits and figures") {
     const auto dir = std::filesystem::temp_directory_path() / "demlab-test-danby-nfm";

@@ -16,6 +16,8 @@ using namespace demlab;
 using namespace demlab::studies::regress;
 namespace fs = std::filesystem;
 
+using demlab::test::slurp;
+
 namespace {
 
 // A fresh folder for one test case.
@@ -24,13 +26,6 @@ fs::path temp_dir(const std::string& name) {
     fs::remove_all(d);
     fs::create_directories(d);
     return d;
-}
-
-std::string slurp(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
 }
 
 void spit(const fs::path& p, const std::string& text) {

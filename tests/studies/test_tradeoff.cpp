@@ -16,14 +16,9 @@ namespace fs = std::filesystem;
 using demlab::test::run_demlab;
 using demlab::test::source_path;
 
-namespace {
-std::string slurp(const fs::path& p) {
-    std::ifstream in(p);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
+using demlab::test::slurp;
 
+namespace {
 fs::path fresh_dir(const std::string& name) {
     fs::path d = fs::temp_directory_path() / ("demlab-test-" + name);
     fs::remove_all(d);
