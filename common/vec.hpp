@@ -3,6 +3,18 @@
 #pragma once
 #include <Eigen/Core>
 
+// The engine's hot functions (a step, the accelerations, the per-step
+// tracking) are compiled with every call inside them inlined: the kernel
+// files instantiate many of them, and GCC's unit-growth limit otherwise stops
+// inlining even Vec3 arithmetic and the pair kinematics (measured: verlet on
+// zhang_whiten_1 spent 30 % of its time in out-of-line Vec3 loops and
+// WallGeometry::kin).
+#if defined(__GNUC__)
+#define DEMLAB_HOT [[gnu::flatten]]
+#else
+#define DEMLAB_HOT
+#endif
+
 namespace demlab {
 using Vec3 = Eigen::Vector3d;
 } // namespace demlab

@@ -32,7 +32,7 @@ public:
         count_ = 0;
         rk4_.reset(sys, s);
     }
-    void step(const Sys& sys, State& s, double dt) {
+    DEMLAB_HOT void step(const Sys& sys, State& s, double dt) {
         const int nf = sys.nfree;
         if (!ready_) {
             if (su_ == Startup::rk4 && count_ < 2) {

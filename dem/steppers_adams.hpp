@@ -30,7 +30,7 @@ public:
         x0_ = s.x;
         v0_ = s.v;
     }
-    void step(const Sys& sys, State& s, double dt) {
+    DEMLAB_HOT void step(const Sys& sys, State& s, double dt) {
         const int nf = sys.nfree;
         if (!have_f_ && su_ == Startup::rk4 && count_ < m_.order - 1) {
             for (int b = 0; b < nf; ++b)

@@ -38,7 +38,7 @@ public:
         have_a_ = false;
         rk4_.reset(sys, s);
     }
-    void step(const Sys& sys, State& s, double dt) {
+    DEMLAB_HOT void step(const Sys& sys, State& s, double dt) {
         const int nf = sys.nfree;
         push(nf, s);
         if (su_ == Startup::rk4 && count_ < m_.order) {

@@ -20,7 +20,7 @@ public:
         xs_ = s.x; // fixed bodies' entries stay as they are
         vs_ = s.v;
     }
-    void step(const Sys& sys, State& s, double dt) {
+    DEMLAB_HOT void step(const Sys& sys, State& s, double dt) {
         const int nf = sys.nfree;
         for (int i = 0; i < t_.stages; ++i) {
             const Vec3* xi = s.x.data();
@@ -65,7 +65,7 @@ public:
         : c_(c), a_(static_cast<std::size_t>(n), Vec3::Zero()),
           vp_(static_cast<std::size_t>(n), Vec3::Zero()) {}
     void reset(const Sys&, const State&) { have_a_ = false; }
-    void step(const Sys& sys, State& s, double dt) {
+    DEMLAB_HOT void step(const Sys& sys, State& s, double dt) {
         const int nf = sys.nfree;
         if (c_.first != 0) {
             if (!have_a_) sys.accel(s.x.data(), s.v.data(), a_.data());

@@ -219,7 +219,7 @@ struct System {
 
     /// acc = gravity + contact forces / mass for free bodies. Entries of
     /// fixed bodies are scratch.
-    void accel(const Vec3* x, const Vec3* v, Vec3* acc) const {
+    DEMLAB_HOT void accel(const Vec3* x, const Vec3* v, Vec3* acc) const {
         ++rhs_evals;
         for (int i = 0; i < nfree; ++i)
             acc[i] = gravity;
@@ -237,7 +237,7 @@ struct System {
     }
 
     template <class T>
-    void track(const Vec3* x, const Vec3* v, double t, T& tracker) const {
+    DEMLAB_HOT void track(const Vec3* x, const Vec3* v, double t, T& tracker) const {
         each_list([&](const auto& list) { list.track(x, v, t, tracker); });
     }
 

@@ -38,7 +38,7 @@ public:
           dX_(static_cast<std::size_t>(sys.n)) {}
 
     void reset(const Sys&, const State&) {} // no history
-    void step(const Sys& sys, State& s, double dt) {
+    DEMLAB_HOT void step(const Sys& sys, State& s, double dt) {
         for (int i = 0; i < sys.n; ++i)
             dV_[i].setZero(), dX_[i].setZero();
         ++sys.rhs_evals; // one evaluation of every contact per step
