@@ -20,6 +20,7 @@
 #include "reference/solver.hpp"
 #include "reference/table_builder.hpp"
 #include "reference/table_cache.hpp"
+#include "studies/tables_for.hpp"
 #include "studies/zhang_whiten.hpp"
 
 #include <benchmark/benchmark.h>
@@ -60,13 +61,9 @@ void BM_build_curve(benchmark::State& state) {
 
 std::shared_ptr<const table::TableSet> tables(const Scene& scene, const std::string& method,
                                               double dt) {
-    const dem::SchemeInfo* info = dem::find_scheme(method);
-    if (!info || info->family != "table") return nullptr;
     reference::TablePlan plan;
-    plan.curve = dem::table_uses_curves(method);
-    plan.dt = dt;
     plan.verbose = false;
-    return std::make_shared<const table::TableSet>(reference::prepare_tables(scene, plan));
+    return studies::tables_for(scene, method, dt, plan);
 }
 
 void BM_contact_step(benchmark::State& state, const std::string& method) {

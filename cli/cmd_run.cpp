@@ -17,6 +17,7 @@
 #include "dem/read_result.hpp"
 #include "reference/solver.hpp"
 #include "reference/table_cache.hpp"
+#include "studies/tables_for.hpp"
 
 #include <CLI/CLI.hpp>
 #include <fmt/core.h>
@@ -150,13 +151,11 @@ void run(const Args& a) {
     // the cache folder before the run; their cost is reported apart.
     dem::Options run_opt = opt;
     nlohmann::json tables_json;
-    if (const dem::SchemeInfo* info = dem::find_scheme(a.method); info && info->family == "table") {
+    if (studies::is_table_method(a.method)) {
         reference::TablePlan plan;
-        plan.curve = dem::table_uses_curves(a.method);
-        plan.dt = opt.dt;
         if (!opt.table_cache.empty()) plan.cache_dir = opt.table_cache;
         plan.files = a.tables;
-        auto ts = std::make_shared<const table::TableSet>(reference::prepare_tables(scene, plan));
+        auto ts = studies::tables_for(scene, a.method, opt.dt, plan);
         tables_json = {
             {"build_s", ts->build_seconds},
             {"load_s", ts->load_seconds},

@@ -6,6 +6,7 @@
 #include "reference/solver.hpp"
 #include "reference/table_cache.hpp"
 #include "studies/regress_run.hpp"
+#include "studies/tables_for.hpp"
 
 #include <fmt/core.h>
 
@@ -134,15 +135,12 @@ Measurement measure(const Scene& scene, const std::string& method, double dt,
     o.method = method;
     o.dt = dt;
     o.table_cache = table_cache;
-    const dem::SchemeInfo* info = dem::find_scheme(method);
-    if (info && info->family == "table") {
+    {
         // the tables of the (possibly hooked) scene the engine runs
         reference::TablePlan plan;
-        plan.curve = dem::table_uses_curves(method);
-        plan.dt = dt;
         if (!table_cache.empty()) plan.cache_dir = table_cache;
         plan.verbose = false;
-        o.tables = std::make_shared<const table::TableSet>(reference::prepare_tables(s, plan));
+        o.tables = tables_for(s, method, dt, plan);
     }
     const auto t0 = std::chrono::steady_clock::now();
     const Result run = dem::run(s, o);

@@ -6,6 +6,7 @@
 #include "dem/engine.hpp"
 #include "reference/table_cache.hpp"
 #include "studies/stability.hpp"
+#include "studies/tables_for.hpp"
 
 #include <fmt/core.h>
 
@@ -112,8 +113,8 @@ std::vector<std::string> all_methods() {
     std::vector<std::string> out;
     for (const auto& s : dem::schemes())
         out.emplace_back(s.name);
-    out.emplace_back("table-curve");
-    out.emplace_back("table");
+    for (const auto& s : dem::table_schemes()) // table, table-curve and their -strang variants
+        out.emplace_back(s.name);
     return out;
 }
 
@@ -124,16 +125,12 @@ Outcome run_scene(const Scene& scene, const std::string& method, double dt, Resu
         dem::Options eo;
         eo.method = method;
         eo.dt = dt;
-        const dem::SchemeInfo* info = dem::find_scheme(method);
-        if (info && info->family == "table") {
+        {
             reference::TablePlan plan;
-            plan.curve = method == "table-curve";
-            plan.dt = dt;
             plan.use_cache = false;
             plan.verbose = false;
             plan.accuracy = 1e-4; // motion tables: seconds per build (1e-5 by default)
-            eo.tables =
-                std::make_shared<const table::TableSet>(reference::prepare_tables(scene, plan));
+            eo.tables = tables_for(scene, method, dt, plan);
         }
         Result r = observe
                        ? dem::run(scene, eo,

@@ -8,7 +8,9 @@
 #include "common/impact_estimate.hpp"
 #include "dem/engine.hpp"
 #include "reference/table_cache.hpp"
+#include "studies/stats.hpp"
 #include "studies/sweep.hpp"
+#include "studies/tables_for.hpp"
 #include "studies/tradeoff_detail.hpp"
 
 #include <fmt/core.h>
@@ -104,15 +106,11 @@ dem::Options engine_options(const std::string& method, double dt, const Tradeoff
 // The table methods read pre-integrated tables: built (or found in the
 // output folder's cache) once per method and step, before the run is timed.
 void attach_tables(dem::Options& o, const Scene& scene, double accuracy) {
-    const dem::SchemeInfo* info = dem::find_scheme(o.method);
-    if (!info || info->family != "table") return;
     reference::TablePlan plan;
-    plan.curve = dem::table_uses_curves(o.method);
-    plan.dt = o.dt;
     plan.cache_dir = o.table_cache;
     plan.accuracy = accuracy;
     plan.verbose = false;
-    o.tables = std::make_shared<const table::TableSet>(reference::prepare_tables(scene, plan));
+    o.tables = tables_for(scene, o.method, o.dt, plan);
 }
 
 // Runs one point and scores it; never throws for the engine's failures.
@@ -154,12 +152,6 @@ TradeoffPoint measure_point(const Scene& scene, const Result& ref, const std::st
     }
     if (p.failed()) p.error = std::isfinite(p.error) ? p.error : nan;
     return p;
-}
-
-double median(std::vector<double> v) {
-    std::sort(v.begin(), v.end());
-    const std::size_t n = v.size();
-    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
 std::vector<std::string> chosen_methods(const TradeoffOptions& opt) {

@@ -6,6 +6,8 @@
 #include "dem/table_run.hpp"
 #include "reference/solver.hpp"
 #include "reference/table_cache.hpp"
+#include "studies/stats.hpp"
+#include "studies/tables_for.hpp"
 
 #include <fmt/core.h>
 
@@ -24,32 +26,19 @@ const std::vector<double> ladder_1 = {0.1,  0.05, 0.02, 0.01, 0.005, 0.002, 0.00
                                       5e-4, 2e-4, 1e-4, 5e-5, 2e-5,  1e-5};
 const std::vector<double> ladder_2 = {1e-3, 5e-4, 2e-4, 1e-4, 5e-5, 2e-5, 1e-5, 5e-6, 2e-6};
 
-double median(std::vector<double> v) {
-    std::sort(v.begin(), v.end());
-    const std::size_t n = v.size();
-    return n == 0 ? nan : n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
 double now() {
     using clock = std::chrono::steady_clock;
     return std::chrono::duration<double>(clock::now().time_since_epoch()).count();
 }
 
-bool is_table(const std::string& method) {
-    const dem::SchemeInfo* s = dem::find_scheme(method);
-    return s && s->family == "table";
-}
-
 std::shared_ptr<const table::TableSet> tables_for(const Scene& scene, const Run& run,
                                                   const Options& opt) {
     reference::TablePlan plan;
-    plan.curve = dem::table_uses_curves(run.method);
-    plan.dt = run.dt;
     plan.table_dt = run.table_dt;
     plan.accuracy = opt.accuracy;
     plan.cache_dir = opt.table_cache;
     plan.verbose = opt.verbose;
-    return std::make_shared<const table::TableSet>(reference::prepare_tables(scene, plan));
+    return studies::tables_for(scene, run.method, run.dt, plan);
 }
 
 void record_tables(Run& run, const table::TableSet& ts) {
@@ -92,7 +81,7 @@ void measure(Run& run, const Example& ex, const Options& opt) {
         eo.method = run.method;
         eo.dt = run.dt;
         eo.table_warnings = false; // collected in run.warnings
-        if (is_table(run.method)) {
+        if (is_table_method(run.method)) {
             eo.tables = tables_for(ex.scene, run, opt);
             record_tables(run, *eo.tables);
             run.warnings =
@@ -192,7 +181,7 @@ Comparison compare(const Example& ex, const Run& t, const std::string& against) 
     // Measured: the cheapest run (wall time) at least as accurate.
     const Run* best = nullptr;
     for (const Run& r : ex.runs) {
-        if (r.failed() || is_table(r.method) || r.role == "fig9") continue;
+        if (r.failed() || is_table_method(r.method) || r.role == "fig9") continue;
         if (!against.empty() && r.method != against) continue;
         if (!(err_of(ex, r) <= c.table_error)) continue;
         if (!best || r.wall_s < best->wall_s) best = &r;
@@ -328,7 +317,7 @@ StudyResult run_study(const Options& opt) {
             measure(r, ex, opt);
         }
         for (const Run& r : ex.runs)
-            if (is_table(r.method) && r.role != "fig9" && !r.failed()) {
+            if (is_table_method(r.method) && r.role != "fig9" && !r.failed()) {
                 ex.comparisons.push_back(compare(ex, r, "fe"));
                 if (opt.classic) ex.comparisons.push_back(compare(ex, r, ""));
             }
