@@ -117,6 +117,45 @@ Samples hand_loop(const Scene& s) {
     return out;
 }
 
+// The same loop on 3-vectors, with the wall's kinematics as the engine
+// computes them (distance along the normal, in-plane extent test): how much
+// of the engine's gap to hand_loop is the third dimension and the general
+// wall, not the engine's machinery.
+Samples hand_loop_3d(const Scene& s) {
+    const Body& A = s.bodies[0];
+    const Wall& W = s.walls[0];
+    const Tsuji law = std::get<Tsuji>(s.contacts[0].law);
+    const double m = s.contacts[0].m_eff, inv_m = 1.0 / A.mass, r = A.radius;
+    const double hw2 = W.half_width * W.half_width;
+    const Vec3 g = s.gravity, p = W.point, nrm = W.normal;
+    const long n = static_cast<long>(std::ceil(s.end_time / zw_dt - 1e-9));
+    const long every = static_cast<long>(std::llround(s.sample_dt / zw_dt));
+    auto accel = [&](const Vec3& x, const Vec3& v) {
+        const Vec3 d = x - p;
+        const double dist = d.dot(nrm), ov = r - dist;
+        Vec3 a = g;
+        if (ov > 0 && (d - dist * nrm).squaredNorm() <= hw2)
+            a += (law.force(ov, -v.dot(nrm), m) * inv_m) * nrm;
+        return a;
+    };
+    Samples out;
+    Vec3 x = A.x, v = A.v;
+    Vec3 a = accel(x, v);
+    out.y.push_back(x.y());
+    out.vy.push_back(v.y());
+    for (long i = 1; i <= n; ++i) {
+        v += (0.5 * zw_dt) * a;
+        x += zw_dt * v;
+        a = accel(x, v + (0.5 * zw_dt) * a);
+        v += (0.5 * zw_dt) * a;
+        if (i % every == 0) {
+            out.y.push_back(x.y());
+            out.vy.push_back(v.y());
+        }
+    }
+    return out;
+}
+
 Result engine_run(const Scene& s) {
     dem::Options opt;
     opt.method = "verlet";
@@ -136,6 +175,14 @@ void BM_zw1_hand_loop(benchmark::State& state) {
     const Scene s = zw1();
     for (auto _ : state) {
         Samples h = hand_loop(s);
+        benchmark::DoNotOptimize(h.y.data());
+    }
+}
+
+void BM_zw1_hand_loop_3d(benchmark::State& state) {
+    const Scene s = zw1();
+    for (auto _ : state) {
+        Samples h = hand_loop_3d(s);
         benchmark::DoNotOptimize(h.y.data());
     }
 }
@@ -177,6 +224,8 @@ void register_all() {
     benchmark::RegisterBenchmark("BM_zw1_engine_verlet", BM_zw1_engine_verlet)
         ->Unit(benchmark::kMillisecond);
     benchmark::RegisterBenchmark("BM_zw1_hand_loop", BM_zw1_hand_loop)
+        ->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark("BM_zw1_hand_loop_3d", BM_zw1_hand_loop_3d)
         ->Unit(benchmark::kMillisecond);
     benchmark::RegisterBenchmark("BM_zw1_ratio", BM_zw1_ratio)
         ->Unit(benchmark::kMillisecond)
