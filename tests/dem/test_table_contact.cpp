@@ -126,8 +126,11 @@ void check_steps(bool curve, double divisor) {
 
 } // namespace
 
-TEST_CASE("table: one tsuji contact, dt = t_c/5 and t_c/20, restitution and overlaps") {
+// One case per step, so that ctest runs the slow table builds side by side.
+TEST_CASE("table: one tsuji contact, dt = t_c/5, restitution and overlaps") {
     check_steps(false, 5);
+}
+TEST_CASE("table: one tsuji contact, dt = t_c/20") {
     check_steps(false, 20);
 }
 TEST_CASE("table: one tsuji contact, dt = t_c/50") {
