@@ -37,11 +37,13 @@ Model::Model(const Scene& scene)
             p.wp = w.point;
             p.finite = std::isfinite(w.half_width);
             p.half_width = w.half_width;
-            p.h = (A.x - w.point).dot(w.normal);
+            p.x0 = p.R - (A.x - w.point).dot(w.normal);
         } else {
             const Body& B = scene.bodies[c.b];
             p.R = A.radius + B.radius;
             p.D = A.x - B.x;
+            p.Dn = p.D.norm();
+            p.x0 = p.R - p.Dn;
         }
         p.force_scale =
             p.R / std::visit([&](const auto& l) { return std::abs(l.elastic(p.R)); }, c.law);
@@ -93,14 +95,23 @@ void Model::initial_state(double* y) const {
     }
 }
 
+namespace {
+// |D + du| - |D| without cancellation: (2 D.du + du.du) / (|D + du| + |D|).
+double distance_change(const Vec3& D, double Dn, const Vec3& du, double r) {
+    const double s = r + Dn;
+    return s > 0 ? (2 * D.dot(du) + du.squaredNorm()) / s : 0.0;
+}
+} // namespace
+
 Kin Model::kin(const Pair& p, const double* y) const {
     const Vec3 ua = load(u(y, p.a));
     const Vec3 va = load(v(y, p.a));
-    if (p.wall) return {p.R - (p.h + ua.dot(p.wn)), -va.dot(p.wn), p.wn};
-    const Vec3 d = p.D + (ua - load(u(y, p.b)));
+    if (p.wall) return {p.x0 - ua.dot(p.wn), -va.dot(p.wn), p.wn};
+    const Vec3 du = ua - load(u(y, p.b));
+    const Vec3 d = p.D + du;
     const double r = d.norm();
     const Vec3 n = r > 0 ? Vec3(d / r) : Vec3(Vec3::UnitY());
-    return {p.R - r, -(va - load(v(y, p.b))).dot(n), n};
+    return {p.x0 - distance_change(p.D, p.Dn, du, r), -(va - load(v(y, p.b))).dot(n), n};
 }
 
 Kin Model::kinematics(int pair, const double* y) const {
@@ -167,46 +178,50 @@ void Model::directions(int* dir) const {
     }
 }
 
-Mode Model::decide(int pair, const double* y, const double* yd, bool* boundary) const {
-    const Pair& p = pairs[pair];
-    const Kin c = kin(p, y);
+double Model::overlap_accel(int pair, const double* y, const double* yd) const {
     // Second derivative of the overlap: -n . (relative acceleration) minus
     // the centripetal part of a turning normal (body pairs only).
-    double xdd;
-    if (p.wall) {
-        xdd = -p.wn.dot(load(v(yd, p.a)));
-    } else {
-        const Vec3 dv = load(v(y, p.a)) - load(v(y, p.b));
-        const Vec3 da = load(v(yd, p.a)) - load(v(yd, p.b));
-        const double vn = dv.dot(c.n);
-        xdd = -c.n.dot(da) - (dv.squaredNorm() - vn * vn) / (p.R - c.x);
-    }
-    struct Part {
-        double value, rate, accel, tol;
-    };
-    Part parts[3];
+    const Pair& p = pairs[pair];
+    if (p.wall) return -p.wn.dot(load(v(yd, p.a)));
+    const Kin c = kin(p, y);
+    const Vec3 dv = load(v(y, p.a)) - load(v(y, p.b));
+    const Vec3 da = load(v(yd, p.a)) - load(v(yd, p.b));
+    const double vn = dv.dot(c.n);
+    return -c.n.dot(da) - (dv.squaredNorm() - vn * vn) / (p.R - c.x);
+}
+
+int Model::parts(int pair, const double* y, const double* yd, Part* out) const {
+    const Pair& p = pairs[pair];
+    const Kin c = kin(p, y);
+    const double xdd = overlap_accel(pair, y, yd);
     int n = 0;
     const double tol = 8 * eps * p.R;
-    parts[n++] = {c.x, c.v, xdd, tol};
+    out[n++] = {c.x, c.v, xdd, tol};
     if (p.end == EndRule::force) {
         std::visit(
             [&](const auto& l) {
                 const double F = l.force(c.x, c.v, p.m);
                 const double dF =
                     l.dforce_dx(c.x, c.v, p.m) * c.v + l.dforce_dv(c.x, c.v, p.m) * xdd;
-                parts[n++] = {F * p.force_scale, dF * p.force_scale, 0.0, tol};
+                out[n++] = {F * p.force_scale, dF * p.force_scale, 0.0, tol};
             },
             laws_[pair]);
     }
     if (p.finite) {
         double rate = 0;
         const double s = lateral(p, y, &rate);
-        parts[n++] = {p.half_width - s, -rate, 0.0, 8 * eps * p.half_width};
+        out[n++] = {p.half_width - s, -rate, 0.0, 8 * eps * p.half_width};
     }
+    return n;
+}
+
+Mode Model::decide(int pair, const double* y, const double* yd, bool* boundary) const {
+    Part ps[3];
+    const int n = parts(pair, y, yd, ps);
     bool on = true;
     *boundary = false;
     for (int j = 0; j < n; ++j) {
-        const Part& q = parts[j];
+        const Part& q = ps[j];
         if (q.value < -q.tol) return Mode::free;
         if (q.value > q.tol) continue;
         *boundary = true;
@@ -216,13 +231,28 @@ Mode Model::decide(int pair, const double* y, const double* yd, bool* boundary) 
     return on ? Mode::contact : Mode::free;
 }
 
+double Model::since_crossing(int pair, const double* y, const double* yd) const {
+    // The engagement is the smallest part; linearised, it crossed 0 at
+    // value / rate before now (> 0 for a crossing in the past).
+    Part ps[3];
+    const int n = parts(pair, y, yd, ps);
+    const Part* q = &ps[0];
+    for (int j = 1; j < n; ++j)
+        if (ps[j].value < q->value) q = &ps[j];
+    return q->rate != 0 ? q->value / q->rate : std::numeric_limits<double>::quiet_NaN();
+}
+
 void Model::rebase(double* y) {
     for (Pair& p : pairs) {
         const Vec3 ua = load(u(y, p.a));
-        if (p.wall)
-            p.h += ua.dot(p.wn);
-        else
-            p.D += ua - load(u(y, p.b));
+        if (p.wall) {
+            p.x0 -= ua.dot(p.wn);
+        } else {
+            const Vec3 du = ua - load(u(y, p.b));
+            p.x0 -= distance_change(p.D, p.Dn, du, (p.D + du).norm());
+            p.D += du;
+            p.Dn = p.D.norm();
+        }
     }
     for (int i = 0; i < nb_; ++i) {
         X_[i] += load(u(y, i));
@@ -250,8 +280,9 @@ void Model::tolerance_scales(double* s) const {
         vmax = std::max(vmax, scene_.bodies[i].v.norm());
     }
     for (const Pair& p : pairs) {
-        len[p.a] = std::min(len[p.a], p.R);
-        if (!p.wall) len[p.b] = std::min(len[p.b], p.R);
+        const double L = p.mode == Mode::contact && p.overlap_scale > 0 ? p.overlap_scale : p.R;
+        len[p.a] = std::min(len[p.a], L);
+        if (!p.wall) len[p.b] = std::min(len[p.b], L);
         rmax = std::max(rmax, p.R);
     }
     double V = std::max(vmax, std::sqrt(gravity_.norm() * rmax));
@@ -261,6 +292,37 @@ void Model::tolerance_scales(double* s) const {
             s[i * dim_ + k] = len[i];
             s[(nb_ + i) * dim_ + k] = V;
         }
+}
+
+double Model::overlap_estimate(int pair, double speed) const {
+    const Pair& p = pairs[pair];
+    // Smallest x (bisection on a log scale, to 1%) with f(x) >= target,
+    // f increasing; 0 when the target is 0 or not finite.
+    auto solve = [&](auto f, double target) {
+        if (!(target > 0) || !std::isfinite(target)) return 0.0;
+        double lo = p.R, hi = p.R;
+        for (int i = 0; i < 400 && f(lo) >= target; ++i)
+            lo *= 0.5;
+        for (int i = 0; i < 400 && f(hi) < target; ++i)
+            hi *= 2;
+        for (int i = 0; i < 60 && hi > 1.01 * lo; ++i) {
+            const double mid = std::sqrt(lo * hi);
+            (f(mid) >= target ? hi : lo) = mid;
+        }
+        return hi;
+    };
+    return std::visit(
+        [&](const auto& l) {
+            const double x_e =
+                solve([&](double x) { return l.energy(x); }, 0.5 * p.m * speed * speed);
+            const double x_s = solve([&](double x) { return l.elastic(x); }, p.m * gravity_.norm());
+            // 10x: the tolerance needs the order of magnitude only, and a
+            // damped law's maximum is below the elastic one (measured: 1x
+            // costs Danby's elastic contact 707 rhs evaluations, 10x 558).
+            const double x = std::min(10 * std::max(x_e, x_s), p.R);
+            return x > 0 ? x : p.R;
+        },
+        laws_[pair]);
 }
 
 std::string Model::in_contact() const {

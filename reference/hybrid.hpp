@@ -7,9 +7,11 @@
 // folded into bases (rebase), kept per body (absolute position, for output)
 // and per pair (relative position, or signed distance from the wall, kept
 // exactly by adding the small displacement difference, never recomputed
-// from large absolute positions). CVODE therefore controls the error of
-// the small displacements relative to their own size, and an overlap of
-// 1e-3 m keeps its digits even far from the origin.
+// from large absolute positions), and per pair the overlap itself (x0,
+// updated by the change of distance, never recomputed as R - distance).
+// CVODE therefore controls the error of the small displacements relative
+// to their own size, an overlap of 1e-3 m keeps its digits even far from
+// the origin, and an overlap of 1e-7 R keeps them next to the radius.
 //
 // Each pair has two root functions:
 //   g[2i]   = engagement: the overlap x, or min(x, F*scale) for the
@@ -44,6 +46,13 @@ struct Kin {
     Vec3 n;   // unit normal from b towards a
 };
 
+/// One part of a pair's engagement (overlap, force, lateral extent): its
+/// value (a length, > 0 engaged), rate, second derivative (0: unknown) and
+/// the rounding level below which the value counts as 0.
+struct Part {
+    double value, rate, accel, tol;
+};
+
 struct Pair {
     int contact = 0; // index into Scene::contacts
     int a = 0, b = 0;
@@ -57,11 +66,16 @@ struct Pair {
     Vec3 wn = Vec3::Zero(); // wall normal
     Vec3 wp = Vec3::Zero(); // wall point
     Vec3 D = Vec3::Zero();  // body pair: x_a - x_b at the last restart
-    double h = 0;           // wall: signed distance of a's centre at the last restart
+    double Dn = 0;          // body pair: |D|
+    // The overlap at the last restart, kept as its own number: the overlap
+    // is x0 minus the change of distance since (computed without forming
+    // R - distance, which loses digits when the overlap is << R).
+    double x0 = 0;
     Mode mode = Mode::free;
     Arm arm = Arm::closest;
     bool persistent = false;
-    int episode = -1; // index into Result::episodes while in contact
+    int episode = -1;         // index into Result::episodes while in contact
+    double overlap_scale = 0; // in contact: the episode's estimated maximum overlap, m
 };
 
 template <class L>
@@ -96,13 +110,25 @@ public:
     /// a boundary (|value| at rounding level) from its first (then second)
     /// time derivative. `boundary` tells whether derivatives decided.
     Mode decide(int pair, const double* y, const double* ydot, bool* boundary) const;
+    /// Time since the engagement crossed 0, from its value and rate (a
+    /// Newton step: refines CVODE's root, located only to ~100 eps times
+    /// the local time). NaN when the rate is 0.
+    double since_crossing(int pair, const double* y, const double* ydot) const;
+    /// Second time derivative of the overlap.
+    double overlap_accel(int pair, const double* y, const double* ydot) const;
     /// Folds displacements into the bases; u = 0 afterwards.
     void rebase(double* y);
 
     Vec3 position(const double* y, int body) const;
     Vec3 velocity(const double* y, int body) const;
     /// Per-component absolute tolerance scales (length for u, speed for v).
+    /// A body in contact scales its displacements by the smallest
+    /// Pair::overlap_scale of its contacts (not its radius).
     void tolerance_scales(double* s) const;
+    /// 10 x the overlap at which the elastic energy equals the kinetic
+    /// energy of an impact at `speed` (the elastic maximum overlap), or the
+    /// static overlap under the pair's weight if larger; at most R.
+    double overlap_estimate(int pair, double speed) const;
 
     const Law& law(int pair) const { return laws_[pair]; }
     void set_law(int pair, const Law& law);
@@ -122,6 +148,7 @@ private:
     const double* u(const double* y, int i) const { return y + i * dim_; }
     const double* v(const double* y, int i) const { return y + (nb_ + i) * dim_; }
     Kin kin(const Pair& p, const double* y) const;
+    int parts(int pair, const double* y, const double* ydot, Part* out) const;
     double lateral(const Pair& p, const double* y, double* rate) const;
     /// Calls f(index, pair, law) with the law's concrete type, bucket by bucket.
     template <class F>

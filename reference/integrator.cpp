@@ -71,6 +71,10 @@ void Integrator::set_directions(int* dir) {
         sun::check(CVodeSetRootDirection(mem_.get(), dir), "CVodeSetRootDirection", where_here_);
 }
 
+void Integrator::set_tolerances(double rtol, const sun::Vector& atol) {
+    sun::check(CVodeSVtolerances(mem_.get(), rtol, atol.get()), "CVodeSVtolerances", where_here_);
+}
+
 double Integrator::current_time() const {
     sunrealtype t = 0;
     CVodeGetCurrentTime(mem_.get(), &t);

@@ -31,6 +31,8 @@ public:
     /// rootsfound of the last CV_ROOT_RETURN (2 per pair).
     void roots_found(int* info);
     void set_directions(int* dir);
+    /// New absolute tolerances (CVodeSVtolerances; the vector is copied).
+    void set_tolerances(double rtol, const sun::Vector& atol);
     /// Local time reached by CVODE (for messages after a failure).
     double current_time() const;
     /// Steps and root evaluations since the last harvest.

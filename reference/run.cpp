@@ -7,11 +7,14 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <memory>
 
 namespace demlab::reference::detail {
 
 namespace {
+
+constexpr double eps = std::numeric_limits<double>::epsilon();
 
 // Weighted max norm in place of CVODE's weighted RMS norm (see
 // docs/reference-solver.md: every component meets its tolerance, however
@@ -34,7 +37,8 @@ public:
                              [this] { return model_.in_contact(); }, nullptr},
           ctx_(where_), y_(model_.size(), ctx_.get(), where_),
           yd_(model_.size(), ctx_.get(), where_), atol_(model_.size(), ctx_.get(), where_),
-          info_(2 * model_.pairs.size()), dir_(2 * model_.pairs.size()) {
+          info_(2 * model_.pairs.size()), dir_(2 * model_.pairs.size()),
+          decided_(model_.pairs.size()) {
         if (opt.max_norm) y_.get()->ops->nvwrmsnorm = max_norm; // CVODE clones y: all its vectors
         for (Pair& p : model_.pairs)
             p.arm = free_arm();
@@ -51,6 +55,9 @@ private:
     void end(int i, double t);
     void record_sample(double t);
     void event(double t, EventKind kind, int pair);
+    std::string name(int pair) const;
+    void set_tolerances();
+    void inaccurate(int pair, const std::string& what);
 
     const Scene& scene_;
     Options opt_;
@@ -66,6 +73,7 @@ private:
     sun::Vector y_, yd_, atol_;
     std::unique_ptr<Integrator> adams_, bdf_;
     std::vector<int> info_, dir_;
+    std::vector<Mode> decided_;
     bool stop_ = false;
     std::vector<Vec3> xs_, vs_;
 };
@@ -99,6 +107,30 @@ void Run::event(double t, EventKind kind, int pair) {
                   where_);
 }
 
+// Absolute tolerances for the current contacts (Model::tolerance_scales:
+// a body in contact measures its displacement error against the episode's
+// estimated maximum overlap, which may be 1e-7 of its radius).
+void Run::set_tolerances() {
+    model_.tolerance_scales(atol_.data());
+    for (long j = 0; j < model_.size(); ++j)
+        atol_.data()[j] *= opt_.atol;
+    if (active_) active_->set_tolerances(opt_.rtol, atol_);
+}
+
+std::string Run::name(int i) const {
+    const Contact& c = scene_.contacts[model_.pairs[i].contact];
+    return scene_.bodies[c.a].id + "-" + scene_.id_b(c);
+}
+
+// A quantity the solver cannot deliver to the stated accuracy: an error
+// (default) or, with Options::inaccuracy = warn, a line in the diagnostics.
+void Run::inaccurate(int i, const std::string& what) {
+    const std::string msg = fmt::format("contact {}: {} (stated accuracy {:.0e} relative)", name(i),
+                                        what, opt_.accuracy);
+    if (opt_.inaccuracy == Inaccuracy::error) sun::fail(msg, where_);
+    diag_.warnings.push_back(fmt::format("{} at t = {:.9g} s", msg, where_.time()));
+}
+
 void Run::begin(int i, double t) {
     Pair& p = model_.pairs[i];
     const Kin k = model_.kinematics(i, y_.data());
@@ -109,6 +141,7 @@ void Run::begin(int i, double t) {
     p.episode = static_cast<int>(res_.episodes.size());
     res_.episodes.push_back(e);
     p.mode = Mode::contact;
+    p.overlap_scale = model_.overlap_estimate(i, std::max(k.v, 0.0));
     p.arm = Arm::max;
     p.persistent = false;
     event(t, EventKind::onset, i);
@@ -122,6 +155,15 @@ void Run::end(int i, double t) {
     e.separation = t;
     e.rebound_speed = -k.v;
     e.restitution = e.rebound_speed / e.impact_speed;
+    // Onset and separation are absolute times in double precision: their
+    // difference carries their rounding, eps/2 (|onset| + |separation|).
+    const double dur = e.duration();
+    const double resolution = 0.5 * eps * (std::abs(e.onset) + std::abs(e.separation)) / dur;
+    if (!(resolution <= opt_.accuracy))
+        inaccurate(i, fmt::format("the duration {:.6g} s of the episode from t = {:.9g} s is "
+                                  "resolved only to {:.1e} relative (times of {:.3g} s in double "
+                                  "precision)",
+                                  dur, e.onset, resolution, e.separation));
     p.mode = Mode::free;
     p.arm = free_arm();
     p.persistent = false;
@@ -132,17 +174,38 @@ void Run::end(int i, double t) {
 
 void Run::on_roots(double tau) {
     ++diag_.root_returns;
-    const double t = t_base_ + tau;
     active_->roots_found(info_.data());
     // Derivatives for decisions at a boundary (accelerations with the
     // current modes; a pair exactly at its boundary exerts no force).
     model_.rhs(y_.data(), yd_.data());
-    bool restart = false;
-    for (int i = 0; i < static_cast<int>(model_.pairs.size()); ++i) {
-        Pair& p = model_.pairs[i];
+    const int np = static_cast<int>(model_.pairs.size());
+    int changed = 0, last = -1;
+    for (int i = 0; i < np; ++i) {
         bool boundary = false;
-        const Mode m = model_.decide(i, y_.data(), yd_.data(), &boundary);
+        decided_[i] = model_.decide(i, y_.data(), yd_.data(), &boundary);
         diag_.boundary_decisions += boundary;
+        if (decided_[i] != model_.pairs[i].mode) ++changed, last = i;
+    }
+    // CVODE locates a root only to ~100 eps (tau + h), tau the time since
+    // the last restart: after a long flight that is far from the 1e-10 of a
+    // short contact. One Newton step on the engagement (value / rate) moves
+    // the state back to the crossing, linearly in the dynamics before the
+    // event (docs/reference-solver.md).
+    if (changed == 1 && opt_.refine_roots) {
+        const double dt = model_.since_crossing(last, y_.data(), yd_.data());
+        if (dt > 0 && dt <= 1e-6 * tau) {
+            double* y = y_.data();
+            for (long j = 0; j < model_.size(); ++j)
+                y[j] -= dt * yd_.data()[j];
+            tau -= dt;
+            ++diag_.refined_roots;
+        }
+    }
+    const double t = t_base_ + tau;
+    bool restart = false;
+    for (int i = 0; i < np; ++i) {
+        Pair& p = model_.pairs[i];
+        const Mode m = decided_[i];
         if (m != p.mode) {
             restart = true;
             if (m == Mode::contact)
@@ -161,6 +224,22 @@ void Run::on_roots(double tau) {
             Episode& e = res_.episodes.at(p.episode);
             e.max_overlap = k.x;
             e.t_max_overlap = t;
+            // The same refinement for the maximum: x(t + s) = x + v s + a s^2/2
+            // peaks at s = -v/a with x - v^2/(2a).
+            const double a = model_.overlap_accel(i, y_.data(), yd_.data());
+            if (opt_.refine_roots && a < 0 && std::abs(k.v / a) <= 1e-6 * tau) {
+                e.max_overlap = k.x - k.v * k.v / (2 * a);
+                e.t_max_overlap = t - k.v / a;
+                ++diag_.refined_roots;
+            }
+            // A body pair past 99% of R: the centres (nearly) pass each
+            // other, the normal flips; no contact law means anything there.
+            if (!p.wall && e.max_overlap >= 0.99 * p.R)
+                sun::fail(fmt::format("contact {}: the overlap {:.6g} m reached the sum of the "
+                                      "radii {:.6g} m (the centres pass each other; the contact "
+                                      "law is far outside its range)",
+                                      name(i), e.max_overlap, p.R),
+                          where_);
             p.arm = opt_.method == Method::automatic ? Arm::min : Arm::none;
             event(t, EventKind::max_overlap, i);
             break;
@@ -188,6 +267,7 @@ void Run::on_roots(double tau) {
         t_base_ = t;
         active_ = &integrator(bdf);
         active_->restart(y_);
+        set_tolerances();
         ++diag_.restarts;
     }
     model_.directions(dir_.data());
@@ -216,9 +296,6 @@ Result Run::go(Diagnostics* diag) {
     vs_.resize(scene_.bodies.size());
 
     model_.initial_state(y_.data());
-    model_.tolerance_scales(atol_.data());
-    for (long j = 0; j < model_.size(); ++j)
-        atol_.data()[j] *= opt_.atol;
     // Initial modes from the state, exactly as after an event.
     model_.rhs(y_.data(), yd_.data());
     for (int i = 0; i < static_cast<int>(model_.pairs.size()); ++i) {
@@ -227,8 +304,10 @@ Result Run::go(Diagnostics* diag) {
         diag_.boundary_decisions += boundary;
     }
     const bool bdf = want_bdf();
+    set_tolerances(); // before the first integrator: it is built with atol_
     active_ = &integrator(bdf);
     active_->restart(y_);
+    set_tolerances();
     model_.directions(dir_.data());
     active_->set_directions(dir_.data());
     record_sample(0.0);

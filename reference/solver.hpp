@@ -11,6 +11,9 @@ namespace demlab::reference {
 
 enum class Method { adams, bdf, automatic };
 
+/// What a quantity the solver cannot resolve to `Options::accuracy` does.
+enum class Inaccuracy { error, warn };
+
 struct Options {
     // Defaults chosen from the measured accuracy (docs/reference-solver.md):
     // 1e-13 keeps every closed-form test within 1e-10 (1e-12 does not for
@@ -28,6 +31,16 @@ struct Options {
     long max_events = 1'000'000;        // onset/max/separation events in one run
     bool closest_approach_roots = true; // false only to show the trap they close (tests)
     bool max_norm = true; // error test in the weighted max norm (false: CVODE's RMS norm)
+    // Added (compatible): the stated accuracy (relative, on maximum overlap,
+    // duration and restitution). An episode whose duration cannot be
+    // represented that well (two absolute times in double precision) throws
+    // NumericalError naming the contact, the time and the achieved bound, or
+    // with `warn` adds the same text to Diagnostics::warnings.
+    double accuracy = 1e-10;
+    Inaccuracy inaccuracy = Inaccuracy::error;
+    // Newton refinement of contact roots and maximum overlaps (false only to
+    // measure what it closes: CVODE's root tolerance, ~100 eps x local time).
+    bool refine_roots = true;
 };
 
 /// What the solver did besides the result (tests check the traps with it).
@@ -40,6 +53,8 @@ struct Diagnostics {
     long method_switches = 0;     // automatic: Adams <-> BDF
     long persistent_contacts = 0; // contacts found persistent (overlap minimum inside an episode)
     double bdf_time = 0;          // simulated time spent with BDF, s
+    long refined_roots = 0;       // roots and maxima moved by a Newton step
+    std::vector<std::string> warnings; // Inaccuracy::warn: what missed Options::accuracy
 };
 
 /// A contact whose damping was calibrated to a target restitution.

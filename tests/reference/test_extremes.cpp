@@ -99,29 +99,91 @@ TEST_CASE("reference at extremes: stiffness 1e12 (linear and Hertz), alpha 1/2 a
         check_power(4.18879e-3, 1e5, 2.5, v, 0.01);
 }
 
-TEST_CASE("reference at extremes: alpha 1/2 at 1e-3 m/s (overlap 1e-7 of the radius)",
-          "[!mayfail]") {
-    // Measured: x_max off by 2.1e-9 and e by 1.4e-9, above the stated 1e-10
-    // and with no warning: displacements are scaled by the contact radius
-    // (atol 1e-15 x 0.01 m = 1e-17 m), which is 1e-8 of this overlap.
+TEST_CASE("reference at extremes: alpha 1/2 at 1e-3 m/s (overlap 1e-7 of the radius)") {
+    // Was 2.1e-9 off in x_max and 1.4e-9 in e, silently: the overlap was
+    // formed as R - (distance), losing ~eps R = 1.7e-9 of it, and the
+    // displacement tolerance was scaled by R (1e-8 of this overlap). Now
+    // the pair keeps its overlap as its own number and a body in contact
+    // scales its displacement tolerance by the episode's estimated overlap.
     check_power(4.18879e-3, 1e5, 0.5, 1e-3, 0.01);
 }
 
-TEST_CASE("reference at extremes: alpha 1/2 at 1e-3 m/s, rebound within 1e-10 once atol is "
-          "scaled down to the overlap") {
-    // The cause of the case above, for the rebound: with atol 1e-22 (x 0.01 m
-    // = 1e-15 of the overlap) e - 1 drops to 4e-13. x_max stays 3.7e-10 off
-    // (measured; not explained here), so only the rebound is asserted.
-    const double m = 4.18879e-3, k = 1e5, v = 1e-3;
+TEST_CASE("reference at extremes: alpha 1/2 at 1e-3 m/s after flights of 0.3 s and 1 s") {
+    // The onset follows a long flight (1e-3 m, 1e6 times the overlap, folded
+    // into the pair's overlap at the onset; CVODE's root refined by a Newton
+    // step). Measured with radius-scaled displacement tolerances: x_max
+    // 9.6e-11 and 9.8e-11 off, e 8.7e-11 (just inside); after 100 s (the
+    // test below) 2.2e-10 and 1.9e-10. Now ~5e-13 and ~2e-11.
+    const double m = 4.18879e-3, k = 1e5, v = 1e-3, r = 0.01;
+    const double xm = test::exact::power_max_overlap(m, k, 0.5, v);
     const double tc = test::exact::power_duration(m, k, 0.5, v);
-    const Scene s = test::ball_on_wall(PowerLaw{k, 0.5, EndRule::overlap}, m, 0.01, v, 0.5 * v * tc,
-                                       2 * tc, tc / 4);
+    for (double flight : {0.3, 1.0}) {
+        const Scene s = test::ball_on_wall(PowerLaw{k, 0.5, EndRule::overlap}, m, r, v, v * flight,
+                                           flight + 1.5 * tc, 0.25);
+        reference::Report rep;
+        const Result res = reference::solve(s, reference::Options{}, &rep);
+        REQUIRE(res.episodes.size() == 1);
+        const Episode& e = res.episodes[0];
+        CAPTURE(flight);
+        CHECK(rel(e.max_overlap, xm) <= stated);
+        CHECK(rel(e.duration(), tc) <= stated);
+        CHECK(std::abs(e.restitution - 1) <= stated);
+        CHECK(rep.diagnostics.refined_roots >= 2); // onset and maximum at least
+        CHECK(rep.diagnostics.warnings.empty());
+    }
+}
+
+TEST_CASE("reference at extremes: power law sweep, alpha 1/2 ... 5/2 at 1e-3 ... 1e3 m/s") {
+    // Danby's mass and stiffness, overlaps from 1e-7 to 47 times the radius
+    // (a wall: the law is only a law of the overlap here).
+    const double m = 4.18879e-3, k = 1e5;
+    for (double alpha : {0.5, 1.0, 1.5, 2.0, 2.5})
+        for (int d = -3; d <= 3; ++d)
+            check_power(m, k, alpha, std::pow(10.0, d), 0.01);
+}
+
+TEST_CASE("reference at extremes: a contact too short for its absolute times is an error") {
+    // alpha 1/2 at 1e-3 m/s after 100 s of flight: t_c = 3.4e-6 s, but onset
+    // and separation are absolute times ~100 s in double precision, so the
+    // duration is resolved to eps/2 (200 s) / t_c = 6.5e-9 only. Never a
+    // silent result: an error naming the contact, the time and the bound,
+    // or (warn) the result with the same text as a diagnostic.
+    const double m = 4.18879e-3, k = 1e5, v = 1e-3, flight = 100;
+    const double tc = test::exact::power_duration(m, k, 0.5, v);
+    const Scene s = test::ball_on_wall(PowerLaw{k, 0.5, EndRule::overlap}, m, 0.01, v, v * flight,
+                                       flight + 1.5 * tc, flight / 2);
+    CHECK_THROWS_AS(reference::solve(s, reference::Options{}), NumericalError);
+    CHECK_THROWS_WITH(reference::solve(s, reference::Options{}),
+                      Contains("contact ball-floor") && Contains("resolved only to 6.5e-09") &&
+                          Contains("from t = 100 s") && Contains("(in contact: ball-floor)") &&
+                          Contains("stated accuracy 1e-10"));
     reference::Options o;
-    o.atol = 1e-22;
-    const Result res = reference::solve(s, o);
+    o.inaccuracy = reference::Inaccuracy::warn;
+    reference::Report rep;
+    const Result res = reference::solve(s, o, &rep);
     REQUIRE(res.episodes.size() == 1);
-    CHECK(std::abs(res.episodes[0].restitution - 1) <= stated);
-    CHECK(rel(res.episodes[0].duration(), tc) <= stated);
+    REQUIRE(rep.diagnostics.warnings.size() == 1);
+    CHECK_THAT(rep.diagnostics.warnings[0], Contains("ball-floor") && Contains("6.5e-09"));
+    const Episode& e = res.episodes[0];
+    // what is resolvable stays right (2.2e-10 and 1.9e-10 off with
+    // radius-scaled displacement tolerances)
+    CHECK(rel(e.max_overlap, test::exact::power_max_overlap(m, k, 0.5, v)) <= stated);
+    CHECK(std::abs(e.restitution - 1) <= stated);
+    // the duration really misses the stated accuracy, within the bound
+    const double err = rel(e.duration(), tc);
+    INFO("duration error " << err);
+    CHECK(err > stated);
+    CHECK(err <= 6.5e-9);
+}
+
+TEST_CASE("reference at extremes: spheres whose overlap reaches the sum of the radii fail") {
+    // alpha 5/2 at 100 m/s: x_max = 0.25 m, 13 R: the centres would pass.
+    const double m = 4.18879e-3, k = 1e5, v = 100, r = 0.01;
+    const double tc = test::exact::power_duration(m, k, 2.5, v);
+    const Scene s = test::two_spheres(PowerLaw{k, 2.5, EndRule::overlap}, m, r, r, v, 0.01,
+                                      0.01 / v + 1.5 * tc, tc / 4);
+    CHECK_THROWS_WITH(reference::solve(s, reference::Options{}),
+                      Contains("contact p-q") && Contains("sum of the radii"));
 }
 
 TEST_CASE("reference at extremes: restitution 0.01 and 1 with both end rules") {
