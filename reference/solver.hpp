@@ -19,8 +19,9 @@ struct Options {
     // 1e-13 keeps every closed-form test within 1e-10 (1e-12 does not for
     // alpha = 1/2 and Tsuji contacts, whose forces are singular at x = 0).
     double rtol = 1e-13;
-    // Relative to per-component scales (the body's smallest contact radius
-    // for displacements, a speed scale for velocities): Model::tolerance_scales.
+    // Relative to per-component scales (displacements: the body's smallest
+    // contact radius, in contact 10x the episode's estimated maximum overlap
+    // if smaller; velocities: a speed scale): Model::tolerance_scales.
     double atol = 1e-15;
     Method method = Method::automatic;
     double sample_dt = 0; // 0: the scene's sample interval
