@@ -56,7 +56,8 @@ def tsuji_a(e):
     return -math.sqrt(5.0) * beta(e)
 
 
-def script(sc, dt, nsteps, dump, spheres=((0.0, 0.0),), e=1.0):
+def script(sc, dt, nsteps, dump, spheres=((0.0, 0.0),), e=1.0, skin=None,
+           neigh_modify="delay 0"):
     R = sc["R"]
     xs = [p[0] for p in spheres]
     ys = [p[1] for p in spheres]
@@ -73,8 +74,8 @@ def script(sc, dt, nsteps, dump, spheres=((0.0, 0.0),), e=1.0):
         "units si",
         "region domain block %r %r %r %r %r %r units box" % (lo, hi, lo, hi, -2 * R, top),
         "create_box 1 domain",
-        "neighbor %r bin" % (0.1 * R),
-        "neigh_modify delay 0",
+        "neighbor %r bin" % (0.1 * R if skin is None else skin),
+        "neigh_modify " + neigh_modify,
         "fix m1 all property/global youngsModulus peratomtype %r" % YOUNG,
         "fix m2 all property/global poissonsRatio peratomtype %r" % POISSON,
         "# e = 1: beta = ln e / sqrt(ln^2 e + pi^2) = 0, so gamma_n = 0 (no damping)",

@@ -7,15 +7,20 @@ t_c/20, t_c/50, t_c/200 (t_c from `demlab reference`) it runs LIGGGHTS
 (fix nve/sphere + fix wall/gran model hertz) and `demlab run --method
 verlet`, both writing every step, and scores both against the reference:
 rebound speed, step-maximum overlap, position and velocity at the last step,
-and the largest difference between the two codes. Then it times both on 1
-sphere and on N spheres (no per-step output).
+and the largest difference between the two codes. It repeats that for a
+damped case (LIGGGHTS coefficientRestitution 0.9 = demlab tsuji with
+a = -sqrt(5) beta) and compares each code with two 1-D Verlet loops that
+differ only in the velocity the dashpot sees (verlet_variants.py): that is
+the explanation of the difference. Then it times both on 1 sphere and on N
+spheres (no per-step output).
 
 Writes OUT/peers.csv, OUT/timing.csv and OUT/peers.md (default OUT:
 out/peers). Standard library only. Exit 2 when LIGGGHTS or demlab is
 missing or a flag is bad.
 
     scripts/peers/run_peers.py [--demlab PATH] [--liggghts PATH] [-o OUT]
-        [--ratios 20,50,200] [--timing-steps 100000] [--timing-n 1000]
+        [--ratios 20,50,200] [--timing-steps 100000] [--timing-n 1000] [--repeat 3]
+        [--damped 0.9]
 """
 
 import argparse
@@ -24,11 +29,13 @@ import json
 import math
 import os
 import shutil
+import statistics
 import subprocess
 import sys
 import time
 
 import liggghts_input as lg
+import verlet_variants as vv
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 SCENE = os.path.join(ROOT, "data", "scenes", "peer_hertz_bounce.toml")
@@ -143,16 +150,43 @@ def accuracy(demlab, liggghts, out, sc, ref, ratios, scene, e, tag):
             sys.exit("run_peers: LIGGGHTS wrote %d steps, expected %d" % (len(lsteps), n + 1))
         dz = max(abs(p[0] - q[0]) for p, q in zip(lsteps, dsteps))
         dv = max(abs(p[1] - q[1]) for p, q in zip(lsteps, dsteps))
+        # The explanation, by experiment: a 1-D Verlet whose closing-kick dashpot sees
+        # v_{n+1/2} ("half") or the predicted v_n + dt a_n ("predicted").
+        half = vv.run(sc, dt, n, lg.tsuji_a(e), "half")
+        pred = vv.run(sc, dt, n, lg.tsuji_a(e), "predicted")
         for code, st in (("liggghts", lsteps), ("demlab-verlet", dsteps)):
             r = {"code": code, "restitution_set": e, "ratio": a, "dt": dt}
             r.update(score(st, sc, ref, dt))
             r["max_dz_between_codes"] = dz
             r["max_dvz_between_codes"] = dv
+            r["max_dz_to_half_v_verlet"] = vv.max_diff(st, half)
+            r["max_dz_to_predicted_v_verlet"] = vv.max_diff(st, pred)
             rows.append(r)
     return rows
 
 
-def timing(demlab, liggghts, out, sc, ref, nsteps, counts):
+def neighbour_experiment(demlab, liggghts, out, sc, ref):
+    """LIGGGHTS with an unsafe neighbour list: skin 10 um, rebuilt every 20 steps unchecked.
+
+    A primitive wall only sees the atoms in its neighbour list, so a contact
+    that begins between two rebuilds is found late, at a larger overlap.
+    """
+    dt = ref["t_c"] / 50
+    n = int(math.floor(sc["end_time"] / dt))
+    ld = os.path.join(out, "liggghts-tc50-unsafe-neighbour")
+    os.makedirs(ld, exist_ok=True)
+    with open(os.path.join(ld, "in.bounce"), "w") as f:
+        f.write(lg.script(sc, dt, n, dump=True, skin=1e-5,
+                          neigh_modify="delay 0 every 20 check no"))
+    run([liggghts, "-in", "in.bounce", "-log", "none"], cwd=ld)
+    st = lg.read_dump(os.path.join(ld, "traj.dump"))
+    r = {"code": "liggghts, skin 1e-5 m, neigh_modify every 20 check no", "ratio": 50, "dt": dt}
+    r.update(score(st, sc, ref, dt))
+    return r
+
+
+def timing(demlab, liggghts, out, sc, ref, nsteps, counts, repeat):
+    """Median over `repeat` runs of each code's loop and process wall time."""
     rows = []
     dt = ref["t_c"] / 50
     for nb in counts:
@@ -164,19 +198,26 @@ def timing(demlab, liggghts, out, sc, ref, nsteps, counts):
             f.write(lg.demlab_scene(sc, spheres, nsteps * dt))
         with open(os.path.join(d, "in.bounce"), "w") as f:
             f.write(lg.script(sc, dt, nsteps, dump=False, spheres=spheres))
-        log, wl = run([liggghts, "-in", "in.bounce", "-log", "none"], cwd=d)
-        loop = lg.loop_time(log)
-        _, wd = run([demlab, "run", scene, "--method", "verlet", "--dt", repr(dt), "--sample",
-                     repr(nsteps * dt), "-o", os.path.join(d, "demlab")])
-        with open(os.path.join(d, "demlab", "summary.json")) as f:
-            cost = json.load(f)["cost"]
-        for code, loop_s, proc_s, steps in (("liggghts", loop, wl, nsteps),
-                                            ("demlab-verlet", cost["wall_s"], wd,
-                                             cost["steps"])):
-            rows.append({"code": code, "spheres": nb, "steps": steps, "dt": dt,
-                         "loop_s": loop_s, "process_s": proc_s,
-                         "ns_per_step": 1e9 * loop_s / steps,
-                         "ns_per_sphere_step": 1e9 * loop_s / steps / nb})
+        lt, ddt = [], []
+        for _ in range(repeat):
+            log, wl = run([liggghts, "-in", "in.bounce", "-log", "none"], cwd=d)
+            with open(os.path.join(d, "liggghts.out"), "w") as f:
+                f.write(log)
+            lt.append((lg.loop_time(log), wl))
+            _, wd = run([demlab, "run", scene, "--method", "verlet", "--dt", repr(dt),
+                         "--sample", repr(nsteps * dt), "-o", os.path.join(d, "demlab")])
+            with open(os.path.join(d, "demlab", "summary.json")) as f:
+                cost = json.load(f)["cost"]
+            if cost["steps"] != nsteps:
+                sys.exit("run_peers: demlab took %d steps, expected %d" % (cost["steps"], nsteps))
+            ddt.append((cost["wall_s"], wd))
+        for code, times in (("liggghts", lt), ("demlab-verlet", ddt)):
+            loop_s = statistics.median(t[0] for t in times)
+            rows.append({"code": code, "spheres": nb, "steps": nsteps, "dt": dt,
+                         "repeats": repeat, "loop_s": loop_s,
+                         "process_s": statistics.median(t[1] for t in times),
+                         "ns_per_step": 1e9 * loop_s / nsteps,
+                         "ns_per_sphere_step": 1e9 * loop_s / nsteps / nb})
     return rows
 
 
@@ -187,7 +228,7 @@ def write_csv(path, rows):
         w.writerows(rows)
 
 
-def write_md(path, cmd, cases, tim):
+def write_md(path, cmd, cases, unsafe, tim):
     L = ["# demlab against LIGGGHTS: peer_hertz_bounce", "", "Command: `%s`" % cmd]
     for title, ref, acc in cases:
         L += ["", "## " + title, "",
@@ -195,15 +236,25 @@ def write_md(path, cmd, cases, tim):
               "%.12g, max overlap %.10g m." % (ref["t_c"], ref["impact_speed"],
                                               ref["restitution"], ref["max_overlap"]), "",
               "| code | dt | steps | restitution error | max overlap error (rel.) | "
-              "z error at last step (m) | vz error (m/s) | max abs(dz) between codes (m) |",
-              "|---|---|---|---|---|---|---|---|"]
+              "z error at last step (m) | vz error (m/s) | max abs(dz) between codes (m) | "
+              "max abs(dz) to 1-D Verlet, v_{n+1/2} in force | same, predicted v |",
+              "|---|---|---|---|---|---|---|---|---|---|"]
         for r in acc:
-            L.append("| %s | t_c/%g | %d | %.3e | %.3e | %.3e | %.3e | %.2e |" % (
+            L.append("| %s | t_c/%g | %d | %.3e | %.3e | %.3e | %.3e | %.2e | %.2e | %.2e |" % (
                 r["code"], r["ratio"], r["steps"], r["restitution_err"],
                 r["max_overlap_err_rel"], r["final_z_err"], r["final_vz_err"],
-                r["max_dz_between_codes"]))
-    L += ["", "Wall time (dt = t_c/50, no per-step output; loop: LIGGGHTS' `Loop time`, "
-          "demlab's summary.json cost.wall_s; process: the whole command):", "",
+                r["max_dz_between_codes"], r["max_dz_to_half_v_verlet"],
+                r["max_dz_to_predicted_v_verlet"]))
+    r = unsafe
+    L += ["", "## LIGGGHTS with an unsafe neighbour list (undamped, dt = t_c/50)", "",
+          "| code | rebound speed (m/s) | restitution error | max overlap error (rel.) | "
+          "z error at last step (m) |", "|---|---|---|---|---|",
+          "| %s | %.6g | %.3e | %.3e | %.3e |" % (r["code"], r["rebound_speed"],
+                                                r["restitution_err"], r["max_overlap_err_rel"],
+                                                r["final_z_err"])]
+    L += ["", "Wall time (dt = t_c/50, no per-step output, median of %d runs; loop: LIGGGHTS' "
+          "`Loop time`, demlab's summary.json cost.wall_s; process: the whole command):"
+          % tim[0]["repeats"], "",
           "| code | spheres | steps | loop (s) | process (s) | ns per step | ns per sphere-step |",
           "|---|---|---|---|---|---|---|"]
     for r in tim:
@@ -222,6 +273,7 @@ def main():
     ap.add_argument("--ratios", default="20,50,200", help="steps per collision, comma-separated")
     ap.add_argument("--timing-steps", type=int, default=100000)
     ap.add_argument("--timing-n", type=int, default=1000, help="spheres in the many-sphere timing")
+    ap.add_argument("--repeat", type=int, default=3, help="timing runs per code (median)")
     ap.add_argument("--damped", type=float, default=0.9,
                     help="LIGGGHTS coefficientRestitution of the damped case (demlab: tsuji, "
                     "a = -sqrt(5) beta); 1 skips it")
@@ -242,8 +294,8 @@ def main():
         die("--ratios: every ratio must be > 0, got '%s'" % a.ratios)
     if not 0 < a.damped <= 1:
         die("--damped: expected a restitution in (0, 1], got %r" % a.damped)
-    if a.timing_steps < 1 or a.timing_n < 1:
-        die("--timing-steps and --timing-n must be >= 1")
+    if a.timing_steps < 1 or a.timing_n < 1 or a.repeat < 1:
+        die("--timing-steps, --timing-n and --repeat must be >= 1")
     os.makedirs(a.output, exist_ok=True)
     sc = lg.read_scene(SCENE)
     ref = reference(a.demlab, a.output, sc, SCENE, "")
@@ -259,11 +311,13 @@ def main():
                       % (a.damped, lg.tsuji_a(a.damped)), dref,
                       accuracy(a.demlab, liggghts, a.output, sc, dref, ratios, scene, a.damped,
                                tag)))
-    tim = timing(a.demlab, liggghts, a.output, sc, ref, a.timing_steps, [1, a.timing_n])
+    unsafe = neighbour_experiment(a.demlab, liggghts, a.output, sc, ref)
+    tim = timing(a.demlab, liggghts, a.output, sc, ref, a.timing_steps, [1, a.timing_n],
+                 a.repeat)
     write_csv(os.path.join(a.output, "peers.csv"), [r for c in cases for r in c[2]])
     write_csv(os.path.join(a.output, "timing.csv"), tim)
     cmd = "scripts/peers/run_peers.py " + " ".join(sys.argv[1:])
-    write_md(os.path.join(a.output, "peers.md"), cmd.strip(), cases, tim)
+    write_md(os.path.join(a.output, "peers.md"), cmd.strip(), cases, unsafe, tim)
     with open(os.path.join(a.output, "peers.md")) as f:
         print(f.read())
 
