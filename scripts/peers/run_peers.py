@@ -34,8 +34,9 @@ import subprocess
 import sys
 import time
 
-import liggghts_input as lg
-import verlet_variants as vv
+sys.dont_write_bytecode = True  # no __pycache__ in the source tree
+import liggghts_input as lg  # noqa: E402
+import verlet_variants as vv  # noqa: E402
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 SCENE = os.path.join(ROOT, "data", "scenes", "peer_hertz_bounce.toml")
