@@ -30,6 +30,7 @@ struct Args {
     std::string method = "auto";
     double sample = 0;
     bool verify = false;
+    std::string inaccuracy = "error";
 };
 
 nlohmann::json num(double x) {
@@ -102,7 +103,9 @@ nlohmann::json diagnostics_json(const reference::Diagnostics& d) {
             {"boundary_decisions", d.boundary_decisions},
             {"method_switches", d.method_switches},
             {"persistent_contacts", d.persistent_contacts},
-            {"bdf_time", d.bdf_time}};
+            {"bdf_time", d.bdf_time},
+            {"refined_roots", d.refined_roots},
+            {"warnings", d.warnings}};
 }
 
 void run(const Args& a) {
@@ -120,6 +123,8 @@ void run(const Args& a) {
                  : a.method == "bdf" ? reference::Method::bdf
                                      : reference::Method::automatic;
     opt.sample_dt = a.sample;
+    opt.inaccuracy =
+        a.inaccuracy == "warn" ? reference::Inaccuracy::warn : reference::Inaccuracy::error;
     if (a.sample > 0 && a.sample > scene.end_time)
         throw InputError(fmt::format("--sample: {} s exceeds the scene's end_time {} s", a.sample,
                                      scene.end_time));
@@ -148,6 +153,8 @@ void run(const Args& a) {
         summary["estimated_error"] = estimate_json(e, wall);
     }
     write_result(dir, scene, r, summary);
+    for (const std::string& w : report.diagnostics.warnings)
+        fmt::print(stderr, "warning: {}\n", w);
     fmt::print("{}: {} contact episodes, {} events, {} steps, {} rhs evaluations, {:.3g} s -> {}\n",
                scene.name, r.episodes.size(), r.events.size(), r.cost.steps, r.cost.rhs_evals,
                r.cost.wall_s, dir);
@@ -174,6 +181,12 @@ void add_reference_command(CLI::App& app) {
     cmd->add_option("--sample", args->sample, "output sample interval, s (default: the scene's)");
     cmd->add_flag("--verify", args->verify,
                   "also solve at 100x tighter tolerances and report \"estimated_error\"");
+    cmd->add_option("--inaccuracy", args->inaccuracy,
+                    "a quantity the solver cannot deliver to its stated accuracy (1e-10): "
+                    "error (exit 3), or warn (the result, with the message on stderr and in "
+                    "summary.json solver.diagnostics.warnings)")
+        ->check(CLI::IsMember({"error", "warn"}))
+        ->capture_default_str();
     cmd->callback([args] { run(*args); });
 }
 

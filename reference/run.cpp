@@ -127,7 +127,10 @@ std::string Run::name(int i) const {
 void Run::inaccurate(int i, const std::string& what) {
     const std::string msg = fmt::format("contact {}: {} (stated accuracy {:.0e} relative)", name(i),
                                         what, opt_.accuracy);
-    if (opt_.inaccuracy == Inaccuracy::error) sun::fail(msg, where_);
+    if (opt_.inaccuracy == Inaccuracy::error)
+        sun::fail(msg + "; `demlab reference --inaccuracy warn` returns the result with this as a "
+                        "warning",
+                  where_);
     diag_.warnings.push_back(fmt::format("{} at t = {:.9g} s", msg, where_.time()));
 }
 

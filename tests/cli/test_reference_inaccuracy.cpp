@@ -1,0 +1,85 @@
+// `demlab reference` when the solver cannot deliver its stated accuracy: a
+// contact of 3.4e-6 s after 100 s of flight (alpha 1/2 at 1e-3 m/s), whose
+// duration two absolute times in double precision resolve to 6.5e-9 only.
+// By default an error (exit 3, no summary.json), naming the contact and the
+// way out; with --inaccuracy warn the result, with the warning on stderr and
+// in summary.json.
+#include "support.hpp"
+
+#include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+namespace fs = std::filesystem;
+using Catch::Matchers::Contains;
+using demlab::test::run_demlab;
+using demlab::test::slurp;
+
+namespace {
+
+// Danby's sphere (r = 0.01 m, m = 4.18879e-3 kg) against a wall, k = 1e5,
+// alpha 1/2, 0.1 m from the wall at 1e-3 m/s: impact at t = 100 s.
+const char* scene = R"([scene]
+name = "short_contact_late"
+dimension = 2
+end_time = 100.00001
+sample_interval = 50.0
+
+[[body]]
+id = "ball"
+mass = 4.18879e-3
+radius = 0.01
+position = [0.11, 0.0]
+velocity = [-1e-3, 0.0]
+
+[[wall]]
+id = "floor"
+point = [0.0, 0.0]
+normal = [1.0, 0.0]
+
+[[contact]]
+pair = ["ball", "floor"]
+law = "power"
+k = 1e5
+alpha = 0.5
+)";
+
+fs::path write_scene() {
+    const fs::path d = fs::temp_directory_path() / "demlab-test-inaccuracy";
+    fs::remove_all(d);
+    fs::create_directories(d);
+    std::ofstream(d / "scene.toml") << scene;
+    return d;
+}
+
+} // namespace
+
+TEST_CASE("reference: a duration below the stated accuracy is an error unless --inaccuracy warn") {
+    const fs::path d = write_scene();
+    const std::string sc = (d / "scene.toml").string();
+
+    const auto err = run_demlab("reference " + sc + " -o " + (d / "strict").string());
+    INFO(err.output);
+    CHECK(err.status == 3);
+    CHECK_THAT(err.output, Contains("contact ball-floor") && Contains("resolved only to") &&
+                               Contains("--inaccuracy warn"));
+    CHECK_FALSE(fs::exists(d / "strict" / "summary.json"));
+
+    const auto ok =
+        run_demlab("reference " + sc + " --inaccuracy warn -o " + (d / "warn").string());
+    INFO(ok.output);
+    REQUIRE(ok.status == 0);
+    CHECK_THAT(ok.output, Contains("warning: contact ball-floor"));
+    const auto s = nlohmann::json::parse(slurp((d / "warn" / "summary.json").string()));
+    const auto& w = s.at("solver").at("diagnostics").at("warnings");
+    REQUIRE(w.size() == 1);
+    CHECK_THAT(w[0].get<std::string>(), Contains("ball-floor") && Contains("resolved only to"));
+    CHECK(s.at("contacts").size() == 1);
+
+    const auto bad = run_demlab("reference " + sc + " --inaccuracy maybe");
+    CHECK(bad.status == 2);
+    CHECK_THAT(bad.output, Contains("--inaccuracy"));
+}
