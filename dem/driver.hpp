@@ -93,9 +93,9 @@ Result drive(const Sys& sys, St& stepper, State& s, const RunSetup& rs) {
         } catch (const NewtonFailure& f) {
             detail::throw_newton(rs, n, t, f, sys.bodies_in_contact(f.x.data(), f.v.data()));
         }
-        double sum = 0; // non-finite once any component is (or their sum overflows)
+        double sum = 0;
         for (int b = 0; b < nf; ++b)
-            sum += (s.x[b] + s.v[b]).sum();
+            sum += s.x[b].sum() + s.v[b].sum();
         if (!std::isfinite(sum)) detail::throw_blow_up(rs, n, t, sys.ids, s, nf);
 
         tracker.begin_step();
