@@ -12,6 +12,12 @@ namespace demlab::reference {
 enum class Method { adams, bdf, automatic };
 
 /// What a quantity the solver cannot resolve to `Options::accuracy` does.
+/// Revision of the solver's numerics: bumped by every change that moves
+/// reference results (not only the version), so caches of reference results
+/// (`demlab regress`'s) never serve a solution of an older solver.
+/// 2: overlap kept as its own basis, per-contact tolerances, root refinement.
+inline constexpr int solver_revision = 2;
+
 enum class Inaccuracy { error, warn };
 
 struct Options {

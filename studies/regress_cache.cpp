@@ -3,6 +3,7 @@
 // reference once. A file that cannot be read back is recomputed.
 #include "common/output.hpp"
 #include "demlab_version.hpp"
+#include "reference/solver.hpp"
 #include "studies/regress_run.hpp"
 
 #include <fmt/core.h>
@@ -109,8 +110,9 @@ ReferenceData from_json(const Json& j) {
 } // namespace
 
 std::string ReferenceCache::key(const Scene& scene, const ReferenceSettings& s) {
-    std::string text = fmt::format("regress-cache {} demlab {} rtol={} atol={} scene={}",
-                                   cache_format, version, s.rtol, s.atol, definition_hash(scene));
+    std::string text =
+        fmt::format("regress-cache {} demlab {} solver {} rtol={} atol={} scene={}", cache_format,
+                    version, reference::solver_revision, s.rtol, s.atol, definition_hash(scene));
     for (const ContactRecord& c : contact_records(scene))
         text += " | " + c.parameters;
     return fnv1a_hex(text);
