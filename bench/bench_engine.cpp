@@ -117,30 +117,33 @@ Samples hand_loop(const Scene& s) {
     return out;
 }
 
-// The same loop on 3-vectors, with the wall's kinematics as the engine
-// computes them (distance along the normal, in-plane extent test): how much
-// of the engine's gap to hand_loop is the third dimension and the general
-// wall, not the engine's machinery.
-Samples hand_loop_3d(const Scene& s) {
+// The same loop on D-vectors (D = 2: the scene's own dimension; D = 3: the
+// engine's storage), with the wall's kinematics as the engine computes them
+// (distance along the normal, in-plane extent test): how much of the
+// engine's gap to hand_loop is the dimension and the general wall, not the
+// engine's machinery.
+template <class V>
+Samples hand_loop_nd(const Scene& s) {
     const Body& A = s.bodies[0];
     const Wall& W = s.walls[0];
     const Tsuji law = std::get<Tsuji>(s.contacts[0].law);
     const double m = s.contacts[0].m_eff, inv_m = 1.0 / A.mass, r = A.radius;
     const double hw2 = W.half_width * W.half_width;
-    const Vec3 g = s.gravity, p = W.point, nrm = W.normal;
+    constexpr int D = V::RowsAtCompileTime;
+    const V g = s.gravity.head<D>(), p = W.point.head<D>(), nrm = W.normal.head<D>();
     const long n = static_cast<long>(std::ceil(s.end_time / zw_dt - 1e-9));
     const long every = static_cast<long>(std::llround(s.sample_dt / zw_dt));
-    auto accel = [&](const Vec3& x, const Vec3& v) {
-        const Vec3 d = x - p;
+    auto accel = [&](const V& x, const V& v) {
+        const V d = x - p;
         const double dist = d.dot(nrm), ov = r - dist;
-        Vec3 a = g;
+        V a = g;
         if (ov > 0 && (d - dist * nrm).squaredNorm() <= hw2)
             a += (law.force(ov, -v.dot(nrm), m) * inv_m) * nrm;
         return a;
     };
     Samples out;
-    Vec3 x = A.x, v = A.v;
-    Vec3 a = accel(x, v);
+    V x = A.x.head<D>(), v = A.v.head<D>();
+    V a = accel(x, v);
     out.y.push_back(x.y());
     out.vy.push_back(v.y());
     for (long i = 1; i <= n; ++i) {
@@ -155,7 +158,6 @@ Samples hand_loop_3d(const Scene& s) {
     }
     return out;
 }
-
 Result engine_run(const Scene& s) {
     dem::Options opt;
     opt.method = "verlet";
@@ -179,10 +181,11 @@ void BM_zw1_hand_loop(benchmark::State& state) {
     }
 }
 
-void BM_zw1_hand_loop_3d(benchmark::State& state) {
+template <class V>
+void BM_zw1_hand_loop_nd(benchmark::State& state) {
     const Scene s = zw1();
     for (auto _ : state) {
-        Samples h = hand_loop_3d(s);
+        Samples h = hand_loop_nd<V>(s);
         benchmark::DoNotOptimize(h.y.data());
     }
 }
@@ -225,7 +228,9 @@ void register_all() {
         ->Unit(benchmark::kMillisecond);
     benchmark::RegisterBenchmark("BM_zw1_hand_loop", BM_zw1_hand_loop)
         ->Unit(benchmark::kMillisecond);
-    benchmark::RegisterBenchmark("BM_zw1_hand_loop_3d", BM_zw1_hand_loop_3d)
+    benchmark::RegisterBenchmark("BM_zw1_hand_loop_2d", BM_zw1_hand_loop_nd<Eigen::Vector2d>)
+        ->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark("BM_zw1_hand_loop_3d", BM_zw1_hand_loop_nd<Eigen::Vector3d>)
         ->Unit(benchmark::kMillisecond);
     benchmark::RegisterBenchmark("BM_zw1_ratio", BM_zw1_ratio)
         ->Unit(benchmark::kMillisecond)

@@ -71,7 +71,7 @@ bool free_root(double x0, double r, double a, double lo, double hi, bool first, 
 
 } // namespace
 
-void EpisodeTracker::open(Track& tr, int contact, double t, const PairKin& k, double force) {
+void EpisodeTracker::open(Track& tr, int contact, double t, PairObservation k, double force) {
     changed_ = true;
     Episode ep;
     ep.contact = contact;
@@ -135,7 +135,7 @@ void EpisodeTracker::end_episode(Track& tr, double t_sep, double rate) {
     tr.closing = false;
 }
 
-void EpisodeTracker::close(Track& tr, double t, const PairKin& k, double force) {
+void EpisodeTracker::close(Track& tr, double t, PairObservation k, double force) {
     changed_ = true;
     set_max(tr, out_->episodes[static_cast<std::size_t>(tr.episode)]);
     if (finite(force) && finite(tr.force) && tr.force > 0 && force <= 0) {
@@ -156,7 +156,7 @@ void EpisodeTracker::close(Track& tr, double t, const PairKin& k, double force) 
     }
 }
 
-void EpisodeTracker::complete_close(Track& tr, const PairKin* next, bool next_active) {
+void EpisodeTracker::complete_close(Track& tr, const PairObservation* next, bool next_active) {
     const double a = (next && !next_active) ? (next->rate - tr.close_rate) / dt_ : 0.0;
     double tau = 0;
     if (free_root(tr.close_overlap, tr.close_rate, a, -dt_, 0, false, tau))

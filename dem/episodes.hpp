@@ -44,7 +44,7 @@ public:
     /// Did any pair start or end at the step just observed?
     bool changed() const { return changed_; }
 
-    void observe(int contact, double t, const PairKin& k, double force, bool active) {
+    void observe(int contact, double t, PairObservation k, double force, bool active) {
         Track& tr = tracks_[static_cast<std::size_t>(contact)];
         if (tr.closing) complete_close(tr, &k, active);
         if (tr.pending) {
@@ -92,9 +92,9 @@ private:
         double close_t = nan, close_overlap = nan, close_rate = nan;
         double fallback_t = nan, fallback_rate = nan; // Hermite, if no free root
     };
-    void open(Track& tr, int contact, double t, const PairKin& k, double force);
-    void close(Track& tr, double t, const PairKin& k, double force);
-    void complete_close(Track& tr, const PairKin* next, bool next_active);
+    void open(Track& tr, int contact, double t, PairObservation k, double force);
+    void close(Track& tr, double t, PairObservation k, double force);
+    void complete_close(Track& tr, const PairObservation* next, bool next_active);
     void end_episode(Track& tr, double t_sep, double rate);
     void set_max(Track& tr, Episode& ep);
 

@@ -67,25 +67,39 @@ public:
     void reset(const Sys&, const State&) { have_a_ = false; }
     DEMLAB_HOT void step(const Sys& sys, State& s, double dt) {
         const int nf = sys.nfree;
-        if (c_.first != 0) {
-            if (!have_a_) sys.accel(s.x.data(), s.v.data(), a_.data());
-            const double h = c_.first * dt;
-            for (int b = 0; b < nf; ++b)
-                s.v[b] += h * a_[b];
-        }
-        for (int b = 0; b < nf; ++b)
-            s.x[b] += dt * s.v[b];
-        if (c_.last != 0) {
-            const double h = c_.last * dt;
-            for (int b = 0; b < nf; ++b)
-                vp_[b] = s.v[b] + h * a_[b]; // predicted end-of-step velocity
-            sys.accel(s.x.data(), vp_.data(), a_.data());
-            for (int b = 0; b < nf; ++b)
-                s.v[b] += h * a_[b];
-            have_a_ = true; // reused by the next step's first kick
-        } else {
+        Vec3* x = s.x.data();
+        Vec3* v = s.v.data();
+        Vec3* a = a_.data();
+        const double h1 = c_.first * dt, h2 = c_.last * dt;
+        if (c_.first != 0 && !have_a_) sys.accel(x, v, a);
+        if (c_.last == 0) { // kick with the force at the start, then drift
+            for (int b = 0; b < nf; ++b) {
+                v[b] += h1 * a[b];
+                x[b] += dt * v[b];
+            }
             have_a_ = false;
+            return;
         }
+        // Opening kick, drift and the predicted end-of-step velocity in one
+        // pass over the bodies (the same operations in the same order as
+        // three passes: bit-identical), then the force and the closing kick.
+        Vec3* vp = vp_.data();
+        if (c_.first != 0) {
+            for (int b = 0; b < nf; ++b) {
+                v[b] += h1 * a[b];
+                x[b] += dt * v[b];
+                vp[b] = v[b] + h2 * a[b];
+            }
+        } else {
+            for (int b = 0; b < nf; ++b) {
+                x[b] += dt * v[b];
+                vp[b] = v[b] + h2 * a[b];
+            }
+        }
+        sys.accel(x, vp, a);
+        for (int b = 0; b < nf; ++b)
+            v[b] += h2 * a[b];
+        have_a_ = true; // reused by the next step's opening kick
     }
 
 private:

@@ -33,6 +33,14 @@ struct PairKin {
     bool in_range;
 };
 
+/// What the episode tracker reads of a pair at a step: passed by value, so that the
+/// caller's kinematics (normal included) need not be kept in memory.
+struct PairObservation {
+    double overlap;
+    double rate;
+    bool in_range;
+};
+
 /// Body against plane wall; half_width limits the wall to centres whose
 /// in-plane distance from `point` is at most half_width (hw2 = its square,
 /// +inf when unbounded). Past the edge the contact simply ends: edges and
@@ -140,12 +148,13 @@ struct PairList {
         for (const Item& p : items) {
             const PairKin k = p.g.kin(x, v);
             const bool touching = k.overlap > 0 && k.in_range;
+            const PairObservation o{k.overlap, k.rate, k.in_range};
             if constexpr (E == EndRule::force) {
                 const bool need = touching || tracker.active(p.contact);
                 const double F = need ? p.law.force(k.overlap, k.rate, p.m) : 0.0;
-                tracker.observe(p.contact, t, k, F, touching && F > 0);
+                tracker.observe(p.contact, t, o, F, touching && F > 0);
             } else {
-                tracker.observe(p.contact, t, k, nan, touching);
+                tracker.observe(p.contact, t, o, nan, touching);
             }
         }
     }
