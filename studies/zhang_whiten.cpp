@@ -31,7 +31,9 @@ double now() {
     return std::chrono::duration<double>(clock::now().time_since_epoch()).count();
 }
 
-std::shared_ptr<const table::TableSet> tables_for(const Scene& scene, const Run& run,
+// The study's options (table step of the run, accuracy, cache) as the plan
+// of studies::tables_for.
+std::shared_ptr<const table::TableSet> run_tables(const Scene& scene, const Run& run,
                                                   const Options& opt) {
     reference::TablePlan plan;
     plan.table_dt = run.table_dt;
@@ -82,7 +84,7 @@ void measure(Run& run, const Example& ex, const Options& opt) {
         eo.dt = run.dt;
         eo.table_warnings = false; // collected in run.warnings
         if (is_table_method(run.method)) {
-            eo.tables = tables_for(ex.scene, run, opt);
+            eo.tables = run_tables(ex.scene, run, opt);
             record_tables(run, *eo.tables);
             run.warnings =
                 dem::check_tables(ex.scene, run.dt, *eo.tables, dem::table_uses_curves(run.method));
