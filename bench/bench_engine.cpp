@@ -13,6 +13,10 @@
 //    (same Tsuji force function, same samples every 0.01 s, no episode
 //    tracking). BM_zw1_ratio times both inside each iteration and reports
 //    "ratio" = engine / hand loop, and "max_diff" between their samples.
+//    BM_zw1_hand_loop_2d/_3d: the same loop on 2- and 3-vectors. One
+//    process's ratio is not evidence on a shared VM (it has two modes):
+//    scripts/bench-zw1 runs it over several processes and counts
+//    instructions per step.
 #include "bench_scenes.hpp"
 #include "common/errors.hpp"
 #include "common/geometry.hpp"
