@@ -22,6 +22,20 @@ enum class EndRule { overlap, force };
 inline double spow(double x, double p) {
     return std::copysign(std::pow(std::abs(x), p), x);
 }
+/// spow(x, 1.5), spow(x, 0.25) and spow(x, 0.5) from square roots: the
+/// fixed exponents of the Tsuji and Kuwabara-Kono laws, as accurate as pow
+/// (within an ulp) and about five times cheaper (measured: verlet with the
+/// Tsuji law, 41 -> 21 ns per contact-step; docs/schemes.md).
+inline double spow15(double x) {
+    const double a = std::abs(x);
+    return std::copysign(a * std::sqrt(a), x);
+}
+inline double spow025(double x) {
+    return std::copysign(std::sqrt(std::sqrt(std::abs(x))), x);
+}
+inline double spow05(double x) {
+    return std::copysign(std::sqrt(std::abs(x)), x);
+}
 
 /// Linear spring-dashpot: F = k x + c v.
 struct Linear {
@@ -60,18 +74,16 @@ struct Tsuji {
     double a = 0; // dimensionless damping
     EndRule end = EndRule::overlap;
     double force(double x, double v, double m) const {
-        return k * spow(x, 1.5) + a * std::sqrt(m * k) * spow(x, 0.25) * v;
+        return k * spow15(x) + a * std::sqrt(m * k) * spow025(x) * v;
     }
-    double elastic(double x) const { return k * spow(x, 1.5); }
+    double elastic(double x) const { return k * spow15(x); }
     double energy(double x) const { return 0.4 * k * std::pow(std::abs(x), 2.5); }
     double dforce_dx(double x, double v, double m) const {
         double ax = std::abs(x);
         return 1.5 * k * std::sqrt(ax) +
                (ax > 0 ? 0.25 * a * std::sqrt(m * k) * std::pow(ax, -0.75) * v : 0.0);
     }
-    double dforce_dv(double x, double, double m) const {
-        return a * std::sqrt(m * k) * spow(x, 0.25);
-    }
+    double dforce_dv(double x, double, double m) const { return a * std::sqrt(m * k) * spow025(x); }
     bool damped() const { return a != 0; }
 };
 
@@ -82,15 +94,15 @@ struct KuwabaraKono {
     double c = 0;
     EndRule end = EndRule::overlap;
     double force(double x, double v, double /*m*/) const {
-        return k * spow(x, 1.5) + c * spow(x, 0.5) * v;
+        return k * spow15(x) + c * spow05(x) * v;
     }
-    double elastic(double x) const { return k * spow(x, 1.5); }
+    double elastic(double x) const { return k * spow15(x); }
     double energy(double x) const { return 0.4 * k * std::pow(std::abs(x), 2.5); }
     double dforce_dx(double x, double v, double /*m*/) const {
         double ax = std::abs(x);
         return 1.5 * k * std::sqrt(ax) + (ax > 0 ? 0.5 * c * v / std::sqrt(ax) : 0.0);
     }
-    double dforce_dv(double x, double, double) const { return c * spow(x, 0.5); }
+    double dforce_dv(double x, double, double) const { return c * spow05(x); }
     bool damped() const { return c != 0; }
 };
 

@@ -16,7 +16,9 @@ enum class Method { adams, bdf, automatic };
 /// reference results (not only the version), so caches of reference results
 /// (`demlab regress`'s) never serve a solution of an older solver.
 /// 2: overlap kept as its own basis, per-contact tolerances, root refinement.
-inline constexpr int solver_revision = 2;
+/// 3: the Tsuji and Kuwabara-Kono forces from square roots, not pow (results
+///    move at rounding level).
+inline constexpr int solver_revision = 3;
 
 enum class Inaccuracy { error, warn };
 

@@ -22,6 +22,8 @@ json cache_key(const Scene& s, const reference::Options& o) {
             {"method", static_cast<int>(o.method)},
             {"max_norm", o.max_norm},
             {"sample_dt", o.sample_dt},
+            // a newer solver's references (and their cost) replace an older one's
+            {"solver_revision", reference::solver_revision},
             {"format", 1}};
 }
 

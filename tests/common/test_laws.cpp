@@ -107,3 +107,29 @@ TEST_CASE("spow extension: odd, continuous through zero, exact for x > 0") {
             law);
     }
 }
+
+TEST_CASE("spow15, spow025, spow05 (square roots) agree with pow to 2 ulp and are odd") {
+    // The Tsuji and Kuwabara-Kono forces use these instead of pow; they must
+    // be as accurate. Swept over 1e-300 .. 3e200 (where x^1.5 is finite), a
+    // point per decade, both signs.
+    const auto ulps = [](double a, double b) {
+        return std::abs(a - b) / (std::nextafter(std::abs(b), INFINITY) - std::abs(b));
+    };
+    double worst15 = 0, worst025 = 0, worst05 = 0;
+    for (int i = 0; i <= 500; ++i) {
+        const double x = std::pow(10.0, -300.0 + i) * (1.0 + 0.37 * (i % 7));
+        CAPTURE(x);
+        worst15 = std::max(worst15, ulps(spow15(x), std::pow(x, 1.5)));
+        worst025 = std::max(worst025, ulps(spow025(x), std::pow(x, 0.25)));
+        worst05 = std::max(worst05, ulps(spow05(x), std::pow(x, 0.5)));
+        CHECK(spow15(-x) == -spow15(x));
+        CHECK(spow025(-x) == -spow025(x));
+        CHECK(spow05(-x) == -spow05(x));
+    }
+    INFO("worst ulps: 1.5 " << worst15 << ", 0.25 " << worst025 << ", 0.5 " << worst05);
+    CHECK(worst15 <= 2);
+    CHECK(worst025 <= 2);
+    CHECK(worst05 <= 2);
+    CHECK(spow15(0.0) == 0);
+    CHECK(spow025(0.0) == 0);
+}
