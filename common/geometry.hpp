@@ -2,6 +2,7 @@
 #pragma once
 #include "common/scene.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace demlab {
@@ -31,14 +32,25 @@ inline Kinematics sphere_wall(const Vec3& xa, const Vec3& va, double ra, const W
     return {ra - dist, -va.dot(w.normal), w.normal};
 }
 
+/// a b / (a + b), the effective mass or radius of a pair (an infinite one
+/// counts as absent). While a b and a + b are normal doubles this is the
+/// plain formula; otherwise (masses near 1e300 or 1e-300) the same value as
+/// lo / (1 + lo/hi), which forms no product: 1 + lo/hi is in [1, 2], so the
+/// result neither overflows nor underflows unless the smaller value is
+/// within a factor 2 of the double range's end.
+inline double harmonic_pair(double a, double b) {
+    if (std::isinf(a)) return b;
+    if (std::isinf(b)) return a;
+    const double p = a * b, s = a + b;
+    if (std::isnormal(p) && std::isfinite(s)) return p / s;
+    const double lo = std::min(a, b), hi = std::max(a, b);
+    return lo / (1 + lo / hi);
+}
 inline double effective_mass(double ma, double mb) {
-    if (std::isinf(ma)) return mb;
-    if (std::isinf(mb)) return ma;
-    return ma * mb / (ma + mb);
+    return harmonic_pair(ma, mb);
 }
 inline double effective_radius(double ra, double rb) {
-    if (std::isinf(rb)) return ra;
-    return ra * rb / (ra + rb);
+    return harmonic_pair(ra, rb);
 }
 
 } // namespace demlab

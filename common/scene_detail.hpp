@@ -21,7 +21,8 @@ std::string closest(std::string_view word, std::span<const std::string_view> can
 
 /// A [[contact]] table as written, before its ids are resolved.
 struct ContactDecl {
-    long line = 0; // line of the [[contact]] header
+    long line = 0;       // line of the [[contact]] header
+    std::string context; // how messages name it: [[contact]] A-B, or #N while an id is unknown
     // exactly one of pair / rule is set
     std::optional<std::pair<std::string, std::string>> pair;
     long pair_line = 0;

@@ -6,10 +6,12 @@
 #include "common/law_registry.hpp"
 #include "common/scene.hpp"
 #include "common/scene_detail.hpp"
+#include "common/scene_values.hpp"
 
 #include <fmt/core.h>
 #include <toml++/toml.h>
 
+#include <algorithm>
 #include <array>
 #include <cerrno>
 #include <cmath>
@@ -17,6 +19,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <numbers>
 #include <sstream>
@@ -24,20 +27,11 @@
 namespace demlab {
 namespace {
 using scene_detail::fail;
+using scene_detail::shown;
 using Keys = std::span<const std::string_view>;
 
 long line_of(const toml::node& n) {
     return static_cast<long>(n.source().begin.line);
-}
-
-std::string shown(const toml::node& n) {
-    if (auto s = n.value_exact<std::string>()) return fmt::format("the string \"{}\"", *s);
-    if (auto i = n.value_exact<std::int64_t>()) return fmt::format("the integer {}", *i);
-    if (auto d = n.value_exact<double>()) return fmt::format("{}", *d);
-    if (auto b = n.value_exact<bool>()) return *b ? "true" : "false";
-    if (auto a = n.as_array()) return fmt::format("an array of {} element(s)", a->size());
-    if (n.is_table()) return "a table";
-    return "a date/time";
 }
 
 std::string joined(Keys keys) {
@@ -95,15 +89,25 @@ public:
         const toml::node* n = find(key);
         if (!n) return std::nullopt;
         if (!n->is_number()) bad(key, expected);
-        double x = *n->value<double>();
-        if (std::isnan(x) || (std::isinf(x) && !(allow_inf && x > 0))) bad(key, expected);
+        std::optional<double> x = scene_detail::exact_double(*n);
+        if (!x) bad(key, fmt::format("{}, {}", expected, scene_detail::exact_integer_rule));
+        if (std::isnan(*x) || (std::isinf(*x) && !(allow_inf && *x > 0))) bad(key, expected);
         return x;
+    }
+    /// A number that must be > 0: also a normal double (>= 2.2e-308), since
+    /// a subnormal mass or radius has an infinite reciprocal.
+    void check_positive(std::string_view key, double x, const std::string& expected) const {
+        if (!(x > 0)) bad(key, expected);
+        if (x < std::numeric_limits<double>::min())
+            bad(key, fmt::format("{}, at least {} (a subnormal number is too small to compute "
+                                 "with)",
+                                 expected, std::numeric_limits<double>::min()));
     }
     double positive(std::string_view key, const std::string& unit, bool allow_inf = false) const {
         std::string expected = fmt::format("a number > 0 ({}){}", unit, allow_inf ? " or inf" : "");
         std::optional<double> x = number(key, expected, allow_inf);
         if (!x) missing(key, expected);
-        if (!(*x > 0)) bad(key, expected);
+        check_positive(key, *x, expected);
         return *x;
     }
     std::optional<std::string> string(std::string_view key, const std::string& expected) const {
@@ -128,10 +132,14 @@ public:
         Vec3 v = Vec3::Zero();
         for (int i = 0; i < dim; ++i) {
             const toml::node& e = *a->get(static_cast<std::size_t>(i));
-            if (!e.is_number() || !std::isfinite(*e.value<double>()))
-                fail_at(key, fmt::format("expected {}, got {} as element {}", expected, shown(e),
-                                         i + 1));
-            v[i] = *e.value<double>();
+            std::optional<double> x = scene_detail::exact_double(e);
+            if (e.is_integer() && !x)
+                fail_at(key, fmt::format("element {} is {}; expected a number {}", i + 1, shown(e),
+                                         scene_detail::exact_integer_rule));
+            if (!x || !std::isfinite(*x))
+                fail_at(key,
+                        fmt::format("element {} is {}; expected {}", i + 1, shown(e), expected));
+            v[i] = *x;
         }
         return v;
     }
@@ -168,11 +176,20 @@ std::vector<const toml::table*> tables(const std::string& source, const toml::ta
 }
 
 // `[[body]] "A"` when the table has a string id, `[[contact]] A-B` for a
-// pair, `[[contact]] rule "..."`, or `[[body]] #2` otherwise.
-std::string context_of(const toml::table& t, std::string_view kind, std::size_t index) {
+// pair of bodies or walls of the scene, `[[contact]] rule "..."`, or
+// `[[contact]] #2` otherwise (so that a message never names as a pair
+// bodies that are not in the scene).
+std::string context_of(const toml::table& t, std::string_view kind, std::size_t index,
+                       const scene_detail::Draft* draft = nullptr) {
     auto first = t["pair"][0].value_exact<std::string>();
     auto second = t["pair"][1].value_exact<std::string>();
-    if (first && second) return fmt::format("[[{}]] {}-{}", kind, *first, *second);
+    auto known = [&](const std::string& id) {
+        const Scene& s = draft->scene;
+        return std::any_of(s.bodies.begin(), s.bodies.end(), [&](auto& b) { return b.id == id; }) ||
+               std::any_of(s.walls.begin(), s.walls.end(), [&](auto& w) { return w.id == id; });
+    };
+    if (first && second && draft && known(*first) && known(*second))
+        return fmt::format("[[{}]] {}-{}", kind, *first, *second);
     if (auto rule = t["rule"].value_exact<std::string>())
         return fmt::format("[[{}]] rule \"{}\"", kind, *rule);
     if (auto id = t["id"].value_exact<std::string>())
@@ -196,11 +213,16 @@ void read_header(const std::string& source, const toml::table& root, Scene& s) {
         fail(source, line_of(*n), fmt::format("key 'scene': expected a table, got {}", shown(*n)));
     Reader r(source, *n->as_table(), "[scene]");
     r.allow_only(scene_keys);
-    if (auto name = r.string("name", "a non-empty string")) {
-        if (name->empty()) r.bad("name", "a non-empty string");
+    // The name becomes a folder name (out/NAME-run-METHOD), so it must be
+    // one safe path component; the file stem, which the user did not write
+    // as a name, is made safe instead.
+    const std::string name_rule = fmt::format("a name of {}", scene_detail::safe_name_rule);
+    if (auto name = r.string("name", name_rule)) {
+        if (!scene_detail::is_safe_name(*name))
+            r.bad("name", fmt::format("{} (it names the output folders)", name_rule));
         s.name = *name;
     } else {
-        s.name = std::filesystem::path(source).stem().string();
+        s.name = scene_detail::safe_name_from(std::filesystem::path(source).stem().string());
     }
     const toml::node* d = r.find("dimension");
     if (!d) r.missing("dimension", "the integer 2 or 3");
@@ -233,6 +255,14 @@ void read_body(const std::string& source, const toml::table& t, std::size_t inde
         double rho = r.positive("density", "kg/m^3");
         if (fixed) r.fail_at("density", "a body with fixed = true takes no density");
         b.mass = rho * 4.0 / 3.0 * std::numbers::pi * b.radius * b.radius * b.radius;
+        if (!std::isnormal(b.mass))
+            r.fail_at("density",
+                      fmt::format("density {} kg/m^3 and radius {} m (line {}) give a mass "
+                                  "4/3 pi radius^3 density of {} kg; expected a mass from {} to "
+                                  "{} kg (a finite, normal double)",
+                                  rho, b.radius, r.line("radius"), b.mass,
+                                  std::numeric_limits<double>::min(),
+                                  std::numeric_limits<double>::max()));
     } else if (!fixed) {
         r.missing("mass", "kg > 0 or inf; or 'density' in kg/m^3, or fixed = true");
     }
@@ -259,9 +289,13 @@ void read_wall(const std::string& source, const toml::table& t, std::size_t inde
     if (!p) r.missing("point", vec + ", m");
     std::optional<Vec3> n = r.vector("normal", s.dimension, "unit vector");
     if (!n) r.missing("normal", vec);
-    if (n->norm() == 0) r.fail_at("normal", "expected a non-zero vector, got zero");
+    // Scaled by its largest |component| first: norm() of 1e-300 components
+    // underflows to 0 (and of 1e300 ones overflows), the scaled vector's is
+    // in [1, sqrt 3].
+    const double scale = n->cwiseAbs().maxCoeff();
+    if (scale == 0) r.fail_at("normal", "expected a non-zero vector, got all components 0");
     w.point = *p;
-    w.normal = n->normalized();
+    w.normal = (*n / scale).normalized();
     if (r.has("half_width")) w.half_width = r.positive("half_width", "m");
     s.walls.push_back(w);
     draft.wall_line.push_back(r.line());
@@ -269,9 +303,10 @@ void read_wall(const std::string& source, const toml::table& t, std::size_t inde
 
 void read_contact(const std::string& source, const toml::table& t, std::size_t index,
                   scene_detail::Draft& draft) {
-    Reader r(source, t, context_of(t, "contact", index));
+    Reader r(source, t, context_of(t, "contact", index, &draft));
     scene_detail::ContactDecl c;
     c.line = r.line();
+    c.context = r.context();
     std::optional<std::string> law = r.string("law", "a law name");
     if (!law) r.missing("law", "one of " + law_names());
     const LawInfo* info = find_law(*law);
@@ -295,8 +330,11 @@ void read_contact(const std::string& source, const toml::table& t, std::size_t i
     if (auto* n = r.find("pair")) {
         const std::string expected = "an array of two ids, e.g. [\"A\", \"B\"]";
         const toml::array* a = n->as_array();
-        if (!a || a->size() != 2 || !(*a)[0].is_string() || !(*a)[1].is_string())
-            r.bad("pair", expected);
+        if (!a || a->size() != 2) r.bad("pair", expected);
+        for (std::size_t i = 0; i < 2; ++i)
+            if (!(*a)[i].is_string())
+                r.fail_at("pair", fmt::format("element {} is {}; expected {}", i + 1,
+                                              shown((*a)[i]), expected));
         c.pair = {*(*a)[0].value<std::string>(), *(*a)[1].value<std::string>()};
         c.pair_line = r.line("pair");
         if (r.has("wall")) r.fail_at("wall", "'wall' goes with rule = \"bodies-with-wall\" only");
@@ -336,7 +374,8 @@ void read_contact(const std::string& source, const toml::table& t, std::size_t i
         std::optional<double> x = r.number(p.name, expected);
         if (!x && !p.default_value)
             r.missing(p.name, fmt::format("{}, {}", p.description, expected));
-        if (x && !(p.positive ? *x > 0 : *x >= 0)) r.bad(p.name, expected);
+        if (x && p.positive) r.check_positive(p.name, *x, expected);
+        if (x && !p.positive && !(*x >= 0)) r.bad(p.name, expected);
         params[std::string(p.name)] = x ? *x : *p.default_value;
     }
 
@@ -344,7 +383,8 @@ void read_contact(const std::string& source, const toml::table& t, std::size_t i
     if (r.has("restitution")) {
         const std::string expected = "a number in (0, 1]";
         double e = *r.number("restitution", expected);
-        if (!(e > 0 && e <= 1)) r.bad("restitution", expected);
+        if (!(e <= 1)) r.bad("restitution", expected);
+        r.check_positive("restitution", e, expected);
         if (!damping)
             r.fail_at("restitution",
                       fmt::format("law \"{}\" has no damping parameter to calibrate; use a "

@@ -8,6 +8,8 @@
 #include <fmt/core.h>
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <map>
 #include <set>
 #include <tuple>
@@ -113,6 +115,19 @@ struct Resolver {
         return it->second;
     }
 
+    // The effective mass or radius of a body pair, a b / (a + b), is a
+    // normal double whenever both inputs are (geometry.hpp), unless the
+    // smaller is within a factor 2 of the smallest normal double.
+    void check_effective(const ContactDecl& c, std::string_view what, std::string_view unit,
+                         double value, const Body& A, const Body& B, double a, double b) const {
+        if (std::isnormal(value)) return;
+        fail(src, c.pair ? c.pair_line : c.rule_line,
+             fmt::format("{}: bodies \"{}\" ({} {} {}) and \"{}\" ({} {} {}) give an effective "
+                         "{} a b / (a + b) of {} {}; expected a normal double (at least {} {})",
+                         c.context, A.id, what, a, unit, B.id, what, b, unit, what, value, unit,
+                         std::numeric_limits<double>::min(), unit));
+    }
+
     Contact make(const ContactDecl& c, int a, int b, bool wall) const {
         const Scene& s = d.scene;
         Contact out;
@@ -126,12 +141,17 @@ struct Resolver {
         const Body& A = s.bodies[a];
         out.m_eff = wall ? A.mass : effective_mass(A.mass, s.bodies[b].mass);
         out.r_eff = wall ? A.radius : effective_radius(A.radius, s.bodies[b].radius);
+        if (!wall) {
+            check_effective(c, "mass", "kg", out.m_eff, A, s.bodies[b], A.mass, s.bodies[b].mass);
+            check_effective(c, "radius", "m", out.r_eff, A, s.bodies[b], A.radius,
+                            s.bodies[b].radius);
+        }
         return out;
     }
 
     // A pair written as pair = ["X", "Y"].
     void explicit_pair(const ContactDecl& c, std::vector<std::pair<PairKey, Contact>>& out) {
-        const std::string ctx = fmt::format("[[contact]] {}-{}", c.pair->first, c.pair->second);
+        const std::string& ctx = c.context;
         auto [i, iw] = lookup(c.pair->first, c.pair_line, "pair", ctx);
         auto [j, jw] = lookup(c.pair->second, c.pair_line, "pair", ctx);
         const Scene& s = d.scene;

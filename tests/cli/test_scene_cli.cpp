@@ -5,11 +5,14 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+
 #include <cmath>
 #include <filesystem>
 #include <fmt/core.h>
 #include <set>
 #include <string>
+#include <unistd.h>
 #include <vector>
 
 using demlab::test::run_demlab;
@@ -21,6 +24,7 @@ struct InvalidCase {
     const char* file; // in tests/data/invalid/, without .toml
     int line;         // the line the message must point to
     std::vector<std::string> fragments;
+    std::vector<std::string> absent = {}; // misleading text the message must not contain
 };
 
 // One small file per error; the fragments name the key and what was expected.
@@ -29,22 +33,58 @@ const std::vector<InvalidCase> invalid_cases = {
     {"wrong_type_mass", 10, {"key 'mass'", "expected a number > 0", "got the string \"1.0\""}},
     {"wrong_type_fixed", 13, {"key 'fixed'", "expected true or false"}},
     {"vector_length", 12, {"key 'position'", "array of 2", "got an array of 3"}},
-    {"non_finite_radius", 11, {"key 'radius'", "expected a number > 0 (m)", "got inf"}},
-    {"nan_velocity", 13, {"key 'velocity'", "finite numbers", "got nan"}},
-    {"mass_negative", 10, {"key 'mass'", "> 0 (kg) or inf", "got -1"}},
-    {"radius_zero", 11, {"key 'radius'", "> 0", "got 0"}},
-    {"stiffness_zero", 22, {"key 'k'", "> 0 (N/m^1.5)", "got 0"}},
+    {"non_finite_radius", 11, {"key 'radius'", "expected a number > 0 (m)", "got the float inf"}},
+    {"nan_velocity", 13, {"key 'velocity'", "element 2 is the float nan", "finite numbers"}},
+    {"mass_negative", 10, {"key 'mass'", "> 0 (kg) or inf", "got the float -1.0"}},
+    {"radius_zero", 11, {"key 'radius'", "> 0", "got the float 0.0"}},
+    {"radius_subnormal",
+     11,
+     {"key 'radius'", "at least 2.2250738585072014e-308", "subnormal", "got the float 1e-310"}},
+    {"stiffness_zero", 22, {"key 'k'", "> 0 (N/m^1.5)", "got the float 0.0"}},
+    // numbers that do not convert to a double
+    {"integer_beyond_2p53_mass",
+     10,
+     {"key 'mass'", "exactly representable as a double", "2^53",
+      "got the integer 9007199254740993"}},
+    {"integer_beyond_2p53_velocity",
+     13,
+     {"key 'velocity'", "element 2 is the integer -10000000000000000",
+      "exactly representable as a double", "e.g. 1e16"}},
+    {"integer_min_position",
+     12,
+     {"key 'position'", "element 1 is the integer -9223372036854775808", "2^53"}},
+    {"integer_beyond_2p53_stiffness",
+     22,
+     {"key 'k'", "exactly representable", "got the integer 10000000000000000"}},
+    // derived values
+    {"density_overflow",
+     10,
+     {"[[body]] \"A\"", "key 'density'", "density 1e+308 kg/m^3 and radius 10 m (line 11)",
+      "mass 4/3 pi radius^3 density of inf kg", "a finite, normal double"}},
+    {"density_underflow",
+     10,
+     {"key 'density'", "density 1e-300 kg/m^3 and radius 1e-10 m", "of 0 kg"}},
+    {"effective_mass_subnormal",
+     20,
+     {"[[contact]] A-B", "bodies \"A\" (mass 2.3e-308 kg) and \"B\" (mass 2.3e-308 kg)",
+      "effective mass a b / (a + b) of 1.15e-308 kg", "a normal double"}},
+    {"effective_radius_subnormal",
+     20,
+     {"[[contact]] A-B", "(radius 3e-308 m)", "effective radius a b / (a + b) of 1.5", "e-308 m"}},
     {"sample_interval_zero", 5, {"[scene]", "key 'sample_interval'", "> 0 (s)"}},
-    {"end_time_negative", 4, {"[scene]", "key 'end_time'", "> 0 (s)", "got -1"}},
-    {"restitution_above_one", 23, {"key 'restitution'", "in (0, 1]", "got 1.2"}},
-    {"restitution_zero", 23, {"key 'restitution'", "in (0, 1]", "got 0"}},
+    {"end_time_negative", 4, {"[scene]", "key 'end_time'", "> 0 (s)", "got the float -1.0"}},
+    {"restitution_above_one", 23, {"key 'restitution'", "in (0, 1]", "got the float 1.2"}},
+    {"restitution_zero", 23, {"key 'restitution'", "in (0, 1]", "got the float 0.0"}},
     {"damping_and_restitution", 24, {"key 'restitution'", "either 'c' (line 23)", "not both"}},
     {"restitution_elastic_law", 23, {"key 'restitution'", "\"hertz\" has no damping parameter"}},
     {"impact_speed_alone", 24, {"key 'impact_speed'", "with 'restitution' only"}},
     {"duplicate_id", 14, {"key 'id'", "duplicate id \"A\"", "first used on line 8"}},
     {"duplicate_wall_id", 14, {"[[wall]] \"A\"", "duplicate id \"A\""}},
     {"duplicate_pair", 25, {"key 'pair'", "A-floor declared twice", "first on line 20"}},
-    {"unknown_id_in_pair", 20, {"key 'pair'", "unknown id \"flor\"", "did you mean \"floor\"?"}},
+    {"unknown_id_in_pair",
+     20,
+     {"[[contact]] #1: key 'pair'", "unknown id \"flor\"", "did you mean \"floor\"?"},
+     {"A-flor"}},
     {"unknown_law",
      21,
      {"key 'law'", "unknown law \"hretz\"", "did you mean \"hertz\"?",
@@ -67,7 +107,23 @@ const std::vector<InvalidCase> invalid_cases = {
     {"mass_and_density", 13, {"key 'density'", "either 'mass' or 'density'"}},
     {"toml_syntax", 9, {"not valid TOML"}},
     {"dimension_four", 3, {"key 'dimension'", "the integer 2 or 3", "got the integer 4"}},
-    {"zero_normal", 17, {"[[wall]] \"floor\"", "key 'normal'", "non-zero"}},
+    {"dimension_float",
+     3,
+     {"key 'dimension'", "expected the integer 2 or 3, got the float 2.0"},
+     {"got 2\n"}},
+    {"zero_normal", 17, {"[[wall]] \"floor\"", "key 'normal'", "non-zero", "all components 0"}},
+    {"pair_of_integers",
+     20,
+     {"key 'pair'", "element 1 is the integer 1", "an array of two ids"},
+     {"got an array of 2 element(s)"}},
+    // a message names only bodies and walls of the scene (unknown ids as unknown)
+    {"unknown_ids_bad_law", 21, {"[[contact]] #1: key 'law'", "unknown law \"hretz\""}, {"X-Y"}},
+    // scene names: one safe path component
+    {"name_escape",
+     6,
+     {"[scene]", "key 'name'", "letters (a-z, A-Z), digits, '_', '-' or '.'",
+      "not starting with '.'", "got the string \"../../escaped\""}},
+    {"name_nul", 6, {"key 'name'", "got the string \"x\\u0000y\""}},
 };
 
 std::string invalid_path(const std::string& name) {
@@ -95,6 +151,8 @@ TEST_CASE("every invalid scene exits 2 with FILE:LINE: and its message") {
               std::string::npos);
         for (const auto& f : c.fragments)
             CHECK(r.output.find(f) != std::string::npos);
+        for (const auto& f : c.absent)
+            CHECK(r.output.find(f) == std::string::npos);
         CHECK(r.output.find("internal error") == std::string::npos);
     }
 }
@@ -107,6 +165,35 @@ TEST_CASE("every file in tests/data/invalid/ has its expected message above") {
         if (e.path().extension() == ".toml") present.insert(e.path().stem().string());
     CHECK(listed == present);
     CHECK(present.size() >= 15);
+}
+
+TEST_CASE("a scene named \"../../escaped\" is refused and nothing is written") {
+    // Run from a fresh folder two levels deep: the default output folder
+    // out/NAME-run-METHOD would have been ../escaped-run-verlet before.
+    namespace fs = std::filesystem;
+    const fs::path root =
+        fs::temp_directory_path() / fmt::format("demlab-test-name-{}", ::getpid());
+    fs::remove_all(root);
+    fs::create_directories(root / "a" / "b");
+    const fs::path cwd = fs::current_path();
+    fs::current_path(root / "a" / "b");
+    const std::string scene = invalid_path("name_escape");
+    std::vector<demlab::test::CommandResult> results = {
+        run_demlab("run " + scene + " --method verlet --dt 1e-4"), run_demlab("reference " + scene),
+        run_demlab("tradeoff " + scene),
+        run_demlab("run " + invalid_path("name_nul") + " --method verlet --dt 1e-4")};
+    fs::current_path(cwd);
+    for (const auto& r : results) {
+        CAPTURE(r.output);
+        CHECK(r.status == 2);
+        CHECK(r.output.find("key 'name'") != std::string::npos);
+    }
+    std::vector<std::string> left;
+    for (const auto& e : fs::recursive_directory_iterator(root))
+        left.push_back(fs::relative(e.path(), root).string());
+    std::sort(left.begin(), left.end());
+    CHECK(left == std::vector<std::string>{"a", "a/b"});
+    fs::remove_all(root);
 }
 
 TEST_CASE("scene check accepts all bundled scenes in one call") {
