@@ -1,6 +1,8 @@
 // libFuzzer target: the scene reader either returns a valid Scene or throws
 // InputError. Anything else (a crash, another exception, a sanitizer
-// report) is a bug.
+// report) is a bug, and so is an accepted scene that is not usable: a
+// non-finite, zero or subnormal size, mass or derived value, a wall normal
+// that is not a unit vector, or a name that is not one safe path component.
 #include "common/errors.hpp"
 #include "common/scene.hpp"
 
@@ -9,17 +11,40 @@
 #include <cstdlib>
 #include <string>
 
+namespace {
+// A positive value the solvers can divide by: finite and not subnormal.
+bool usable(double x) {
+    return std::isnormal(x) && x > 0;
+}
+
+// The reader's rule, restated independently (docs/scene-format.md).
+bool safe_name(const std::string& s) {
+    if (s.empty() || s.size() > 100 || s[0] == '.') return false;
+    for (char c : s)
+        if (!((c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+              c == '_' || c == '-' || c == '.'))
+            return false;
+    return true;
+}
+} // namespace
+
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     const std::string text(reinterpret_cast<const char*>(data), size);
     try {
         demlab::Scene s = demlab::parse_scene(text, "fuzz.toml");
-        // What the reader accepts must be usable: finite, positive sizes.
-        if (!(s.end_time > 0) || !(s.sample_dt > 0)) std::abort();
+        if (!usable(s.end_time) || !usable(s.sample_dt) || !s.gravity.allFinite()) std::abort();
+        if (s.dimension != 2 && s.dimension != 3) std::abort();
+        if (!safe_name(s.name)) std::abort();
         for (const auto& b : s.bodies)
-            if (!(b.radius > 0) || !(b.mass > 0) || !b.x.allFinite() || !b.v.allFinite())
+            if (!usable(b.radius) || !(usable(b.mass) || b.fixed()) || !b.x.allFinite() ||
+                !b.v.allFinite())
+                std::abort();
+        for (const auto& w : s.walls)
+            if (!w.point.allFinite() || !(std::abs(w.normal.norm() - 1) < 1e-12) ||
+                !(w.half_width > 0))
                 std::abort();
         for (const auto& c : s.contacts)
-            if (!(c.m_eff > 0) || !std::isfinite(c.m_eff)) std::abort();
+            if (!usable(c.m_eff) || !usable(c.r_eff)) std::abort();
     } catch (const demlab::InputError&) {
     }
     return 0;
