@@ -11,6 +11,7 @@
 #include "common/errors.hpp"
 #include "common/law_registry.hpp"
 #include "common/output.hpp"
+#include "common/output_folder.hpp"
 #include "common/scene.hpp"
 #include "common/score.hpp"
 #include "dem/engine.hpp"
@@ -146,6 +147,7 @@ void run(const Args& a) {
     const Scene scene =
         calibrated(scene0, a.reference.empty() ? nullptr : &ref_summary, calibration);
     const std::string dir = a.dir.empty() ? "out/" + scene.name + "-run-" + a.method : a.dir;
+    check_output_folder(dir, "-o");
 
     // The table methods read pre-integrated tables: found in (or built into)
     // the cache folder before the run; their cost is reported apart.

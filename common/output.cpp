@@ -2,40 +2,47 @@
 #include "common/output.hpp"
 
 #include "common/errors.hpp"
+#include "common/output_folder.hpp"
 
 #include <fmt/core.h>
 #include <nlohmann/json.hpp>
 
+#include <atomic>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
-#include <filesystem>
-#include <fstream>
+#include <fcntl.h>
 #include <unistd.h>
 
 namespace demlab {
-namespace fs = std::filesystem;
 
 void write_file_atomic(const std::string& path, const std::string& text) {
-    const std::string tmp = fmt::format("{}.tmp.{}", path, ::getpid());
-    {
-        std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-        if (!out)
-            throw InputError(
-                fmt::format("{}: cannot open for writing: {}", tmp, std::strerror(errno)));
-        out.write(text.data(), static_cast<std::streamsize>(text.size()));
-        out.flush();
-        if (!out) {
-            std::error_code ec;
-            fs::remove(tmp, ec);
-            throw InputError(fmt::format("{}: write failed (disk full?)", tmp));
-        }
+    // pid and a counter: two threads of one process writing the same file
+    // (a shared cache) must not share a temporary.
+    static std::atomic<unsigned> counter{0};
+    const std::string tmp = fmt::format("{}.tmp.{}.{}", path, ::getpid(), counter++);
+    const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    if (fd < 0) {
+        const int err = errno; // before anything else can change it
+        throw InputError(fmt::format("{}: cannot open for writing: {}", path, std::strerror(err)));
     }
-    std::error_code ec;
-    fs::rename(tmp, path, ec);
-    if (ec) {
-        fs::remove(tmp, ec);
-        throw InputError(fmt::format("{}: cannot rename into place: {}", path, ec.message()));
+    int err = 0;
+    for (std::size_t done = 0; done < text.size() && err == 0;) {
+        const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
+        if (n > 0)
+            done += static_cast<std::size_t>(n);
+        else if (n < 0 && errno != EINTR)
+            err = errno;
+    }
+    if (::close(fd) != 0 && err == 0) err = errno;
+    if (err != 0) {
+        ::unlink(tmp.c_str());
+        throw InputError(fmt::format("{}: write failed: {}", path, std::strerror(err)));
+    }
+    if (::rename(tmp.c_str(), path.c_str()) != 0) {
+        err = errno;
+        ::unlink(tmp.c_str());
+        throw InputError(fmt::format("{}: cannot rename into place: {}", path, std::strerror(err)));
     }
 }
 
@@ -122,14 +129,13 @@ nlohmann::json errors_json(const Errors& e) {
 
 void write_result(const std::string& dir, const Scene& scene, const Result& r,
                   const nlohmann::json& summary) {
-    std::error_code ec;
-    fs::create_directories(dir, ec);
-    if (ec) throw InputError(fmt::format("{}: cannot create output folder: {}", dir, ec.message()));
-    // summary.json marks a folder complete: remove an old one first, write it last.
-    fs::remove(fs::path(dir) / "summary.json", ec);
-    write_file_atomic((fs::path(dir) / "trajectory.csv").string(), trajectory_csv(r.trajectory));
-    write_file_atomic((fs::path(dir) / "events.csv").string(), events_csv(scene, r.events));
-    write_file_atomic((fs::path(dir) / "summary.json").string(), summary.dump(2) + "\n");
+    // Staged and swapped in whole (output_folder.hpp): the folder is always
+    // one run's, and a failure half-way leaves the old one as it was.
+    StagedFolder stage(dir);
+    write_file_atomic(stage.path("trajectory.csv"), trajectory_csv(r.trajectory));
+    write_file_atomic(stage.path("events.csv"), events_csv(scene, r.events));
+    write_file_atomic(stage.path("summary.json"), summary.dump(2) + "\n");
+    stage.commit();
 }
 
 } // namespace demlab

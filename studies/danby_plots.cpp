@@ -2,6 +2,7 @@
 // common/plot.hpp, and write_outputs (danby_output.hpp).
 #include "common/errors.hpp"
 #include "common/output.hpp"
+#include "common/output_folder.hpp"
 #include "common/plot.hpp"
 #include "studies/danby_output.hpp"
 
@@ -106,9 +107,7 @@ const char* eps_label = "|epsilon| = |x_max,num - x_max,exact| / delta_max";
 } // namespace
 
 std::vector<std::string> write_outputs(const SweepResult& r, const std::string& dir) {
-    std::error_code ec;
-    std::filesystem::create_directories(dir, ec);
-    if (ec) throw InputError(fmt::format("-o {}: cannot create the folder: {}", dir, ec.message()));
+    const FolderLock lock(dir, "-o", "fits.json"); // one run's files at a time
     std::vector<std::string> messages;
     auto draw = [&](const plot::Figure& f, const std::string& name) {
         messages.push_back(plot::render(f, (std::filesystem::path(dir) / name).string()).message);

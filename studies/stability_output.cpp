@@ -1,6 +1,7 @@
 // `demlab stability`: the printed tables, stability.csv (+ _limits, _drift)
 // and stability.json (studies/stability.hpp).
 #include "common/output.hpp"
+#include "common/output_folder.hpp"
 #include "studies/stability.hpp"
 
 #include <fmt/core.h>
@@ -193,7 +194,7 @@ std::string text(const Study& st, const Options&) {
 }
 
 void write(const Study& st, const Options& opt) {
-    std::filesystem::create_directories(opt.out_dir);
+    const FolderLock lock(opt.out_dir, "-o", "stability.json"); // one run's files at a time
     const std::filesystem::path dir(opt.out_dir);
     std::string csv = "section,case,method,a,dt,status,restitution,restitution_ref,"
                       "err_restitution,max_overlap,max_overlap_ref,err_max_overlap,duration,"

@@ -6,6 +6,7 @@
 #include "common/closed_forms.hpp"
 #include "common/errors.hpp"
 #include "common/impact_estimate.hpp"
+#include "common/output_folder.hpp"
 #include "dem/engine.hpp"
 #include "reference/table_cache.hpp"
 #include "studies/stats.hpp"
@@ -201,11 +202,7 @@ TradeoffResult run_tradeoff(const Scene& input, const TradeoffOptions& opt) {
     for (double t : opt.targets)
         if (!(t > 0)) throw InputError(fmt::format("--target-error: {} is not > 0", t));
     const std::vector<std::string> methods = chosen_methods(opt);
-    std::error_code ec;
-    fs::create_directories(opt.out_dir, ec);
-    if (ec)
-        throw InputError(
-            fmt::format("-o {}: cannot create the folder: {}", opt.out_dir, ec.message()));
+    create_folder(opt.out_dir, "-o"); // early: the reference cache lives there
     auto say = [&](const std::string& s) {
         if (opt.verbose) fmt::print(stderr, "tradeoff: {}\n", s);
     };

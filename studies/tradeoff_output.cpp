@@ -1,6 +1,7 @@
 // Writers of the trade-off tool: tradeoff.csv (every point), tradeoff.json
 // (fronts, choices per target, failures), the work-precision plots.
 #include "common/output.hpp"
+#include "common/output_folder.hpp"
 #include "common/plot.hpp"
 #include "dem/engine.hpp"
 #include "studies/tradeoff_detail.hpp"
@@ -214,6 +215,7 @@ std::string points_csv(const TradeoffResult& r) {
 void write_outputs(const Scene& scene, const TradeoffOptions& opt, TradeoffResult& r) {
     namespace fs = std::filesystem;
     const fs::path dir(opt.out_dir);
+    const FolderLock lock(opt.out_dir, "-o", "tradeoff.json"); // one run's files at a time
     write_file_atomic((dir / "tradeoff.csv").string(), points_csv(r));
     if (opt.plot) {
         plot::Rendered a = plot::render(work_precision(r, false), (dir / "tradeoff.png").string());

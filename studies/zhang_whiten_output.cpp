@@ -3,6 +3,7 @@
 // (every run, the comparisons, the paper's figures beside them) and the
 // figures, through the one plotting path (common/plot.hpp).
 #include "common/output.hpp"
+#include "common/output_folder.hpp"
 #include "common/plot.hpp"
 #include "studies/zhang_whiten.hpp"
 
@@ -282,7 +283,7 @@ std::string summary_text(const StudyResult& r) {
 
 void write_outputs(const Options& opt, StudyResult& r) {
     namespace fs = std::filesystem;
-    fs::create_directories(opt.out_dir);
+    const FolderLock lock(opt.out_dir, "-o", "zhang-whiten.json"); // one run's files at a time
     const fs::path dir = opt.out_dir;
     write_file_atomic((dir / "runs.csv").string(), runs_csv(r));
     write_file_atomic((dir / "series.csv").string(), series_csv(r));

@@ -70,3 +70,56 @@ TEST_CASE("output: write_result writes three files, NaN as null, no temp left") 
 TEST_CASE("output: an unwritable folder is an input error naming it") {
     CHECK_THROWS_AS(write_file_atomic("/proc/demlab-no-such/x.csv", "x"), InputError);
 }
+
+TEST_CASE("output: a failed rename names the reason, not \"Success\"") {
+    const fs::path dir = fs::temp_directory_path() / "demlab-test-output-rename";
+    fs::remove_all(dir);
+    fs::create_directories(dir / "target" / "occupied"); // a non-empty folder cannot be a file
+    try {
+        write_file_atomic((dir / "target").string(), "x");
+        FAIL("no error");
+    } catch (const InputError& e) {
+        const std::string m = e.what();
+        INFO(m);
+        CHECK(m.find("cannot rename into place") != std::string::npos);
+        CHECK(m.find("Success") == std::string::npos);
+        CHECK(m.find("Is a directory") != std::string::npos);
+    }
+    for (const auto& e : fs::directory_iterator(dir))
+        CHECK(e.path().filename().string().find(".tmp.") == std::string::npos);
+    fs::remove_all(dir);
+}
+
+TEST_CASE("output: write_result replaces an old result whole, and keeps it on a refusal") {
+    Scene s = two_body_scene();
+    Result r;
+    r.trajectory.dimension = 2;
+    r.trajectory.ids = {"A", "B"};
+    r.trajectory.push(0, {Vec3::Zero(), Vec3::Zero()}, {Vec3::Zero(), Vec3::Zero()});
+    const fs::path dir = fs::temp_directory_path() / "demlab-test-output-swap";
+    fs::remove_all(dir);
+    nlohmann::json first = summary_json(s, r);
+    first["run"] = 1;
+    write_result(dir.string() + "/", s, r, first); // a trailing separator too
+    r.trajectory.push(1, {Vec3::Ones(), Vec3::Zero()}, {Vec3::Zero(), Vec3::Zero()});
+    nlohmann::json second = summary_json(s, r);
+    second["run"] = 2;
+    write_result(dir.string(), s, r, second);
+    CHECK(nlohmann::json::parse(slurp(dir / "summary.json"))["run"] == 2);
+    CHECK(slurp(dir / "trajectory.csv") == trajectory_csv(r.trajectory));
+    // Nothing left beside it.
+    for (const auto& e : fs::directory_iterator(dir.parent_path()))
+        CHECK(e.path().filename().string().rfind("demlab-test-output-swap.", 0) != 0);
+
+    // A foreign file: refused, the old result and the file untouched.
+    std::ofstream(dir / "notes.txt") << "mine";
+    nlohmann::json third = summary_json(s, r);
+    third["run"] = 3;
+    CHECK_THROWS_WITH(write_result(dir.string(), s, r, third),
+                      Catch::Contains("notes.txt") && Catch::Contains("new or empty folder"));
+    CHECK(nlohmann::json::parse(slurp(dir / "summary.json"))["run"] == 2);
+    CHECK(slurp(dir / "notes.txt") == "mine");
+    for (const auto& e : fs::directory_iterator(dir.parent_path()))
+        CHECK(e.path().filename().string().rfind("demlab-test-output-swap.", 0) != 0);
+    fs::remove_all(dir);
+}
