@@ -83,12 +83,14 @@ void run_record(const RecordArgs& a) {
     print_recorded(g);
 }
 
-// --jobs given must be at least 1 (left out: all cores).
-void check_jobs(const CLI::Option& opt, unsigned jobs) {
+// --jobs given must be at least 1 (left out: all cores), and is capped as
+// every thread count is (studies::checked_threads).
+void check_jobs(const CLI::Option& opt, unsigned& jobs) {
     if (opt.count() > 0 && jobs < 1)
         throw InputError(fmt::format("--jobs: expected at least 1 (leave it out for all cores), "
                                      "got {}",
                                      jobs));
+    jobs = studies::checked_threads(jobs, "--jobs");
 }
 
 std::vector<Golden> read_all(const std::vector<std::string>& files) {

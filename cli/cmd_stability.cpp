@@ -8,6 +8,7 @@
 #include "common/errors.hpp"
 #include "dem/engine.hpp"
 #include "studies/stability.hpp"
+#include "studies/sweep.hpp"
 
 #include <CLI/CLI.hpp>
 #include <fmt/core.h>
@@ -41,6 +42,7 @@ void add_stability_command(CLI::App& app) {
         ->capture_default_str();
     cmd->add_option("--threads", opt->threads, "threads (0: all cores)");
     cmd->callback([opt, only] {
+        opt->threads = studies::checked_threads(opt->threads, "--threads");
         if (opt->drift_contacts < 1)
             throw InputError(fmt::format("--contacts: expected >= 1, got {}", opt->drift_contacts));
         if (!(opt->drift_budget_s > 0))

@@ -5,6 +5,7 @@
 #include "cli/commands.hpp"
 #include "common/errors.hpp"
 #include "common/scene.hpp"
+#include "studies/sweep.hpp"
 #include "studies/tradeoff.hpp"
 
 #include <CLI/CLI.hpp>
@@ -53,7 +54,7 @@ void run(const Args& a) {
     opt.quick = a.quick;
     opt.max_rungs = a.max_rungs;
     opt.table_accuracy = a.table_accuracy;
-    opt.threads = a.threads;
+    opt.threads = studies::checked_threads(a.threads, "--threads");
     const studies::TradeoffResult r = studies::run_tradeoff(scene, opt);
 
     int failed = 0;

@@ -1,12 +1,16 @@
 #include "studies/sweep.hpp"
 
+#include "common/errors.hpp"
+
 #include <fmt/core.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <exception>
 #include <mutex>
+#include <system_error>
 #include <thread>
 #include <unistd.h>
 #include <vector>
@@ -42,10 +46,28 @@ private:
 
 } // namespace
 
+unsigned max_threads() {
+    return 4 * std::max(1u, std::thread::hardware_concurrency());
+}
+
+unsigned checked_threads(unsigned requested, const std::string& flag) {
+    const unsigned cap = max_threads();
+    if (requested > threads_refused_above)
+        throw InputError(fmt::format("{}: {} threads is more than demlab accepts (at most {}; "
+                                     "{} is useful here: 4 x {} hardware threads)",
+                                     flag, requested, threads_refused_above, cap, cap / 4));
+    if (requested <= cap) return requested;
+    fmt::print(stderr,
+               "demlab: note: {} {}: using {} threads, the maximum (4 x {} hardware "
+               "threads)\n",
+               flag, requested, cap, cap / 4);
+    return cap;
+}
+
 void parallel_for(std::size_t n, const std::function<void(std::size_t)>& job,
                   const std::string& label, unsigned threads) {
     if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
-    threads = static_cast<unsigned>(std::min<std::size_t>(threads, n));
+    threads = static_cast<unsigned>(std::min<std::size_t>(std::min(threads, max_threads()), n));
     Progress progress(label, n);
     std::atomic<std::size_t> next{0}, done{0};
     std::atomic<bool> failed{false};
@@ -64,8 +86,19 @@ void parallel_for(std::size_t n, const std::function<void(std::size_t)>& job,
         }
     };
     std::vector<std::thread> pool;
-    for (unsigned t = 1; t < threads; ++t)
-        pool.emplace_back(worker);
+    pool.reserve(threads);
+    for (unsigned t = 1; t < threads; ++t) {
+        try {
+            pool.emplace_back(worker);
+        } catch (const std::system_error& e) {
+            // Out of memory for a stack, or of processes: the threads already
+            // running (and this one) take all the jobs.
+            fmt::print(stderr,
+                       "demlab: note: {}: started {} of {} threads ({}); going on with {}\n", label,
+                       t, threads, e.what(), t);
+            break;
+        }
+    }
     worker();
     for (auto& t : pool)
         t.join();
