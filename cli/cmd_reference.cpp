@@ -6,6 +6,7 @@
 #include "common/errors.hpp"
 #include "common/law_registry.hpp"
 #include "common/output.hpp"
+#include "common/output_folder.hpp"
 #include "common/scene.hpp"
 #include "reference/solver.hpp"
 
@@ -108,9 +109,25 @@ nlohmann::json diagnostics_json(const reference::Diagnostics& d) {
             {"warnings", d.warnings}};
 }
 
+constexpr double rtol_refused_above = 1e-3;
+
+// The warning for an rtol looser than the default (empty when it is not).
+std::string loose_rtol(const reference::Options& opt) {
+    const reference::Options standard;
+    if (opt.rtol <= standard.rtol) return {};
+    return fmt::format("--rtol {:g} is looser than {:g}, the tolerance at which the reference's "
+                       "stated accuracy ({:g} relative) holds; its results can be off by far more "
+                       "(docs/reference-solver.md, Tolerances)",
+                       opt.rtol, standard.rtol, standard.accuracy);
+}
+
 void run(const Args& a) {
-    if (!(a.rtol > 0 && a.rtol < 1))
-        throw InputError(fmt::format("--rtol: expected a number in (0, 1), got {}", a.rtol));
+    // Above 1e-3 CVODE's error test no longer holds even a few digits
+    // (--rtol 0.5: danby_elastic's overlap 30% off, no separation; 1e-3:
+    // 3e-4), which no option makes a reference.
+    if (!(a.rtol > 0 && a.rtol <= rtol_refused_above))
+        throw InputError(fmt::format("--rtol: expected a number in (0, {:g}], got {}",
+                                     rtol_refused_above, a.rtol));
     if (!(a.atol > 0 && std::isfinite(a.atol)))
         throw InputError(fmt::format("--atol: expected a number > 0, got {}", a.atol));
     if (!(a.sample >= 0 && std::isfinite(a.sample)))
@@ -129,12 +146,21 @@ void run(const Args& a) {
         throw InputError(fmt::format("--sample: {} s exceeds the scene's end_time {} s", a.sample,
                                      scene.end_time));
     const std::string dir = a.dir.empty() ? "out/" + scene.name + "-reference" : a.dir;
+    check_output_folder(dir, "-o");
     // summary.json marks a complete folder: an old one must not survive a failed run.
     std::error_code ec;
     std::filesystem::remove(std::filesystem::path(dir) / "summary.json", ec);
 
     reference::Report report;
+    // Looser than the default the stated accuracy was measured at: like any
+    // quantity the solver cannot deliver to it, an error unless
+    // --inaccuracy warn (then a warning in summary.json and on stderr).
+    const std::string loose = loose_rtol(opt);
+    if (!loose.empty() && opt.inaccuracy == reference::Inaccuracy::error)
+        throw InputError(loose + "; `--inaccuracy warn` accepts it with this as a warning");
     const Result r = reference::solve(scene, opt, &report);
+    if (!loose.empty())
+        report.diagnostics.warnings.insert(report.diagnostics.warnings.begin(), loose);
     nlohmann::json summary = summary_json(scene, r);
     summary["command"] = "reference";
     summary["solver"] = {{"integrator", "SUNDIALS CVODE, event-driven"},
@@ -169,7 +195,10 @@ void add_reference_command(CLI::App& app) {
                      "contact onset, maximum overlap and separation)");
     cmd->add_option("SCENE", args->scene, "scene file (TOML)")->required();
     cmd->add_option("-o,--output", args->dir, "output folder (default: out/<scene>-reference)");
-    cmd->add_option("--rtol", args->rtol, "relative tolerance of CVODE")->capture_default_str();
+    cmd->add_option("--rtol", args->rtol,
+                    "relative tolerance of CVODE, at most 1e-3; looser than the default only "
+                    "with --inaccuracy warn")
+        ->capture_default_str();
     cmd->add_option("--atol", args->atol,
                     "absolute tolerance, relative to each component's scale (contact radius, "
                     "speed scale)")

@@ -3,11 +3,13 @@
 //               [--points N] [--quick] [--write-golden FILE] [--check-golden FILE]
 //   study zhang-whiten [-o DIR]      (added by the table-method work, below)
 #include "cli/commands.hpp"
+#include "cli/option_checks.hpp"
 #include "common/errors.hpp"
 #include "common/output.hpp"
 #include "studies/danby_golden.hpp"
 #include "studies/danby_output.hpp"
 #include "studies/danby_sweeps.hpp"
+#include "studies/sweep.hpp"
 #include "studies/zhang_whiten.hpp"
 
 #include <CLI/CLI.hpp>
@@ -46,7 +48,7 @@ studies::danby::SweepOptions sweep_options(const DanbyArgs& a) {
     o.methods = a.methods;
     o.points = a.points;
     o.quick = a.quick;
-    o.threads = a.threads;
+    o.threads = studies::checked_threads(a.threads, "--threads");
     if (a.free_steps < 1)
         throw InputError(
             fmt::format("--free-steps: expected a whole number >= 1, got {}", a.free_steps));
@@ -172,9 +174,9 @@ void add_zhang_whiten(CLI::App& study) {
                   "data/scenes)");
     c->add_option("--table-cache", o->table_cache, "table cache folder (default build/tables)");
     c->add_option("--accuracy", o->accuracy, "motion tables' requested accuracy (default 1e-5)")
-        ->check(CLI::Range(1e-9, 0.1));
+        ->check(in_range(1e-9, 0.1));
     c->add_option("--repeats", o->repeats, "wall-time repeats per run (median; default 3)")
-        ->check(CLI::Range(1, 100));
+        ->check(in_range(1, 100));
     c->add_flag("!--no-classic", o->classic,
                 "only the paper's runs (table, table-curve, force summation)");
     c->add_flag("!--no-plot", o->plot, "write the data, draw no figure");

@@ -1,5 +1,6 @@
 // demlab: the command-line front end. Maps errors to exit statuses:
-// 2 bad input (file, key or flag named), 3 numerical failure.
+// 2 bad input (file, key or flag named) or output that cannot be written,
+// 3 numerical failure.
 #include "cli/commands.hpp"
 #include "common/errors.hpp"
 #include "demlab_version.hpp"
@@ -7,7 +8,9 @@
 #include <CLI/CLI.hpp>
 #include <fmt/core.h>
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <exception>
 #include <string>
 
@@ -38,23 +41,7 @@ std::string failure_message(const CLI::App* app, const CLI::Error& e) {
                        expected, what.substr(eq + 3));
 }
 
-} // namespace
-
-int main(int argc, char** argv) {
-    CLI::App app{"demlab: the speed/accuracy trade of DEM contact integration, made visible"};
-    app.failure_message(failure_message); // before the subcommands, which copy it
-    app.set_version_flag("--version", std::string("demlab ") + demlab::version);
-    app.require_subcommand(1);
-    using namespace demlab::cli;
-    add_scene_commands(app);
-    add_reference_command(app);
-    add_run_command(app);
-    add_table_commands(app);
-    add_study_commands(app);
-    add_tradeoff_command(app);
-    add_demo_command(app);
-    add_regress_commands(app);
-    add_stability_command(app);
+int run(CLI::App& app, int argc, char** argv) {
     try {
         app.parse(argc, argv);
     } catch (const CLI::Success& e) {
@@ -73,4 +60,35 @@ int main(int argc, char** argv) {
         return 1;
     }
     return 0;
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+    CLI::App app{"demlab: the speed/accuracy trade of DEM contact integration, made visible"};
+    app.failure_message(failure_message); // before the subcommands, which copy it
+    app.set_version_flag("--version", std::string("demlab ") + demlab::version);
+    app.require_subcommand(1);
+    using namespace demlab::cli;
+    add_scene_commands(app);
+    add_reference_command(app);
+    add_run_command(app);
+    add_table_commands(app);
+    add_study_commands(app);
+    add_tradeoff_command(app);
+    add_demo_command(app);
+    add_regress_commands(app);
+    add_stability_command(app);
+    int status = run(app, argc, argv);
+    // Output lost to a full disk or a closed pipe is a failure of the
+    // environment, not of the numbers: exit 2, as for an unwritable -o.
+    errno = 0;
+    const bool flushed = std::fflush(stdout) == 0;
+    const int err = errno;
+    if (!flushed || std::ferror(stdout)) {
+        fmt::print(stderr, "demlab: error: writing to standard output failed: {}\n",
+                   err != 0 ? std::strerror(err) : "an earlier write failed");
+        if (status == 0) status = demlab::exit_input_error;
+    }
+    return status;
 }

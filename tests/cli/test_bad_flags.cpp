@@ -52,9 +52,9 @@ TEST_CASE("bad flags: reference") {
     const std::string ref = "reference " + scene + " -o {out} ";
     expect_bad_input({
         {ref + "--rtol abc", {"--rtol", "abc", "a number"}},
-        {ref + "--rtol 0", {"--rtol", "(0, 1)", "got 0"}},
-        {ref + "--rtol 1", {"--rtol", "(0, 1)", "got 1"}},
-        {ref + "--rtol nan", {"--rtol", "(0, 1)", "nan"}},
+        {ref + "--rtol 0", {"--rtol", "(0, 0.001]", "got 0"}},
+        {ref + "--rtol 1", {"--rtol", "(0, 0.001]", "got 1"}},
+        {ref + "--rtol nan", {"--rtol", "(0, 0.001]", "nan"}},
         {ref + "--atol -1", {"--atol", "> 0", "-1"}},
         {ref + "--atol inf", {"--atol", "> 0", "inf"}},
         {ref + "--method rk4", {"--method", "rk4", "adams"}},
@@ -175,5 +175,24 @@ TEST_CASE("bad flags: study danby names the flag") {
         {d + "--free-steps -1", {"--free-steps", "-1"}},
         {"study danby --check-golden {dir}", {"is a folder", "golden file"}},
         {"study danby --check-golden {missing}", {"cannot read the golden file"}},
+    });
+}
+
+// Thread counts above 1024 are refused, not silently changed; ranges print
+// their bounds as written (%g), not as CLI11's "0.000000 to 0.100000"; an
+// rtol the reference cannot be accurate at is refused.
+TEST_CASE("bad flags: thread counts, ranges and tolerances") {
+    expect_bad_input({
+        {"stability -o {out} --threads 2000", {"--threads", "2000", "at most 1024"}},
+        {"tradeoff {scene} -o {out} --quick --threads 5000", {"--threads", "5000", "1024"}},
+        {"study danby -o {out} --quick --sweep dt --threads 1025", {"--threads", "1025", "1024"}},
+        {"regress check {missing} --jobs 4096 --junit {out}", {"--jobs", "4096", "1024"}},
+        {"study zhang-whiten -o {out} --accuracy 0.5",
+         {"--accuracy: expected a number in [1e-09, 0.1], got 0.5"}},
+        {"study zhang-whiten -o {out} --repeats 0",
+         {"--repeats: expected a number in [1, 100], got 0"}},
+        {"reference {scene} -o {out} --rtol 0.5", {"--rtol", "(0, 0.001]", "got 0.5"}},
+        {"reference {scene} -o {out} --rtol 1e-8",
+         {"--rtol 1e-08", "looser than 1e-13", "--inaccuracy warn"}},
     });
 }

@@ -83,3 +83,34 @@ TEST_CASE("reference: a duration below the stated accuracy is an error unless --
     CHECK(bad.status == 2);
     CHECK_THAT(bad.output, Contains("--inaccuracy"));
 }
+
+TEST_CASE("reference: an rtol looser than the default is an error unless --inaccuracy warn") {
+    const fs::path d = write_scene();
+    const std::string sc = demlab::test::source_path("data/scenes/danby_elastic.toml");
+
+    const auto err = run_demlab("reference " + sc + " --rtol 1e-6 -o " + (d / "strict").string());
+    INFO(err.output);
+    CHECK(err.status == 2);
+    CHECK_THAT(err.output,
+               Contains("--rtol 1e-06 is looser than 1e-13") && Contains("--inaccuracy warn"));
+    CHECK_FALSE(fs::exists(d / "strict"));
+
+    const auto ok = run_demlab("reference " + sc + " --rtol 1e-6 --inaccuracy warn -o " +
+                               (d / "warn").string());
+    INFO(ok.output);
+    REQUIRE(ok.status == 0);
+    CHECK_THAT(ok.output, Contains("warning: --rtol 1e-06 is looser"));
+    const auto s = nlohmann::json::parse(slurp((d / "warn" / "summary.json").string()));
+    CHECK(s.at("solver").at("rtol").get<double>() == 1e-6);
+    const auto& w = s.at("solver").at("diagnostics").at("warnings");
+    REQUIRE(w.size() >= 1);
+    CHECK_THAT(w[0].get<std::string>(), Contains("--rtol 1e-06") && Contains("1e-10"));
+
+    // The default and tighter tolerances carry no such warning.
+    const auto tight =
+        run_demlab("reference " + sc + " --rtol 1e-14 --atol 1e-16 -o " + (d / "tight").string());
+    INFO(tight.output);
+    REQUIRE(tight.status == 0);
+    CHECK(tight.output.find("warning") == std::string::npos);
+    fs::remove_all(d);
+}
