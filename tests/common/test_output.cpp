@@ -2,14 +2,18 @@
 // complete-looking folder behind a failure.
 #include "common/errors.hpp"
 #include "common/output.hpp"
+#include "common/output_folder.hpp"
 
 #include "support.hpp"
 
+#include <atomic>
 #include <catch2/catch.hpp>
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <thread>
 
 using namespace demlab;
 namespace fs = std::filesystem;
@@ -121,5 +125,27 @@ TEST_CASE("output: write_result replaces an old result whole, and keeps it on a 
     CHECK(slurp(dir / "notes.txt") == "mine");
     for (const auto& e : fs::directory_iterator(dir.parent_path()))
         CHECK(e.path().filename().string().rfind("demlab-test-output-swap.", 0) != 0);
+    fs::remove_all(dir);
+}
+
+TEST_CASE("output: a study folder's lock makes a second writer wait, and drops the marker") {
+    const fs::path dir = fs::temp_directory_path() / "demlab-test-output-lock";
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    std::ofstream(dir / "study.json") << "{}";
+    std::atomic<bool> second_in{false};
+    std::thread second;
+    {
+        const FolderLock first(dir.string(), "-o", "study.json");
+        CHECK_FALSE(fs::exists(dir / "study.json")); // removed once locked
+        second = std::thread([&] {
+            const FolderLock again(dir.string(), "-o", "study.json");
+            second_in = true;
+        });
+        std::this_thread::sleep_for(std::chrono::milliseconds(100));
+        CHECK_FALSE(second_in.load()); // still waiting for the first
+    }
+    second.join();
+    CHECK(second_in.load());
     fs::remove_all(dir);
 }
