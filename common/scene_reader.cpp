@@ -3,6 +3,7 @@
 // overlaps) are in scene_validate.cpp. Every error is one InputError
 // "FILE:LINE: <table>: key '<key>': expected ..., got ...".
 #include "common/errors.hpp"
+#include "common/hash.hpp"
 #include "common/law_registry.hpp"
 #include "common/scene.hpp"
 #include "common/scene_detail.hpp"
@@ -361,15 +362,6 @@ void read_contact(const std::string& source, const toml::table& t, std::size_t i
     }
     c.law = info->make(params, end);
     draft.contacts.push_back(std::move(c));
-}
-
-std::string fnv1a_hex(std::string_view text) {
-    std::uint64_t h = 14695981039346656037ull;
-    for (unsigned char ch : text) {
-        h ^= ch;
-        h *= 1099511628211ull;
-    }
-    return fmt::format("{:016x}", h);
 }
 
 } // namespace

@@ -22,8 +22,14 @@
 
 namespace demlab::table {
 
-/// The file format version this build reads and writes.
-inline constexpr int format_version = 1;
+/// The file format version this build reads and writes. Older files are
+/// refused with the command that rebuilds them.
+/// 2: the data checksum is FNV-1a 64 with its published offset basis
+///    (version 1 used a wrong one, 1469598103934665603).
+inline constexpr int format_version = 2;
+/// What changed since the previous version, for the refusal message.
+inline constexpr std::string_view old_format_note =
+    "version 1's data checksum used a wrong FNV-1a offset basis";
 /// The 8 bytes every table file starts with.
 inline constexpr std::string_view file_magic = "DEMLABTB";
 

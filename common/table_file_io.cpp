@@ -9,6 +9,7 @@
 // The reader checks every one of these and throws InputError naming the
 // file and what it expected.
 #include "common/errors.hpp"
+#include "common/hash.hpp"
 #include "common/output.hpp"
 #include "common/table_file.hpp"
 
@@ -31,13 +32,34 @@ namespace {
 using nlohmann::json;
 constexpr std::size_t prefix_bytes = 24;
 
-std::uint64_t fnv1a(const char* p, std::size_t n) {
-    std::uint64_t h = 1469598103934665603ull;
-    for (std::size_t i = 0; i < n; ++i) {
-        h ^= static_cast<unsigned char>(p[i]);
-        h *= 1099511628211ull;
+std::string checksum(const char* p, std::size_t n) {
+    return hex64(fnv1a64(p, n));
+}
+
+// How to rebuild an old file: the `demlab table build` line of a motion
+// table, from its header when that can be read; else the general form.
+std::string rebuild_hint(const std::string& path, const std::string& bytes) {
+    std::string generic = fmt::format("`demlab table build --law LAW --PARAM VALUE... --mass M "
+                                      "--dt DT -o {}` (add --curve for a curve), or delete it "
+                                      "from the table cache, where runs rebuild it",
+                                      path);
+    try {
+        std::uint64_t hl = 0;
+        std::memcpy(&hl, bytes.data() + 16, 8);
+        if (hl > bytes.size() - prefix_bytes) return generic;
+        const json h = json::parse(bytes.begin() + prefix_bytes,
+                                   bytes.begin() + static_cast<std::ptrdiff_t>(prefix_bytes + hl));
+        if (h.at("kind") != "motion") return generic;
+        std::string cmd = "demlab table build --law " + h.at("law").get<std::string>();
+        for (const auto& [name, value] : h.at("params").items())
+            cmd += fmt::format(" --{} {}", name, value.get<double>());
+        if (h.at("end") != "overlap") cmd += " --end " + h.at("end").get<std::string>();
+        cmd += fmt::format(" --mass {} --dt {} --vmax {} -o {}", h.at("m_eff").get<double>(),
+                           h.at("dt").get<double>(), h.at("v_max").get<double>(), path);
+        return "`" + cmd + "` (with the --accuracy or --grid-dx/--grid-dv it was built with)";
+    } catch (const std::exception&) {
+        return generic;
     }
-    return h;
 }
 
 json form_json(const NormalForm& f) {
@@ -87,7 +109,7 @@ void write_file(const std::string& path, json header, const Arrays& arrays) {
     }
     header["arrays"] = names;
     header["data_bytes"] = data.size();
-    header["checksum_fnv1a64"] = fmt::format("{:016x}", fnv1a(data.data(), data.size()));
+    header["checksum_fnv1a64"] = checksum(data.data(), data.size());
     const std::string h = header.dump(1);
     std::string out(prefix_bytes, '\0');
     std::memcpy(out.data(), file_magic.data(), 8);
@@ -121,9 +143,13 @@ public:
                              file_magic));
         std::uint32_t version = 0;
         std::memcpy(&version, bytes.data() + 8, 4);
+        if (version < static_cast<std::uint32_t>(format_version))
+            fail(fmt::format("format version {}, expected {}: an older format ({}); rebuild it "
+                             "with {}",
+                             version, format_version, old_format_note, rebuild_hint(path, bytes)));
         if (version != static_cast<std::uint32_t>(format_version))
-            fail(fmt::format("format version {}, expected {} (rebuild it with `demlab table "
-                             "build`)",
+            fail(fmt::format("format version {}, expected {}: written by a newer demlab (rebuild "
+                             "it with this one's `demlab table build`)",
                              version, format_version));
         std::uint64_t hl = 0;
         std::memcpy(&hl, bytes.data() + 16, 8);
@@ -151,7 +177,7 @@ public:
         if (have != expect)
             fail(fmt::format("{}: {} data bytes, header announces {}",
                              have < expect ? "truncated" : "trailing data", have, expect));
-        if (fmt::format("{:016x}", fnv1a(data, have)) != text("checksum_fnv1a64"))
+        if (checksum(data, have) != text("checksum_fnv1a64"))
             fail("data checksum does not match the header (file corrupted)");
         if (!header_.contains("arrays") || !header_["arrays"].is_array())
             fail("header key 'arrays' missing or not a list");

@@ -1,6 +1,7 @@
 #include "reference/table_cache.hpp"
 
 #include "common/errors.hpp"
+#include "common/hash.hpp"
 #include "reference/table_builder.hpp"
 
 #include <fmt/core.h>
@@ -20,13 +21,6 @@ namespace {
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
-std::uint64_t fnv(const std::string& s) {
-    std::uint64_t h = 1469598103934665603ull;
-    for (unsigned char c : s)
-        h = (h ^ c) * 1099511628211ull;
-    return h;
 }
 
 /// Speed a body can reach from its own energy.
@@ -77,8 +71,8 @@ std::string cache_file(const TablePlan& plan, const std::string& law_name, const
                                  params_text(id), table::to_string(id.end), m_eff, tdt, v_max,
                                  plan.accuracy);
     const std::string dir = plan.cache_dir.empty() ? default_cache_dir() : plan.cache_dir;
-    return (fs::path(dir) /
-            fmt::format("{}-{}-{:016x}.dlt", plan.curve ? "curve" : "motion", law_name, fnv(key)))
+    return (fs::path(dir) / fmt::format("{}-{}-{:016x}.dlt", plan.curve ? "curve" : "motion",
+                                        law_name, fnv1a64(key)))
         .string();
 }
 

@@ -11,6 +11,7 @@
 //   stale     the scene or a contact law changed since recording: the
 //             figures are not comparable and are not compared.
 #pragma once
+#include "common/hash.hpp"
 #include "common/scene.hpp"
 #include "common/trajectory.hpp" // demlab::nan
 
@@ -99,8 +100,7 @@ void write_golden(const Golden& g);
 
 // --- hashing and staleness (regress_compare.cpp) ---
 
-/// FNV-1a 64-bit of text, as 16 hex digits.
-std::string fnv1a_hex(const std::string& text);
+// Hashes are common/hash.hpp's fnv1a_hex (FNV-1a 64 as 16 hex digits).
 /// Canonical text of a contact's law: type, every parameter, end rule,
 /// restitution target and its speed.
 std::string law_parameters(const Contact& c);

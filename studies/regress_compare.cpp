@@ -32,15 +32,6 @@ std::string Golden::scene_file() const {
     return (fs::path(file).parent_path() / p).lexically_normal().string();
 }
 
-std::string fnv1a_hex(const std::string& text) {
-    std::uint64_t h = 14695981039346656037ull;
-    for (unsigned char ch : text) {
-        h ^= ch;
-        h *= 1099511628211ull;
-    }
-    return fmt::format("{:016x}", h);
-}
-
 namespace {
 
 std::string vec(const Vec3& v) {

@@ -86,7 +86,7 @@ TEST_CASE("bad tables: run --table and table show refuse every bad file by name"
         return spit((dir / name).string(), bytes);
     };
     std::string version = good;
-    version[8] = 2;
+    version[8] = 1;
     std::string flipped = good;
     flipped[flipped.size() - 3] ^= 0x40;
     const std::string t_half = file("half.dlt", good.substr(0, good.size() / 2));
@@ -94,7 +94,7 @@ TEST_CASE("bad tables: run --table and table show refuse every bad file by name"
     const std::string t_version = file("version.dlt", version);
     const std::string t_flipped = file("flipped.dlt", flipped);
     const std::string t_hversion =
-        file("hversion.dlt", edit_header(good, [](nlohmann::json& h) { h["format_version"] = 2; }));
+        file("hversion.dlt", edit_header(good, [](nlohmann::json& h) { h["format_version"] = 1; }));
     const std::string t_k =
         file("k.dlt", edit_header(good, [](nlohmann::json& h) { h["params"]["k"] = 2e5; }));
     const std::string t_mass =
@@ -108,8 +108,9 @@ TEST_CASE("bad tables: run --table and table show refuse every bad file by name"
     expect_bad_input({
         {run + t_half, {t_half, "truncated"}},
         {run + t_prefix, {t_prefix, "truncated", "at least 24"}},
-        {run + t_version, {t_version, "format version 2, expected 1", "rebuild"}},
-        {run + t_hversion, {t_hversion, "format_version", "expected 1"}},
+        {run + t_version,
+         {t_version, "format version 1, expected 2", "rebuild", "demlab table build --law hertz"}},
+        {run + t_hversion, {t_hversion, "format_version", "expected 2"}},
         {run + t_flipped, {t_flipped, "checksum"}},
         {run + t_k, {t_k, "does not match", "parameter k: table 200000, scene 100000"}},
         {run + t_mass, {t_mass, "does not match", "effective mass: table 1 kg"}},
@@ -125,7 +126,7 @@ TEST_CASE("bad tables: run --table and table show refuse every bad file by name"
         {run + "{scene}", {"{scene}", "not a demlab table file"}},
         {run + motion + " --table " + motion, {"--table", "2 files for the 1 contacts"}},
         {"table show " + t_half, {t_half, "truncated"}},
-        {"table show " + t_version, {t_version, "format version 2, expected 1"}},
+        {"table show " + t_version, {t_version, "format version 1, expected 2"}},
         {"table show " + t_flipped, {t_flipped, "checksum"}},
     });
     fs::remove_all(dir);

@@ -1,6 +1,7 @@
 // Table files (common/table_file_io.cpp): round trip, every corrupt-file
 // case refused with the file and what was expected named.
 #include "common/errors.hpp"
+#include "common/hash.hpp"
 #include "common/table_file.hpp"
 #include "reference/table_builder.hpp"
 
@@ -127,8 +128,15 @@ TEST_CASE("corrupt table files are refused naming the file and what was expected
     magic[0] = 'X';
     require_refused(magic, "expected magic 'DEMLABTB'", "magic");
     std::string version = good;
-    version[8] = 2;
-    require_refused(version, "format version 2, expected 1", "version");
+    version[8] = 1; // the format before the checksum fix
+    require_refused(version, "format version 1, expected 2", "version");
+    require_refused(version, "wrong FNV-1a offset basis", "version_why");
+    // the refusal gives the command that rebuilds this table
+    require_refused(version, "`demlab table build --law tsuji --a 0.4 --k 2000", "version_cmd");
+    require_refused(version, "--dt 0.02", "version_dt");
+    std::string newer = good;
+    newer[8] = 3;
+    require_refused(newer, "format version 3, expected 2: written by a newer demlab", "newer");
     std::string hlen = good;
     const std::uint64_t huge = good.size();
     std::memcpy(hlen.data() + 16, &huge, 8);
@@ -138,6 +146,9 @@ TEST_CASE("corrupt table files are refused naming the file and what was expected
     require_refused(json, "not valid JSON", "json");
     require_refused(good.substr(0, good.size() - 8), "truncated", "short_data");
     require_refused(good + "12345678", "trailing data", "long_data");
+    // the checksum is the one FNV-1a 64 (common/hash.hpp) of the data bytes
+    const auto header = nlohmann::json::parse(good.substr(24, hl));
+    CHECK(header.at("checksum_fnv1a64") == fnv1a_hex(std::string_view(good).substr(24 + hl)));
     std::string flip = good;
     flip[24 + hl + 100] ^= 0x40;
     require_refused(flip, "checksum", "checksum");

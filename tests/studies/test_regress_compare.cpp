@@ -157,9 +157,3 @@ TEST_CASE("regress: a restitution target is part of the law, its placeholder dam
     REQUIRE(why.size() == 1);
     CHECK_THAT(why[0], Catch::Contains("b-w") && Catch::Contains("restitution=0.75"));
 }
-
-TEST_CASE("regress: fnv1a_hex is the 64-bit FNV-1a digest") {
-    // published test vectors of FNV-1a 64
-    CHECK(fnv1a_hex("") == "cbf29ce484222325");
-    CHECK(fnv1a_hex("a") == "af63dc4c8601ec8c");
-}
