@@ -167,7 +167,6 @@ void run(const Args& a) {
     const dem::SchemeInfo& s = *dem::find_scheme(a.method);
     nlohmann::json summary = summary_json(scene, r);
     summary["command"] = "run";
-    summary["cost"]["jacobian_evals"] = r.cost.jacobian_evals;
     summary["scheme"] = {{"method", a.method},
                          {"description", s.description},
                          {"family", s.family},

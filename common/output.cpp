@@ -2,6 +2,7 @@
 #include "common/output.hpp"
 
 #include "common/errors.hpp"
+#include "common/result_json.hpp"
 
 #include <fmt/core.h>
 #include <nlohmann/json.hpp>
@@ -95,20 +96,13 @@ nlohmann::json summary_json(const Scene& scene, const Result& r) {
     auto& contacts = j["contacts"] = nlohmann::json::array();
     for (const auto& e : r.episodes) {
         const Contact& c = scene.contacts.at(static_cast<std::size_t>(e.contact));
-        contacts.push_back({{"pair", {scene.bodies[c.a].id, scene.id_b(c)}},
-                            {"onset", num(e.onset)},
-                            {"separation", num(e.separation)},
-                            {"duration", num(e.duration())},
-                            {"max_overlap", num(e.max_overlap)},
-                            {"t_max_overlap", num(e.t_max_overlap)},
-                            {"impact_speed", num(e.impact_speed)},
-                            {"rebound_speed", num(e.rebound_speed)},
-                            {"restitution", num(e.restitution)}});
+        // the Result codec's episode keys, named by the pair instead of the index
+        nlohmann::json ej = result_json::episode_fields(e);
+        ej["pair"] = {scene.bodies[c.a].id, scene.id_b(c)};
+        ej["duration"] = num(e.duration());
+        contacts.push_back(std::move(ej));
     }
-    j["cost"] = {{"wall_s", r.cost.wall_s},
-                 {"steps", r.cost.steps},
-                 {"force_evals", r.cost.force_evals},
-                 {"rhs_evals", r.cost.rhs_evals}};
+    j["cost"] = result_json::cost_fields(r.cost);
     return j;
 }
 

@@ -2,6 +2,7 @@
 #include "dem/read_result.hpp"
 
 #include "common/errors.hpp"
+#include "common/result_json.hpp"
 
 #include <fmt/core.h>
 #include <nlohmann/json.hpp>
@@ -33,11 +34,6 @@ std::vector<std::string> split(const std::string& line) {
     while (std::getline(ss, cur, ','))
         f.push_back(cur);
     return f;
-}
-
-double number(const nlohmann::json& j, const char* key) {
-    if (!j.contains(key) || j[key].is_null()) return nan;
-    return j[key].get<double>();
 }
 
 Trajectory read_trajectory(const fs::path& file, const Scene& scene) {
@@ -135,33 +131,38 @@ Result read_result(const std::string& dir, const Scene& scene) {
     r.trajectory = read_trajectory(fs::path(dir) / "trajectory.csv", scene);
     if (!summary.contains("contacts") || !summary["contacts"].is_array())
         throw InputError(fmt::format("{}: expected a \"contacts\" array", sfile));
-    try {
-        for (const auto& c : summary["contacts"]) {
-            const auto pair = c.at("pair").get<std::vector<std::string>>();
-            const int idx = pair.size() == 2 ? contact_index(scene, pair[0], pair[1]) : -1;
-            if (idx < 0)
-                throw InputError(fmt::format("{}: contact pair {} is not a contact of {}", sfile,
-                                             c.at("pair").dump(), scene.source));
-            Episode e;
-            e.contact = idx;
-            e.onset = number(c, "onset");
-            e.separation = number(c, "separation");
-            e.max_overlap = number(c, "max_overlap");
-            e.t_max_overlap = number(c, "t_max_overlap");
-            e.impact_speed = number(c, "impact_speed");
-            e.rebound_speed = number(c, "rebound_speed");
-            e.restitution = number(c, "restitution");
-            r.episodes.push_back(e);
+    const auto& contacts = summary["contacts"];
+    for (std::size_t i = 0; i < contacts.size(); ++i) {
+        const auto& c = contacts[i];
+        const std::string where = fmt::format("contacts[{}].", i);
+        std::vector<std::string> pair;
+        try {
+            pair = c.at("pair").get<std::vector<std::string>>();
+        } catch (const nlohmann::json::exception& e) {
+            throw InputError(
+                fmt::format("{}: key '{}pair': expected [a, b] ({})", sfile, where, e.what()));
         }
-    } catch (const nlohmann::json::exception& e) {
-        throw InputError(fmt::format("{}: malformed \"contacts\" entry ({})", sfile, e.what()));
+        const int idx = pair.size() == 2 ? contact_index(scene, pair[0], pair[1]) : -1;
+        if (idx < 0)
+            throw InputError(fmt::format("{}: contact pair {} is not a contact of {}", sfile,
+                                         c.at("pair").dump(), scene.source));
+        Episode e;
+        e.contact = idx;
+        result_json::read_episode_fields(c, e, sfile, where); // the Result codec's keys
+        r.episodes.push_back(e);
     }
-    if (summary.contains("cost")) {
+    if (summary.contains("cost") && summary["cost"].is_object()) {
+        // the contract names only some of the cost keys: the others default to 0
         const auto& c = summary["cost"];
-        r.cost.wall_s = c.value("wall_s", 0.0);
-        r.cost.steps = c.value("steps", 0L);
-        r.cost.force_evals = c.value("force_evals", 0L);
-        r.cost.rhs_evals = c.value("rhs_evals", 0L);
+        auto count = [&](const char* key) {
+            return c.contains(key) && c[key].is_number_integer() ? c[key].get<long>() : 0L;
+        };
+        r.cost.wall_s =
+            c.contains("wall_s") ? result_json::number_at(c, "wall_s", sfile, "cost.") : 0.0;
+        r.cost.steps = count("steps");
+        r.cost.force_evals = count("force_evals");
+        r.cost.rhs_evals = count("rhs_evals");
+        r.cost.jacobian_evals = count("jacobian_evals");
     }
     return r;
 }
