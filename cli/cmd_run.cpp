@@ -105,7 +105,7 @@ Scene calibrated(const Scene& scene, const nlohmann::json* ref_summary, nlohmann
                 if (pair.size() == 2 &&
                     ((pair[0] == a && pair[1] == b) || (pair[0] == b && pair[1] == a))) {
                     const double value = cal.at("value").get<double>();
-                    c.law = with_damping(c.law, value);
+                    reference::apply_calibration(s, static_cast<int>(i), value);
                     record.push_back({{"pair", {a, b}},
                                       {"parameter", damping_name(c)},
                                       {"value", value},

@@ -184,7 +184,7 @@ Calibrator::Calibrator(Scene& s, const Options& o)
 Law Calibrator::apply(int i, double speed, const char* source) {
     Contact& c = scene.contacts[i];
     const Damping d = calibrate_damping(c.law, c.m_eff, speed, *c.target_restitution, opt);
-    c.law = with_damping(c.law, d.value);
+    apply_calibration(scene, i, d.value);
     done.push_back({i, *c.target_restitution, speed, d.value, d.achieved, source, d.iterations});
     pending[i] = 0;
     return c.law;
@@ -217,6 +217,18 @@ bool has_targets(const Scene& scene) {
 }
 
 } // namespace detail
+
+void apply_calibration(Scene& scene, int contact, double damping) {
+    Contact& c = scene.contacts.at(static_cast<std::size_t>(contact));
+    c.law = with_damping(c.law, damping);
+}
+
+Scene with_calibration(const Scene& scene, const std::vector<std::pair<int, double>>& damping) {
+    Scene s = scene;
+    for (const auto& [contact, value] : damping)
+        apply_calibration(s, contact, value);
+    return s;
+}
 
 Scene calibrate(const Scene& scene, const Options& opt, std::vector<Calibration>* report) {
     Scene out = scene;

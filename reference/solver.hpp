@@ -83,6 +83,13 @@ struct Calibration {
 /// Scenes without targets come back unchanged.
 Scene calibrate(const Scene& scene, const Options& opt, std::vector<Calibration>* report = nullptr);
 
+/// A calibrated damping value (of the law's damping parameter) set on
+/// contact `contact`: the one place a calibration is written into a scene
+/// (calibrate, the caches' stored calibrations, `run --reference`).
+void apply_calibration(Scene& scene, int contact, double damping);
+/// The scene with stored calibrations applied (contact index, damping).
+Scene with_calibration(const Scene& scene, const std::vector<std::pair<int, double>>& damping);
+
 /// Solves the scene (calibrated first when needed). Throws NumericalError
 /// naming the time, the bodies in contact and the CVODE flag on failure.
 Result solve(const Scene& scene, const Options& opt);
