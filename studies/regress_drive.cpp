@@ -54,7 +54,7 @@ Golden record(const RecordOptions& opt, ReferenceCache& cache, const std::string
         throw InputError(fmt::format("--method: unknown method \"{}\"; expected one of: {}",
                                      opt.method, dem::scheme_names()));
     const Scene scene = read_scene(opt.scene);
-    const auto ref = cache.get(scene, opt.reference);
+    const auto ref = reference_data(cache, scene, opt.reference);
     const Measurement m = measure(scene, opt.method, opt.dt, *ref, table_cache);
     Golden g;
     g.file = opt.out;
@@ -128,7 +128,7 @@ std::vector<CaseResult> check(const std::vector<Golden>& cases, ReferenceCache& 
     std::vector<std::string> key(n);
     for (std::size_t i = 0; i < n; ++i)
         if (live[i]) {
-            key[i] = ReferenceCache::key(scenes[i], cases[i].reference);
+            key[i] = reference_key(scenes[i], cases[i].reference);
             first_of.emplace(key[i], i);
         }
     std::vector<std::size_t> firsts;
@@ -143,7 +143,7 @@ std::vector<CaseResult> check(const std::vector<Golden>& cases, ReferenceCache& 
         [&](std::size_t j) {
             const std::size_t i = firsts[j];
             try {
-                got[j] = cache.get(scenes[i], cases[i].reference);
+                got[j] = reference_data(cache, scenes[i], cases[i].reference);
             } catch (const NumericalError& e) {
                 failed[j] = e.what();
             }

@@ -1,5 +1,6 @@
 // Regression cases: the reference (calibrated, with its own error
 // estimate), the engine run, and the figures scored from both.
+#include "common/errors.hpp"
 #include "common/law_registry.hpp"
 #include "common/score.hpp"
 #include "dem/engine.hpp"
@@ -80,36 +81,37 @@ std::vector<Figure> all_figures(const Scene& s, const Result& a, const Result& b
     return out;
 }
 
-reference::Options options(const ReferenceSettings& s, double factor) {
+} // namespace
+
+reference::Options reference_options(const ReferenceSettings& s) {
     reference::Options o;
-    o.rtol = s.rtol * factor;
-    o.atol = s.atol * factor;
+    o.rtol = s.rtol;
+    o.atol = s.atol;
     return o;
 }
 
-} // namespace
+std::string reference_key(const Scene& scene, const ReferenceSettings& s) {
+    return ReferenceCache::key(scene, reference_options(s), true);
+}
 
-ReferenceData compute_reference(const Scene& scene, const ReferenceSettings& s) {
-    ReferenceData d;
-    std::vector<reference::Calibration> report;
-    const Scene cal = reference::calibrate(scene, options(s, 1), &report);
-    for (const auto& c : report)
-        d.calibrated.emplace_back(c.contact, c.damping);
-    d.result = reference::solve(cal, options(s, 1));
-    // The same calibrated scene at tighter tolerances: the figures between
-    // the two estimate the reference's own error on each figure.
-    const Result tight = reference::solve(cal, options(s, 0.01));
-    d.error = all_figures(cal, d.result, tight);
+std::shared_ptr<const ReferenceData> reference_data(ReferenceCache& cache, const Scene& scene,
+                                                    const ReferenceSettings& s) {
+    const auto c = cache.get(scene, reference_options(s), true);
+    if (!c->tight)
+        throw InputError(fmt::format("reference cache {}: the entry of {} lacks its tight repeat; "
+                                     "delete it to recompute",
+                                     cache.dir(), scene.source));
+    auto d = std::make_shared<ReferenceData>();
+    d->calibrated = c->calibrated;
+    d->result = c->result;
+    // The figures between the reference and its tight repeat estimate the
+    // reference's own error on each figure.
+    d->error = all_figures(calibrated(scene, *d), c->result, *c->tight);
     return d;
 }
 
 Scene calibrated(const Scene& scene, const ReferenceData& ref) {
-    Scene s = scene;
-    for (const auto& [contact, damping] : ref.calibrated) {
-        Contact& c = s.contacts.at(static_cast<std::size_t>(contact));
-        c.law = with_damping(c.law, damping);
-    }
-    return s;
+    return reference::with_calibration(scene, ref.calibrated);
 }
 
 std::vector<Figure> figures(const Scene& scene, const Result& run, const ReferenceData& ref) {

@@ -3,6 +3,7 @@
 // check drivers (regress_drive.cpp); reports (regress_report.cpp).
 #pragma once
 #include "common/trajectory.hpp"
+#include "studies/reference_cache.hpp"
 #include "studies/regress.hpp"
 
 #include <atomic>
@@ -16,40 +17,28 @@
 
 namespace demlab::studies::regress {
 
-/// A scene's reference, solved once per scene definition and settings:
-/// the calibrated damping of target-restitution contacts, the reference
-/// result, and the reference's own error on every figure (against a repeat
-/// at rtol/100, atol/100).
+/// A scene's reference as regress uses it: the calibrated damping of
+/// target-restitution contacts, the reference result, and the reference's
+/// own error on every figure (against the cache's repeat at rtol/100,
+/// atol/100).
 struct ReferenceData {
     std::vector<std::pair<int, double>> calibrated; // contact index, damping value
     Result result;
     std::vector<Figure> error; // the figures' reference_error, by figure name
 };
 
-/// Per-process memory of references, backed by a folder of JSON files
-/// (empty `dir`: memory only). The key covers the scene definition, every
-/// law, the settings and the demlab version; after changing the reference
-/// solver itself, clear the folder (docs/regress.md). Thread-safe.
-class ReferenceCache {
-public:
-    explicit ReferenceCache(std::string dir = {}) : dir_(std::move(dir)) {}
-    /// Solved once per key: other threads asking for it meanwhile wait.
-    std::shared_ptr<const ReferenceData> get(const Scene& scene, const ReferenceSettings& s);
-    static std::string key(const Scene& scene, const ReferenceSettings& s);
-    /// How many references were computed (not found in memory or on disk).
-    int computed() const { return computed_; }
+/// The one reference cache (studies/reference_cache.hpp); regress asks it
+/// for references with the tight repeat.
+using ReferenceCache = studies::ReferenceCache;
 
-private:
-    std::shared_ptr<const ReferenceData> load(const std::string& key) const;
-    std::string dir_;
-    std::mutex mutex_;
-    std::map<std::string, std::shared_future<std::shared_ptr<const ReferenceData>>> memory_;
-    std::atomic<int> computed_{0};
-};
-
-/// Solves the reference of a scene (calibrating first) and its error
-/// estimate. Throws NumericalError on solver failure.
-ReferenceData compute_reference(const Scene& scene, const ReferenceSettings& s);
+/// The reference options of the settings (the solver's defaults otherwise).
+reference::Options reference_options(const ReferenceSettings& s);
+/// The cache key of a scene's reference at these settings.
+std::string reference_key(const Scene& scene, const ReferenceSettings& s);
+/// The scene's reference from the cache (solved there once per key) with
+/// its error figures. Throws NumericalError on solver failure.
+std::shared_ptr<const ReferenceData> reference_data(ReferenceCache& cache, const Scene& scene,
+                                                    const ReferenceSettings& s);
 
 /// The scene with the cached calibrated damping applied.
 Scene calibrated(const Scene& scene, const ReferenceData& ref);

@@ -213,16 +213,13 @@ TradeoffResult run_tradeoff(const Scene& input, const TradeoffOptions& opt) {
     TradeoffResult r;
     r.scene = input.name;
     r.scene_file = input.source;
-    say("calibrating target restitutions");
-    const Scene scene = reference::calibrate(input, opt.reference);
-    say("reference solution");
-    auto t0 = std::chrono::steady_clock::now();
-    const Result ref =
-        tradeoff_detail::cached_reference(scene, opt.reference, opt.out_dir, &r.reference_cached);
-    r.reference_wall_s =
-        r.reference_cached
-            ? ref.cost.wall_s
-            : std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    say("reference solution (target restitutions calibrated first)");
+    tradeoff_detail::CalibratedReference cr =
+        tradeoff_detail::cached_reference(input, opt.reference, opt.out_dir);
+    const Scene& scene = cr.scene;
+    const Result& ref = cr.result;
+    r.reference_cached = cr.cached;
+    r.reference_wall_s = ref.cost.wall_s; // the solve's own time, cached or not
     r.reference_cost = static_cast<double>(ref.cost.rhs_evals) *
                        static_cast<double>(std::max<std::size_t>(scene.contacts.size(), 1));
     r.reference_episodes = static_cast<int>(ref.episodes.size());

@@ -7,12 +7,16 @@
 
 namespace demlab::studies::tradeoff_detail {
 
-/// The reference result of `scene` (calibrated), read from
-/// dir/reference-cache.json when its key (scene hash, tolerances, method)
-/// matches, else solved and written there (and to dir/reference/ in the
-/// contract format). `cached` tells which.
-Result cached_reference(const Scene& scene, const reference::Options& opt, const std::string& dir,
-                        bool* cached);
+/// The calibrated scene and its reference, from the reference cache in
+/// dir/reference-cache/ (studies/reference_cache.hpp); when solved rather
+/// than found, also written to dir/reference/ in the contract format.
+struct CalibratedReference {
+    Scene scene; // target restitutions calibrated
+    Result result;
+    bool cached = false;
+};
+CalibratedReference cached_reference(const Scene& input, const reference::Options& opt,
+                                     const std::string& dir);
 
 /// Writes tradeoff.csv, tradeoff.json and the plots; fills plot_message.
 void write_outputs(const Scene& scene, const TradeoffOptions& opt, TradeoffResult& r);

@@ -34,7 +34,7 @@ TEST_CASE("tradeoff --quick on danby_elastic writes every documented file and ke
     INFO(r.output);
     REQUIRE(r.status == 0);
     for (const char* f : {"tradeoff.csv", "tradeoff.json", "tradeoff.png.dat", "tradeoff.png.gp",
-                          "reference-cache.json", "reference/summary.json"})
+                          "reference-cache", "reference/summary.json"})
         CHECK(fs::exists(dir / f));
 
     const std::string csv = slurp(dir / "tradeoff.csv");
