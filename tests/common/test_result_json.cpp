@@ -45,7 +45,8 @@ Result full_result() {
     for (int s = 0; s < 4; ++s)
         t.push(s * 0.1 + 1.0 / 3,
                {Vec3(any_double(), hard[s], any_double()), Vec3(hard[s + 1], -inf, inf)},
-               {Vec3(any_double(), any_double(), demlab::nan), Vec3(hard[s + 2], any_double(), 1e300)});
+               {Vec3(any_double(), any_double(), demlab::nan),
+                Vec3(hard[s + 2], any_double(), 1e300)});
     Episode open;
     open.contact = 1;
     open.onset = 0.125 + 1e-17;
@@ -107,16 +108,6 @@ void require_equal(const Result& a, const Result& b) {
     CHECK(a.cost.jacobian_evals == b.cost.jacobian_evals);
 }
 
-// The InputError of decoding `j`, or "" when it decodes.
-std::string decode_error(const json& j) {
-    try {
-        result_json::decode(j, "cache.json");
-    } catch (const InputError& e) {
-        return e.what();
-    }
-    return "";
-}
-
 } // namespace
 
 TEST_CASE("result_json: every field of a Result round-trips bit for bit through the text") {
@@ -143,7 +134,7 @@ TEST_CASE("result_json: 10^4 random doubles round-trip exactly") {
 
 TEST_CASE("result_json: a missing or garbled entry is an InputError naming the file and key") {
     const json good = result_json::encode(full_result());
-    REQUIRE(decode_error(good).empty());
+    REQUIRE_NOTHROW(result_json::decode(good, "cache.json"));
     struct Case {
         const char* pointer; // JSON pointer of the entry to break
         bool erase;          // erase it, or set it to a string
@@ -174,8 +165,9 @@ TEST_CASE("result_json: a missing or garbled entry is an InputError naming the f
             bad[p.parent_pointer()].erase(0);
         else
             bad[p] = "garbled";
-        const std::string what = decode_error(bad);
-        CHECK_THAT(what,
-                   Catch::Contains("cache.json") && Catch::Contains(std::string("'") + c.key));
+        CHECK_THROWS_AS(result_json::decode(bad, "cache.json"), InputError);
+        CHECK_THROWS_WITH(result_json::decode(bad, "cache.json"),
+                          Catch::Contains("cache.json: key '") &&
+                              Catch::Contains(std::string("'") + c.key));
     }
 }

@@ -23,12 +23,16 @@ using demlab::test::slurp;
 
 namespace {
 
-fs::path temp_dir(const std::string& name) {
-    fs::path d = fs::temp_directory_path() / fmt::format("demlab-refcache-{}-{}", ::getpid(), name);
-    fs::remove_all(d);
-    fs::create_directories(d);
-    return d;
-}
+// A fresh folder for one test case, removed at its end.
+struct Folder {
+    fs::path path;
+    explicit Folder(const std::string& name)
+        : path(fs::temp_directory_path() / fmt::format("demlab-refcache-{}-{}", ::getpid(), name)) {
+        fs::remove_all(path);
+        fs::create_directories(path);
+    }
+    ~Folder() { fs::remove_all(path); }
+};
 
 // Two contacts, one with a restitution target (calibrated in the cache).
 Scene pair_scene() {
@@ -38,7 +42,8 @@ Scene pair_scene() {
 } // namespace
 
 TEST_CASE("reference cache: a stored reference reads back equal, calibration included") {
-    const fs::path dir = temp_dir("roundtrip");
+    const Folder folder("roundtrip");
+    const fs::path& dir = folder.path;
     const Scene scene = pair_scene();
     const reference::Options opt;
     ReferenceCache first(dir.string());
@@ -60,7 +65,6 @@ TEST_CASE("reference cache: a stored reference reads back equal, calibration inc
     CHECK(result_json::encode(b->result).dump() == result_json::encode(a->result).dump());
     CHECK(result_json::encode(*b->tight).dump() == result_json::encode(*a->tight).dump());
     CHECK(b->result.cost.rhs_evals == a->result.cost.rhs_evals);
-    fs::remove_all(dir);
 }
 
 TEST_CASE("reference cache: the key separates scene, laws, options and the tight repeat") {
@@ -88,7 +92,8 @@ TEST_CASE("reference cache: the key separates scene, laws, options and the tight
 }
 
 TEST_CASE("reference cache: a damaged file is solved again or refused naming file and key") {
-    const fs::path dir = temp_dir("damaged");
+    const Folder folder("damaged");
+    const fs::path& dir = folder.path;
     const Scene scene = pair_scene();
     const reference::Options opt;
     const std::string k = ReferenceCache::key(scene, opt, false);
@@ -127,5 +132,4 @@ TEST_CASE("reference cache: a damaged file is solved again or refused naming fil
                                      Catch::Contains(std::string("'") + c.key + "'"));
         }
     }
-    fs::remove_all(dir);
 }
