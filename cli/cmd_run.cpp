@@ -106,7 +106,7 @@ Scene calibrated(const Scene& scene, const nlohmann::json* ref_summary, nlohmann
                 if (pair.size() == 2 &&
                     ((pair[0] == a && pair[1] == b) || (pair[0] == b && pair[1] == a))) {
                     const double value = cal.at("value").get<double>();
-                    c.law = with_damping(c.law, value);
+                    reference::apply_calibration(s, static_cast<int>(i), value);
                     record.push_back({{"pair", {a, b}},
                                       {"parameter", damping_name(c)},
                                       {"value", value},
@@ -169,7 +169,6 @@ void run(const Args& a) {
     const dem::SchemeInfo& s = *dem::find_scheme(a.method);
     nlohmann::json summary = summary_json(scene, r);
     summary["command"] = "run";
-    summary["cost"]["jacobian_evals"] = r.cost.jacobian_evals;
     summary["scheme"] = {{"method", a.method},
                          {"description", s.description},
                          {"family", s.family},
