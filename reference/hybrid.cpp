@@ -159,15 +159,36 @@ int Model::rhs(const double* y, double* yd) {
     return finite ? 0 : -1;
 }
 
+template <class L>
+double Model::engagement(const Pair& p, const L& law, const double* y) const {
+    const Kin c = kin(p, y);
+    double e = c.x;
+    if (p.end == EndRule::force) e = std::min(e, law.force(c.x, c.v, p.m) * p.force_scale);
+    if (p.finite) e = std::min(e, p.half_width - lateral(p, y, nullptr));
+    return e;
+}
+
 void Model::roots(const double* y, double* g) const {
     each([&](int i, const Pair& p, const auto& law) {
-        const Kin c = kin(p, y);
-        double e = c.x;
-        if (p.end == EndRule::force) e = std::min(e, law.force(c.x, c.v, p.m) * p.force_scale);
-        if (p.finite) e = std::min(e, p.half_width - lateral(p, y, nullptr));
-        g[2 * i] = e;
-        g[2 * i + 1] = p.arm == Arm::none ? 1.0 : c.v;
+        g[2 * i] = engagement(p, law, y) - p.guard;
+        g[2 * i + 1] = p.arm == Arm::none ? 1.0 : kin(p, y).v;
     });
+}
+
+int Model::guard_boundaries(const double* y) {
+    // The rounding band is the one decide() uses (8 eps of the part's
+    // length); 2x it puts the root function outside the band, so that the
+    // state at its crossing is decided the new way.
+    int n = 0;
+    each([&](int i, const Pair& c, const auto& law) {
+        Pair& p = pairs[i];
+        const double e = engagement(c, law, y);
+        const double tol = 8 * eps * (p.finite ? std::max(p.R, p.half_width) : p.R);
+        const bool wrong_side = p.mode == Mode::free ? e >= 0 : e <= 0;
+        p.guard = std::abs(e) <= tol && wrong_side ? (p.mode == Mode::free ? 2 : -2) * tol : 0.0;
+        n += p.guard != 0;
+    });
+    return n;
 }
 
 void Model::directions(int* dir) const {

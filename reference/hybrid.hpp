@@ -17,6 +17,7 @@
 //   g[2i]   = engagement: the overlap x, or min(x, F*scale) for the
 //             force end rule, or with min(., half_width - lateral
 //             distance) for a finite wall; > 0 exactly when in contact;
+//             minus the pair's guard (0 unless it restarted at its boundary);
 //   g[2i+1] = the overlap rate v while armed (closest approach of a free
 //             pair, maximum or minimum overlap of a contact), else 1.
 #pragma once
@@ -76,6 +77,14 @@ struct Pair {
     bool persistent = false;
     int episode = -1;         // index into Result::episodes while in contact
     double overlap_scale = 0; // in contact: the episode's estimated maximum overlap, m
+    // Offset of the engagement root (g = engagement - guard), fixed from one
+    // restart to the next: 0, or +-2 x the rounding band when the pair
+    // restarts inside the band on the wrong side of 0 for its mode (a free
+    // pair at 0 or just above, a contact at 0 or just below; e.g. touching
+    // bodies moving in lockstep). Without it the root function starts at 0
+    // (CVODE deactivates it until it is non-zero at a step end, so the
+    // crossing is lost) or on the side it is waiting to reach.
+    double guard = 0;
 };
 
 template <class L>
@@ -118,6 +127,8 @@ public:
     double overlap_accel(int pair, const double* y, const double* ydot) const;
     /// Folds displacements into the bases; u = 0 afterwards.
     void rebase(double* y);
+    /// Sets every pair's Pair::guard for a restart from y; the number set.
+    int guard_boundaries(const double* y);
 
     Vec3 position(const double* y, int body) const;
     Vec3 velocity(const double* y, int body) const;
@@ -150,6 +161,8 @@ private:
     Kin kin(const Pair& p, const double* y) const;
     int parts(int pair, const double* y, const double* ydot, Part* out) const;
     double lateral(const Pair& p, const double* y, double* rate) const;
+    template <class L>
+    double engagement(const Pair& p, const L& law, const double* y) const;
     /// Calls f(index, pair, law) with the law's concrete type, bucket by bucket.
     template <class F>
     void each(F&& f) const;

@@ -34,11 +34,12 @@ public:
         : scene_(scene), opt_(opt), hooks_(hooks),
           model_(scene), where_{
                              [this] { return t_base_ + (active_ ? active_->current_time() : 0.0); },
-                             [this] { return model_.in_contact(); }, nullptr},
+                             [this] { return model_.in_contact(); }, nullptr,
+                             [this] { return t_base_; }},
           ctx_(where_), y_(model_.size(), ctx_.get(), where_),
           yd_(model_.size(), ctx_.get(), where_), atol_(model_.size(), ctx_.get(), where_),
           info_(2 * model_.pairs.size()), dir_(2 * model_.pairs.size()),
-          decided_(model_.pairs.size()) {
+          g_(2 * model_.pairs.size()), decided_(model_.pairs.size()) {
         if (opt.max_norm) y_.get()->ops->nvwrmsnorm = max_norm; // CVODE clones y: all its vectors
         for (Pair& p : model_.pairs)
             p.arm = free_arm();
@@ -73,6 +74,7 @@ private:
     sun::Vector y_, yd_, atol_;
     std::unique_ptr<Integrator> adams_, bdf_;
     std::vector<int> info_, dir_;
+    std::vector<double> g_;
     std::vector<Mode> decided_;
     bool stop_ = false;
     std::vector<Vec3> xs_, vs_;
@@ -265,9 +267,23 @@ void Run::on_roots(double tau) {
         else
             diag_.bdf_time += t - bdf_since_;
     }
+    // A root function exactly 0 here without a restart: CVODE's next call
+    // evaluates it at this time and just after, and one still exactly 0
+    // there (a pair moving in lockstep: its overlap rate is identically 0;
+    // or several lockstep pairs whose roots fell together) is CV_ILL_INPUT,
+    // "Root found at and very near t". A restart instead lets CVODE set it
+    // aside until it is non-zero (CVodeReInit: cvRcheck1).
+    if (!restart && !g_.empty()) {
+        model_.roots(y_.data(), g_.data());
+        if (std::find(g_.begin(), g_.end(), 0.0) != g_.end()) {
+            restart = true;
+            ++diag_.zero_root_restarts;
+        }
+    }
     if (restart) {
         model_.rebase(y_.data());
         t_base_ = t;
+        diag_.guarded_boundaries += model_.guard_boundaries(y_.data());
         active_ = &integrator(bdf);
         active_->restart(y_);
         set_tolerances();
@@ -306,6 +322,7 @@ Result Run::go(Diagnostics* diag) {
         if (model_.decide(i, y_.data(), yd_.data(), &boundary) == Mode::contact) begin(i, 0.0);
         diag_.boundary_decisions += boundary;
     }
+    diag_.guarded_boundaries += model_.guard_boundaries(y_.data());
     const bool bdf = want_bdf();
     set_tolerances(); // before the first integrator: it is built with atol_
     active_ = &integrator(bdf);

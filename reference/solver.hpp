@@ -63,6 +63,9 @@ struct Diagnostics {
     long persistent_contacts = 0; // contacts found persistent (overlap minimum inside an episode)
     double bdf_time = 0;          // simulated time spent with BDF, s
     long refined_roots = 0;       // roots and maxima moved by a Newton step
+    // Added (compatible): degenerate roots (docs/reference-solver.md).
+    long guarded_boundaries = 0;       // engagement roots offset at a restart (Pair::guard)
+    long zero_root_restarts = 0;       // restarts because a root function was exactly 0 at a root
     std::vector<std::string> warnings; // Inaccuracy::warn: what missed Options::accuracy
 };
 
