@@ -4,6 +4,7 @@
 //   demlab table build --scene S.toml --contact A-B --dt 0.01 -o FILE
 //   demlab table build --law tsuji --k 2000 --a 0.4 --mass 40 --curve -o FILE
 #include "cli/commands.hpp"
+#include "common/closed_forms.hpp"
 #include "common/errors.hpp"
 #include "common/law_registry.hpp"
 #include "common/table_file.hpp"
@@ -18,6 +19,8 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <tuple>
+#include <type_traits>
 #include <utility>
 
 namespace demlab::cli {
@@ -100,10 +103,65 @@ void check_numbers(const BuildArgs& a) {
             throw InputError(fmt::format("{}: expected a number > 0, got {}", flag, v));
 }
 
+// The contact's scales at the rate the table covers (closed forms of the
+// undamped law: damping changes neither by orders). The builder integrates
+// in double precision and forms powers and products of up to three of
+// them (x^alpha, v^2 m, tolerances x rtol): each within 1e-100 ... 1e100
+// keeps those finite and normal. The step must lie within 1e-6 ... 1 of the
+// contact duration: below, an entry's change dx ~ a dt^2 is rounding next
+// to the overlap; above, the contact ends inside a step (the finer check of
+// build_motion_table names the overlap). A fixed grid spacing above 1e3 x
+// the range it spans leaves no node inside the contact.
+void check_scales(const BuildArgs& a, const Resolved& r) {
+    std::string src = a.scene.empty() ? "--law " + r.law_name
+                                      : fmt::format("--scene {} --contact {}", a.scene, a.contact);
+    for (const auto& [name, v] : a.params)
+        if (v) src += fmt::format(" --{} {:g}", name, *v);
+    if (a.scene.empty()) src += fmt::format(" --mass {:g}", r.m_eff);
+    src += fmt::format(" --vmax {:g}", r.v_max);
+    const double x = closed_form::estimated_max_overlap(r.law, r.m_eff, r.v_max);
+    const double tc = std::visit(
+        [&](const auto& l) {
+            using L = std::decay_t<decltype(l)>;
+            if constexpr (std::is_same_v<L, Linear>)
+                return closed_form::linear_duration(r.m_eff, l.k, 0.0, EndRule::overlap);
+            else
+                return closed_form::estimated_collision_time(r.law, r.m_eff, r.v_max);
+        },
+        r.law);
+    const struct {
+        const char* what;
+        double value;
+        const char* unit;
+    } scales[] = {{"maximum overlap at --vmax", x, "m"},
+                  {"contact duration at --vmax", tc, "s"},
+                  {"rate --vmax", r.v_max, "m/s"},
+                  {"peak acceleration (--vmax / duration)", r.v_max / tc, "m/s^2"}};
+    for (const auto& q : scales)
+        if (!(q.value >= 1e-100 && q.value <= 1e100))
+            throw InputError(fmt::format(
+                "{}: the contact's {} is {:.3g} {}, expected within 1e-100 ... 1e+100 {} (the "
+                "range the table builder integrates in double precision); change the flags "
+                "that set it",
+                src, q.what, q.value, q.unit, q.unit));
+    if (!a.curve && a.dt > 0 && !(a.dt >= 1e-6 * tc && a.dt <= tc))
+        throw InputError(fmt::format(
+            "--dt = {:g}: expected a table step within 1e-6 ... 1 x the contact duration {:.3g} s "
+            "({:.3g} ... {:.3g} s) for {}",
+            a.dt, tc, 1e-6 * tc, tc, src));
+    for (const auto& [flag, v, span, unit] :
+         {std::tuple{"--grid-dx", a.grid_dx, x, "m"}, {"--grid-dv", a.grid_dv, r.v_max, "m/s"}})
+        if (v > 1e3 * span)
+            throw InputError(fmt::format("{} = {:g}: expected a spacing of at most 1e3 x the "
+                                         "range it spans, {:.3g} {} (for {})",
+                                         flag, v, 1e3 * span, unit, src));
+}
+
 void build(const BuildArgs& a) {
     if (a.out.empty()) throw InputError("-o: the table file to write is needed");
     check_numbers(a);
     const Resolved r = a.scene.empty() ? from_flags(a) : from_scene(a);
+    if (!a.curve) check_scales(a, r); // every flag checked before any CVODE call
     if (a.curve) {
         const table::Curve c = reference::build_curve(r.law_name, r.law, r.m_eff);
         table::write_curve(a.out, c);

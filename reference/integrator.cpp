@@ -12,21 +12,17 @@ int roots_cb(sunrealtype, N_Vector y, sunrealtype* g, void* data) {
     static_cast<const Model*>(data)->roots(N_VGetArrayPointer(y), g);
     return 0;
 }
-// CVODE reports through this instead of printing: the text of the last
-// error joins the exception message; warnings are kept the same way.
-void error_cb(int, const char*, const char* function, char* msg, void* data) {
-    *static_cast<std::string*>(data) = fmt::format("{}: {}", function, msg);
-}
 } // namespace
 
 Integrator::Integrator(bool bdf, Model& model, const sun::Vector& y0, const sun::Vector& atol,
                        double rtol, long max_steps, SUNContext ctx, const sun::Where& where)
     : bdf_(bdf), nroots_(2 * static_cast<int>(model.pairs.size())), where_here_(where),
       mem_(bdf ? CV_BDF : CV_ADAMS, ctx, where) {
-    where_here_.detail = &message_;
+    // CVODE's messages are captured by sun::Cvode, never printed; the text
+    // of the last error joins the exception message.
+    where_here_.detail = mem_.text();
     const auto& w = where_here_;
     void* m = mem_.get();
-    sun::check(CVodeSetErrHandlerFn(m, error_cb, &message_), "CVodeSetErrHandlerFn", w);
     sun::check(CVodeInit(m, rhs_cb, 0.0, y0.get()), "CVodeInit", w);
     sun::check(CVodeSVtolerances(m, rtol, atol.get()), "CVodeSVtolerances", w);
     sun::check(CVodeSetUserData(m, &model), "CVodeSetUserData", w);
@@ -57,7 +53,7 @@ void Integrator::restart(const sun::Vector& y) {
 }
 
 int Integrator::advance(double tout, const sun::Vector& y, double* t) {
-    message_.clear();
+    mem_.clear_text();
     return sun::check(CVode(mem_.get(), tout, y.get(), t, CV_NORMAL), "CVode", where_here_);
 }
 

@@ -41,8 +41,7 @@ public:
 private:
     bool bdf_;
     int nroots_;
-    std::string message_;   // CVODE's last error text (error handler)
-    sun::Where where_here_; // where_ plus message_
+    sun::Where where_here_; // where_ plus CVODE's text (sun::Cvode::text)
     std::optional<sun::DenseMatrix> matrix_;
     std::optional<sun::LinearSolver> linsol_;
     std::optional<sun::NonlinearSolver> nonlinsol_;

@@ -5,6 +5,7 @@
 
 #include "reference/calibrate.hpp"
 #include "reference/run.hpp"
+#include "reference/scales.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -13,6 +14,7 @@
 namespace demlab::reference {
 
 Result solve(const Scene& scene, const Options& opt, Report* report) {
+    check_scales(scene); // before any calibration or integration
     Scene s = scene;
     detail::Calibrator cal(s, opt); // targets with a given speed: calibrated here
     const Scene run = s;            // the others: at their first impact, in the run

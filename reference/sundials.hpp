@@ -27,7 +27,17 @@ struct Where {
     std::function<double()> time;
     std::function<std::string()> bodies;
     const std::string* detail = nullptr; // e.g. CVODE's error text or a rhs failure
+    // The absolute time of CVODE's local t = 0 (the reference restarts CVODE
+    // at local time 0 after every event): CVODE's own text states local
+    // times, which the message translates. Unset: CVODE's times are absolute.
+    std::function<double()> origin;
 };
+
+/// CVODE's captured text ("function: message") made to state absolute
+/// times: its "At t = T[ and h = H], " prefix is dropped (the message states
+/// the time; the step size is kept at the end) and every other time it
+/// names (t, tout, t0, tstop, tcur) is moved by `origin`.
+std::string cvode_text(const std::string& raw, double origin);
 
 /// The one check: a negative flag (or a null handle, passed as
 /// CV_MEM_FAIL) throws NumericalError naming the call, the flag's name
@@ -129,14 +139,20 @@ private:
     detail::Owner<SUNNonlinearSolver, detail::free_nonlinsol> p_;
 };
 
-/// CVODE memory (CV_ADAMS or CV_BDF).
+/// CVODE memory (CV_ADAMS or CV_BDF). Its error handler is installed at
+/// creation: CVODE never prints (its default handler writes "[CVODE ERROR]"
+/// lines to stderr); the text of its last error is kept in text() and
+/// joins the NumericalError message through Where::detail.
 class Cvode {
 public:
-    Cvode(int lmm, SUNContext ctx, const Where& w)
-        : p_(not_null(CVodeCreate(lmm, ctx), "CVodeCreate", w)) {}
+    Cvode(int lmm, SUNContext ctx, const Where& w);
     void* get() const { return p_.get(); }
+    /// CVODE's last error or warning text ("function: message"), or "".
+    const std::string* text() const { return text_.get(); }
+    void clear_text() { text_->clear(); }
 
 private:
+    std::unique_ptr<std::string> text_ = std::make_unique<std::string>(); // stable address
     detail::Owner<void*, detail::free_cvode> p_;
 };
 

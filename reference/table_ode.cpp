@@ -12,7 +12,7 @@ Ode2::Ode2(Accel accel, std::vector<Root> roots, double rtol, double atol_y, dou
            std::string what)
     : accel_(std::move(accel)), roots_(std::move(roots)), rtol_(rtol), atol_y_(atol_y),
       atol_w_(atol_w),
-      what_(std::move(what)), where_{[this] { return t_; }, [this] { return what_; }, nullptr},
+      what_(std::move(what)), where_{[this] { return t_; }, [this] { return what_; }, nullptr, {}},
       ctx_(where_), y_(2, ctx_.get(), where_), atol_(2, ctx_.get(), where_),
       nls_(sun::NonlinearSolver::FixedPoint{}, y_, ctx_.get(), where_),
       cvode_(CV_ADAMS, ctx_.get(), where_) {
@@ -20,6 +20,7 @@ Ode2::Ode2(Accel accel, std::vector<Root> roots, double rtol, double atol_y, dou
     y_.data()[1] = 0;
     atol_.data()[0] = atol_y;
     atol_.data()[1] = atol_w;
+    where_.detail = cvode_.text(); // CVODE's own text joins messages (never printed)
     void* m = cvode_.get();
     sun::check(CVodeInit(m, rhs, 0.0, y_.get()), "CVodeInit", where_);
     sun::check(CVodeSetUserData(m, this), "CVodeSetUserData", where_);

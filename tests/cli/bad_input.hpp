@@ -56,6 +56,7 @@ inline void expect_bad_input(const std::vector<BadInput>& cases,
         CHECK(r.output.find("internal error") == std::string::npos);
         CHECK(r.output.find("Sanitizer") == std::string::npos);
         CHECK(r.output.find("runtime error") == std::string::npos);
+        CHECK(r.output.find("[CVODE") == std::string::npos); // CVODE never prints
         CHECK_FALSE(fs::exists(out));
         fs::remove_all(out);
     }

@@ -130,3 +130,23 @@ TEST_CASE("bad tables: run --table and table show refuse every bad file by name"
     });
     fs::remove_all(dir);
 }
+
+TEST_CASE("bad tables: table build refuses scales it cannot integrate, before any CVODE call") {
+    // Each of these reached CVODE before (exit 3 with raw "[CVODE ERROR]"
+    // lines on stderr) or built a table of nonsense (x <= 4e118 m, exit 0).
+    // Now: exit 2 naming the flags and the expected range, no CVODE text.
+    const std::string base = "table build --law hertz -o {out} ";
+    const std::string k = "--k 1e5 ", mass = "--mass 0.004 ", dt = "--dt 1e-5 ", vmax = "--vmax 5 ";
+    expect_bad_input({
+        {base + k + mass + vmax + "--dt 1e300", {"--dt = 1e+300", "expected a table step within"}},
+        {base + k + mass + vmax + "--dt 1e-300", {"--dt = 1e-300", "expected a table step within"}},
+        {base + k + mass + dt + "--vmax 1e300", {"--vmax 1e+300", "expected within 1e-100"}},
+        {base + k + mass + dt + "--vmax 1e-300", {"--vmax 1e-300", "expected within 1e-100"}},
+        {base + k + dt + vmax + "--mass 1e-300", {"--mass 1e-300", "expected within 1e-100"}},
+        {base + k + dt + vmax + "--mass 1e300", {"--mass 1e+300", "expected within 1e-100"}},
+        {base + mass + dt + vmax + "--k 1e300", {"--k 1e+300", "expected within 1e-100"}},
+        {base + mass + dt + vmax + "--k 1e-300", {"--k 1e-300", "expected within 1e-100"}},
+        {base + k + mass + dt + vmax + "--grid-dx 1e300", {"--grid-dx = 1e+300", "at most 1e3"}},
+        {base + k + mass + dt + vmax + "--grid-dv 1e300", {"--grid-dv = 1e+300", "at most 1e3"}},
+    });
+}
