@@ -185,7 +185,14 @@ int Model::guard_boundaries(const double* y) {
         const double e = engagement(c, law, y);
         const double tol = 8 * eps * (p.finite ? std::max(p.R, p.half_width) : p.R);
         const bool wrong_side = p.mode == Mode::free ? e >= 0 : e <= 0;
-        p.guard = std::abs(e) <= tol && wrong_side ? (p.mode == Mode::free ? 2 : -2) * tol : 0.0;
+        // An overlap already moving to its side (a free pair separating, a
+        // contact closing: the state just after a separation or an onset
+        // root) leaves the band by itself: no guard, results unchanged.
+        const Kin k = kin(c, y);
+        const bool leaving = e == k.x && (p.mode == Mode::free ? k.v < 0 : k.v > 0);
+        p.guard = std::abs(e) <= tol && wrong_side && !leaving
+                      ? (p.mode == Mode::free ? 2 : -2) * tol
+                      : 0.0;
         n += p.guard != 0;
     });
     return n;

@@ -80,8 +80,9 @@ struct Pair {
     // Offset of the engagement root (g = engagement - guard), fixed from one
     // restart to the next: 0, or +-2 x the rounding band when the pair
     // restarts inside the band on the wrong side of 0 for its mode (a free
-    // pair at 0 or just above, a contact at 0 or just below; e.g. touching
-    // bodies moving in lockstep). Without it the root function starts at 0
+    // pair at 0 or just above, a contact at 0 or just below) and its overlap
+    // is not already moving to its side (e.g. touching bodies moving in
+    // lockstep: rate exactly 0). Without it the root function starts at 0
     // (CVODE deactivates it until it is non-zero at a step end, so the
     // crossing is lost) or on the side it is waiting to reach.
     double guard = 0;

@@ -273,11 +273,25 @@ void Run::on_roots(double tau) {
     // or several lockstep pairs whose roots fell together) is CV_ILL_INPUT,
     // "Root found at and very near t". A restart instead lets CVODE set it
     // aside until it is non-zero (CVodeReInit: cvRcheck1).
+    // An overlap rate exactly 0 whose change over CVODE's probe interval
+    // (100 eps (|t| + |h|) >= 100 eps tau) stays within 4 eps of the bodies'
+    // speeds is taken as stuck; an ordinary maximum (rate 0, acceleration
+    // far from 0) is not, so its run is unchanged.
     if (!restart && !g_.empty()) {
         model_.roots(y_.data(), g_.data());
-        if (std::find(g_.begin(), g_.end(), 0.0) != g_.end()) {
-            restart = true;
-            ++diag_.zero_root_restarts;
+        for (int i = 0; i < np && !restart; ++i) {
+            const Pair& p = model_.pairs[i];
+            bool stuck = g_[2 * i] == 0;
+            if (g_[2 * i + 1] == 0) {
+                const double a = model_.overlap_accel(i, y_.data(), yd_.data());
+                const double speeds = model_.velocity(y_.data(), p.a).norm() +
+                                      (p.wall ? 0.0 : model_.velocity(y_.data(), p.b).norm());
+                stuck = stuck || 25 * tau * std::abs(a) <= speeds;
+            }
+            if (stuck) {
+                restart = true;
+                ++diag_.zero_root_restarts;
+            }
         }
     }
     if (restart) {

@@ -178,3 +178,16 @@ TEST_CASE("common starts: a resting stack released exactly touching") {
     CHECK(e.episodes.size() == r.episodes.size());
     CHECK(max_position_difference(r, e) <= 1e-5);
 }
+
+TEST_CASE("common starts: two bodies in lockstep and a third pair declared") {
+    const Scene s = scene("lockstep_third_pair");
+    reference::Report rep;
+    const Result r = reference::solve(s, reference::Options{}, &rep); // threw CV_ILL_INPUT
+    check_events(r);
+    CHECK(rep.diagnostics.zero_root_restarts > 0);
+    CHECK(of_contact(r, contact_index(s, "A", "B")).empty());
+    REQUIRE(of_contact(r, contact_index(s, "A", "C")).size() == 1);
+    const Result e = verlet(s, 1e-6);
+    CHECK(e.episodes.size() == r.episodes.size());
+    CHECK(max_position_difference(r, e) <= 1e-5);
+}
