@@ -2,6 +2,7 @@
 //                         [--sample DT] [--verify]`
 // The event-driven reference solution of a scene: trajectory.csv,
 // events.csv and summary.json (design.md contract) in DIR.
+#include "cli/budget_flags.hpp"
 #include "cli/commands.hpp"
 #include "common/errors.hpp"
 #include "common/law_registry.hpp"
@@ -31,6 +32,8 @@ struct Args {
     double sample = 0;
     bool verify = false;
     std::string inaccuracy = "error";
+    bool sample_given = false;
+    BudgetFlags budget;
 };
 
 nlohmann::json num(double x) {
@@ -113,8 +116,10 @@ void run(const Args& a) {
         throw InputError(fmt::format("--rtol: expected a number in (0, 1), got {}", a.rtol));
     if (!(a.atol > 0 && std::isfinite(a.atol)))
         throw InputError(fmt::format("--atol: expected a number > 0, got {}", a.atol));
-    if (!(a.sample >= 0 && std::isfinite(a.sample)))
-        throw InputError(fmt::format("--sample: expected a time step > 0 (s), got {}", a.sample));
+    if (!(std::isfinite(a.sample) && (a.sample > 0 || (a.sample == 0 && !a.sample_given))))
+        throw InputError(fmt::format("--sample: expected a time step > 0 (s) (leave it out for "
+                                     "the scene's), got {}",
+                                     a.sample));
     const Scene scene = read_scene(a.scene);
     reference::Options opt;
     opt.rtol = a.rtol;
@@ -123,6 +128,7 @@ void run(const Args& a) {
                  : a.method == "bdf" ? reference::Method::bdf
                                      : reference::Method::automatic;
     opt.sample_dt = a.sample;
+    opt.max_memory = a.budget.memory_bytes();
     opt.inaccuracy =
         a.inaccuracy == "warn" ? reference::Inaccuracy::warn : reference::Inaccuracy::error;
     if (a.sample > 0 && a.sample > scene.end_time)
@@ -178,7 +184,9 @@ void add_reference_command(CLI::App& app) {
                     "adams, bdf, or auto (Adams; BDF while a contact is persistent)")
         ->check(CLI::IsMember({"adams", "bdf", "auto"}))
         ->capture_default_str();
-    cmd->add_option("--sample", args->sample, "output sample interval, s (default: the scene's)");
+    CLI::Option* sample = cmd->add_option("--sample", args->sample,
+                                          "output sample interval, s (default: the scene's)");
+    add_budget_flags(cmd, args->budget, false);
     cmd->add_flag("--verify", args->verify,
                   "also solve at 100x tighter tolerances and report \"estimated_error\"");
     cmd->add_option("--inaccuracy", args->inaccuracy,
@@ -187,7 +195,10 @@ void add_reference_command(CLI::App& app) {
                     "summary.json solver.diagnostics.warnings)")
         ->check(CLI::IsMember({"error", "warn"}))
         ->capture_default_str();
-    cmd->callback([args] { run(*args); });
+    cmd->callback([args, sample] {
+        args->sample_given = sample->count() > 0;
+        run(*args);
+    });
 }
 
 } // namespace demlab::cli

@@ -2,6 +2,7 @@
 // user command (docs/regress.md). Exit status of check: 0 none regressed,
 // 1 some regressed (or stale with --fail-stale), 2 bad golden file.
 #include "cli/commands.hpp"
+#include "common/budget.hpp"
 #include "common/errors.hpp"
 #include "common/output.hpp"
 #include "studies/regress_run.hpp"
@@ -73,12 +74,23 @@ void run_record(const RecordArgs& a) {
     o.rule.tolerance = a.tolerance;
     o.rule.abs_tolerance = a.abs_tolerance;
     o.out = a.out;
-    if (o.out.empty()) {
-        const Scene s = read_scene(a.scene);
-        o.out = fmt::format("{}.{}.dt{}.json", s.name, a.method, a.dt);
-    }
+    const Scene s = read_scene(a.scene);
+    if (o.out.empty()) o.out = fmt::format("{}.{}.dt{}.json", s.name, a.method, a.dt);
+    // Before the reference is solved: a golden case within the engine's
+    // step budget (common/budget.hpp), like `run` without --max-steps.
+    const std::int64_t steps = count_of(s.end_time, a.dt, "--dt (steps to end_time)");
+    if (steps > default_max_steps)
+        throw InputError(fmt::format("--dt {:g} s: {} steps to end_time {:g} s exceed the step "
+                                     "budget of {} of a golden case",
+                                     a.dt, steps, s.end_time, default_max_steps));
     ReferenceCache cache(cache_dir(a.cache, a.no_cache));
-    const Golden g = record(o, cache, "");
+    Golden g;
+    try {
+        g = record(o, cache, "");
+    } catch (const NumericalError& e) {
+        throw NumericalError(
+            fmt::format("regress record: not recorded, the run failed: {}", e.what()));
+    }
     write_golden(g);
     print_recorded(g);
 }

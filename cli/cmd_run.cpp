@@ -7,6 +7,7 @@
 // used when --reference gives one (both runs then see the same law);
 // otherwise the reference solver calibrates it here (cli/ may call it, dem/
 // never does).
+#include "cli/budget_flags.hpp"
 #include "cli/commands.hpp"
 #include "common/errors.hpp"
 #include "common/law_registry.hpp"
@@ -37,6 +38,8 @@ struct Args {
     double dt = 0, sample = 0;
     double newton_tol = dem::Options{}.newton_tol;
     int newton_max_iter = dem::Options{}.newton_max_iter;
+    bool sample_given = false;
+    BudgetFlags budget;
 };
 
 dem::Options options(const Args& a, const Scene& scene) {
@@ -48,8 +51,10 @@ dem::Options options(const Args& a, const Scene& scene) {
     if (a.dt > scene.end_time)
         throw InputError(fmt::format("--dt: {} s exceeds the scene's end_time {} s ({})", a.dt,
                                      scene.end_time, scene.source));
-    if (!(std::isfinite(a.sample) && a.sample >= 0))
-        throw InputError(fmt::format("--sample: expected an interval > 0 s, got {}", a.sample));
+    if (!(std::isfinite(a.sample) && (a.sample > 0 || (a.sample == 0 && !a.sample_given))))
+        throw InputError(fmt::format("--sample: expected an interval > 0 s (leave it out for the "
+                                     "scene's), got {}",
+                                     a.sample));
     if (a.sample > scene.end_time)
         throw InputError(fmt::format("--sample: {} s exceeds the scene's end_time {} s", a.sample,
                                      scene.end_time));
@@ -64,6 +69,9 @@ dem::Options options(const Args& a, const Scene& scene) {
         throw InputError(
             fmt::format("--newton-max-iter: expected at least 1, got {}", a.newton_max_iter));
     dem::Options o;
+    o.max_steps = a.budget.steps();
+    o.max_memory = a.budget.memory_bytes();
+    o.progress = true;
     o.method = a.method;
     o.dt = a.dt;
     o.sample_dt = a.sample;
@@ -218,7 +226,9 @@ void add_run_command(CLI::App& app) {
                     "table methods: table files to use instead of the cache (demlab table "
                     "build), one per contact in scene order or one for all; each is checked "
                     "against its contact");
-    cmd->add_option("--sample", args->sample, "output sample interval, s (default: the scene's)");
+    CLI::Option* sample = cmd->add_option("--sample", args->sample,
+                                          "output sample interval, s (default: the scene's)");
+    add_budget_flags(cmd, args->budget, true);
     cmd->add_option("--startup", args->startup,
                     "multistep start-up: rk4 (RK4 steps) or low-order (the family's lower orders)")
         ->check(CLI::IsMember({"rk4", "low-order"}))
@@ -238,7 +248,10 @@ void add_run_command(CLI::App& app) {
     cmd->add_option("--newton-max-iter", args->newton_max_iter,
                     "implicit schemes: Newton iteration cap")
         ->capture_default_str();
-    cmd->callback([args] { run(*args); });
+    cmd->callback([args, sample] {
+        args->sample_given = sample->count() > 0;
+        run(*args);
+    });
 }
 
 } // namespace demlab::cli

@@ -3,6 +3,7 @@
 //               [--points N] [--quick] [--write-golden FILE] [--check-golden FILE]
 //   study zhang-whiten [-o DIR]      (added by the table-method work, below)
 #include "cli/commands.hpp"
+#include "common/budget.hpp"
 #include "common/errors.hpp"
 #include "common/output.hpp"
 #include "studies/danby_golden.hpp"
@@ -25,7 +26,8 @@ struct DanbyArgs {
     std::string sweep;
     std::string out;
     std::vector<std::string> methods;
-    int points = 0;
+    int points = 0; // 0: not given (the sweep's default)
+    bool points_given = false;
     bool quick = false;
     unsigned threads = 0;
     int free_steps = studies::danby::default_free_steps;
@@ -47,11 +49,14 @@ studies::danby::SweepOptions sweep_options(const DanbyArgs& a) {
     o.points = a.points;
     o.quick = a.quick;
     o.threads = a.threads;
-    if (a.free_steps < 1)
-        throw InputError(
-            fmt::format("--free-steps: expected a whole number >= 1, got {}", a.free_steps));
-    if (a.points < 0)
-        throw InputError(fmt::format("--points: expected a number >= 1, got {}", a.points));
+    if (a.free_steps < 1 || a.free_steps > max_free_steps)
+        throw InputError(fmt::format("--free-steps: expected a whole number from 1 to {} (a point "
+                                     "runs ~3x as many steps), got {}",
+                                     max_free_steps, a.free_steps));
+    if (a.points < 0 || (a.points == 0 && a.points_given))
+        throw InputError(fmt::format("--points: expected a number >= 1 (leave it out for the "
+                                     "sweep's default), got {}",
+                                     a.points));
     o.free_steps = a.free_steps;
     for (double n : a.nfms)
         if (!(std::abs(n) <= 0.5))
@@ -135,7 +140,8 @@ void add_danby(CLI::App& study) {
     c->add_option("-o,--output", args->out, "output folder (default out/study-danby-<sweep>)");
     c->add_option("--methods", args->methods, "schemes, comma-separated (default: every classic)")
         ->delimiter(',');
-    c->add_option("--points", args->points, "points along the swept axis (default per sweep)");
+    CLI::Option* points =
+        c->add_option("--points", args->points, "points along the swept axis (default per sweep)");
     c->add_flag("--quick", args->quick, "a coarse sweep (for tests)");
     c->add_option("--threads", args->threads, "threads (default: all cores)");
     c->add_option("--free-steps", args->free_steps, "time points before the impact (default 10)");
@@ -155,7 +161,10 @@ void add_danby(CLI::App& study) {
                   "write the a = 50 accuracy-regression file (data/golden/danby_a50.json)");
     c->add_option("--check-golden", args->check_golden,
                   "compare the a = 50 errors with a golden file (exit 3 when outside the band)");
-    c->callback([args] { run_danby(*args); });
+    c->callback([args, points] {
+        args->points_given = points->count() > 0;
+        run_danby(*args);
+    });
 }
 
 void add_zhang_whiten(CLI::App& study) {

@@ -3,6 +3,7 @@
 // Error against cost for every method over a ladder of steps; the Pareto
 // front and the cheapest choice per target error (docs/tradeoff.md).
 #include "cli/commands.hpp"
+#include "common/budget.hpp"
 #include "common/errors.hpp"
 #include "common/scene.hpp"
 #include "studies/tradeoff.hpp"
@@ -41,6 +42,9 @@ void run(const Args& a) {
     if (!(a.table_accuracy >= 1e-9 && a.table_accuracy <= 0.1))
         throw InputError(fmt::format("--table-accuracy: expected a number in [1e-9, 0.1], got {}",
                                      a.table_accuracy));
+    if (a.repeats < 1 || a.repeats > max_repeats)
+        throw InputError(fmt::format("--repeats: expected an integer >= 1 (at most {}), got {}",
+                                     max_repeats, a.repeats));
     if (a.max_rungs < 1 || a.max_rungs > 24)
         throw InputError(fmt::format("--max-rungs: expected 1 ... 24, got {}", a.max_rungs));
     const Scene scene = read_scene(a.scene);

@@ -76,6 +76,9 @@ struct Result {
     std::vector<Episode> episodes;
     std::vector<Event> events;
     Cost cost;
+    /// Non-empty when the run is numerically unstable but was kept (a study
+    /// mapping stability): why (dem/blowup.hpp). Empty for every good run.
+    std::string unstable;
 };
 
 } // namespace demlab

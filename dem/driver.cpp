@@ -1,14 +1,39 @@
 // The cold parts of the time loop: samples, step count, error messages.
 #include "dem/driver.hpp"
 
+#include "common/budget.hpp"
+
 #include <cmath>
+#include <cstdio>
+#include <unistd.h>
 
 namespace demlab::dem {
 
 namespace detail {
 
 long step_count(double end_time, double dt) {
-    return static_cast<long>(std::ceil(end_time / dt - 1e-9));
+    return count_of(end_time, dt, "--dt (steps to end_time)");
+}
+
+Progress::Progress(bool wanted, const std::string& method)
+    : on_(wanted && ::isatty(STDERR_FILENO) == 1), method_(method),
+      start_(std::chrono::steady_clock::now()), last_(start_) {}
+
+Progress::~Progress() {
+    if (shown_) std::fputs("\r\033[K", stderr); // clear the line
+}
+
+void Progress::tick(long n, long nsteps) {
+    if (!on_) return;
+    const auto now = std::chrono::steady_clock::now();
+    const double elapsed = std::chrono::duration<double>(now - start_).count();
+    if (elapsed < 2 || std::chrono::duration<double>(now - last_).count() < 1) return;
+    last_ = now;
+    shown_ = true;
+    const double done = static_cast<double>(n) / static_cast<double>(nsteps);
+    fmt::print(stderr, "\r\033[K{}: {:.1f}% (step {} of {}), {:.0f} s left", method_, 100 * done,
+               n, nsteps, elapsed * (1 - done) / done);
+    std::fflush(stderr);
 }
 
 void put_sample(Trajectory& tr, const std::vector<int>& scene_index, double t,

@@ -4,7 +4,9 @@
 // ceil(end_time/dt) steps, so the last may end past end_time. Per step:
 // advance, blow-up check (non-finite state -> NumericalError naming time and
 // bodies), episode tracking, restart of the scheme's history when asked,
-// samples, observer.
+// samples, observer. At contact changes, every 2^14 steps and at the end
+// (never per step): the energy/rebound check (blowup.hpp) and the progress
+// line. The step count is checked against Options::max_steps by run().
 //
 // Samples: at the times of sample_times(). A sample time that is a step time
 // (within 1e-9 dt) is that step's state, exactly; one that falls inside a
@@ -12,6 +14,7 @@
 // two ends of the step (position error O(dt^4)). So when dt divides the
 // sample interval no interpolation happens at all.
 #pragma once
+#include "dem/blowup.hpp"
 #include "dem/engine.hpp"
 #include "dem/episodes.hpp"
 #include "dem/stepper.hpp"
@@ -44,6 +47,23 @@ void put_interpolated(Trajectory& tr, const std::vector<int>& scene_index, doubl
 [[noreturn]] void throw_newton(const RunSetup& rs, long step, double t, const NewtonFailure& f,
                                const std::string& bodies);
 long step_count(double end_time, double dt);
+
+/// The progress line of a long run on stderr (only when it is a terminal):
+/// percent done and the time left, at most once a second, after 2 s.
+class Progress {
+public:
+    Progress(bool wanted, const std::string& method);
+    ~Progress();
+    Progress(const Progress&) = delete;
+    Progress& operator=(const Progress&) = delete;
+    void tick(long n, long nsteps);
+
+private:
+    bool on_;
+    std::string method_;
+    std::chrono::steady_clock::time_point start_, last_;
+    bool shown_ = false;
+};
 } // namespace detail
 
 template <class Sys, class St>
@@ -76,6 +96,10 @@ Result drive(const Sys& sys, St& stepper, State& s, const RunSetup& rs) {
         (*rs.observer)(StepView{n, t, ox, ov});
     };
 
+    BlowUpMonitor monitor(*rs.scene, sys.scene_index, s, rs.method, dt, rs.opt->blow_up);
+    detail::Progress progress(rs.opt->progress, rs.method);
+    constexpr long every = (1L << 14) - 1; // cold checks every 2^14 steps
+
     EpisodeTracker tracker(sys.contacts, dt, &out);
     tracker.begin_step();
     sys.track(s.x.data(), s.v.data(), 0.0, tracker);
@@ -100,7 +124,14 @@ Result drive(const Sys& sys, St& stepper, State& s, const RunSetup& rs) {
 
         tracker.begin_step();
         sys.track(s.x.data(), s.v.data(), t, tracker);
-        if (restart && tracker.changed()) stepper.reset(sys, s);
+        if (tracker.changed()) {
+            if (restart) stepper.reset(sys, s);
+            monitor.check(n, t, s, out);
+        }
+        if ((n & every) == 0) [[unlikely]] {
+            monitor.check(n, t, s, out);
+            progress.tick(n, nsteps);
+        }
 
         while (next < st.size() && st[next] <= t + eps) {
             if (std::abs(st[next] - t) <= eps)
@@ -112,6 +143,7 @@ Result drive(const Sys& sys, St& stepper, State& s, const RunSetup& rs) {
         observe(n, t);
     }
     tracker.finish();
+    monitor.check(nsteps, static_cast<double>(nsteps) * dt, s, out);
     out.cost.steps = nsteps;
     out.cost.rhs_evals = sys.rhs_evals;
     out.cost.force_evals = sys.rhs_evals * sys.contacts;

@@ -4,11 +4,13 @@
 #include "dem/engine.hpp"
 
 #include "common/errors.hpp"
+#include "common/sample_budget.hpp"
 #include "dem/kernels.hpp"
 #include "dem/table_run.hpp"
 
 #include <fmt/core.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace demlab::dem {
@@ -20,6 +22,29 @@ struct overloaded : F... {
 };
 template <class... F>
 overloaded(F...) -> overloaded<F...>;
+
+// Step and sample counts, checked and bounded before anything is allocated.
+void check_budgets(const Scene& scene, const Options& opt) {
+    const std::int64_t steps = count_of(scene.end_time, opt.dt, "--dt (steps to end_time)");
+    if (steps > opt.max_steps) {
+        const double est = static_cast<double>(steps) *
+                           static_cast<double>(std::max<std::size_t>(1, scene.contacts.size())) *
+                           step_seconds_per_contact;
+        throw InputError(fmt::format(
+            "--dt {:g} s: {} steps to end_time {:g} s exceed the step budget of {} "
+            "(--max-steps{}); estimated {:.3g} s of computing at ~{:g} ns per contact-step",
+            opt.dt, steps, scene.end_time, opt.max_steps,
+            opt.max_steps == default_max_steps ? ", default 1e9" : "", est,
+            step_seconds_per_contact * 1e9));
+    }
+    if (!opt.record_trajectory) return;
+    const double sdt = opt.sample_dt > 0 ? opt.sample_dt : scene.sample_dt;
+    const std::string source = opt.sample_dt > 0
+                                   ? fmt::format("--sample {:g} s", sdt)
+                                   : fmt::format("{}: sample_interval = {:g} s", scene.source, sdt);
+    check_sample_memory(scene.end_time, sdt, scene.bodies.size(), scene.dimension, opt.max_memory,
+                        source);
+}
 
 void check(const Scene& scene, const Options& opt) {
     if (!find_entry(opt.method))
@@ -37,10 +62,15 @@ void check(const Scene& scene, const Options& opt) {
             "sample_dt = {} s: expected > 0 s (or 0 for the scene's interval)", opt.sample_dt));
     if (opt.sample_dt == 0 && !(scene.sample_dt > 0))
         throw InputError(fmt::format("{}: sample_interval must be > 0 s", scene.source));
+    if (opt.sample_dt > scene.end_time)
+        throw InputError(fmt::format("sample_dt = {} s: expected at most the scene's end_time = "
+                                     "{} s",
+                                     opt.sample_dt, scene.end_time));
     if (!(opt.newton_tol > 0))
         throw InputError(fmt::format("newton_tol = {}: expected > 0", opt.newton_tol));
     if (opt.newton_max_iter < 1)
         throw InputError(fmt::format("newton_max_iter = {}: expected >= 1", opt.newton_max_iter));
+    check_budgets(scene, opt);
 }
 
 /// Calls f(LawPack<...>{}) with the law types the scene uses: none, the one

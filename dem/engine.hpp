@@ -6,6 +6,7 @@
 // and how to plug in another contact integrator (the table method): see
 // dem/stepper.hpp. The schemes and their coefficients: docs/schemes.md.
 #pragma once
+#include "common/budget.hpp"
 #include "common/scene.hpp"
 #include "common/trajectory.hpp"
 
@@ -75,6 +76,13 @@ enum class GearVariant {
     velocity,  // c0 = 19/90: forces that depend on velocities too
 };
 
+/// What a run does when its energy grows past what the scene can supply, or
+/// a contact rebounds faster than its passive law allows (dem/blowup.hpp).
+enum class BlowUpCheck {
+    error, // throw NumericalError (exit 3)
+    mark,  // carry on; Result::unstable says why (studies that map stability)
+};
+
 struct Options {
     std::string method = "verlet";
     double dt = 0;        // s
@@ -94,6 +102,12 @@ struct Options {
     // cannot build them (reference/table_cache.hpp does).
     std::shared_ptr<const table::TableSet> tables;
     bool table_warnings = true; // print check_tables' warnings on stderr (studies collect them)
+    // Added: resource budgets (common/budget.hpp), refused before the run.
+    std::int64_t max_steps = default_max_steps; // steps of the run (--max-steps)
+    double max_memory = 0;                      // bytes for samples; 0: half the machine's
+    // Added: energy/rebound check (dem/blowup.hpp): fail the run, or mark it.
+    BlowUpCheck blow_up = BlowUpCheck::error;
+    bool progress = false; // a progress line on stderr when it is a terminal and the run is long
 };
 
 /// The state after one step, bodies in scene order (fixed bodies included).

@@ -1,5 +1,7 @@
 #include "reference/run.hpp"
 
+#include "common/budget.hpp"
+#include "common/sample_budget.hpp"
 #include "reference/integrator.hpp"
 
 #include <fmt/core.h>
@@ -291,6 +293,13 @@ void Run::record_sample(double t) {
 Result Run::go(Diagnostics* diag) {
     const auto wall0 = std::chrono::steady_clock::now();
     const double dt = opt_.sample_dt > 0 ? opt_.sample_dt : scene_.sample_dt;
+    {
+        const std::string source =
+            opt_.sample_dt > 0 ? fmt::format("--sample {:g} s", dt)
+                               : fmt::format("{}: sample_interval = {:g} s", scene_.source, dt);
+        check_sample_memory(scene_.end_time, dt, scene_.bodies.size(), scene_.dimension,
+                            opt_.max_memory, source);
+    }
     const std::vector<double> samples = sample_times(scene_.end_time, dt);
     res_.trajectory.dimension = scene_.dimension;
     for (const Body& b : scene_.bodies)

@@ -50,6 +50,9 @@ struct Options {
     // Newton refinement of contact roots and maximum overlaps (false only to
     // measure what it closes: CVODE's root tolerance, ~100 eps x local time).
     bool refine_roots = true;
+    // Added: memory budget for the samples, bytes (0: half the machine's;
+    // common/budget.hpp), checked before any sample is stored.
+    double max_memory = 0;
 };
 
 /// What the solver did besides the result (tests check the traps with it).

@@ -110,7 +110,9 @@ std::string points_csv(const SweepResult& r) {
                          num(1 / p.a), num(p.dt), num(p.epsilon), num(std::abs(p.epsilon)),
                          num(p.restitution), num(p.restitution_error), num(p.duration_error),
                          p.cost.steps, p.cost.force_evals, num(p.cost.wall_s),
-                         csv_field(p.ok() ? "ok" : "failed: " + p.failure));
+                         csv_field(!p.ok()              ? "failed: " + p.failure
+                                   : p.unstable.empty() ? std::string("ok")
+                                                        : "ok, unstable: " + p.unstable));
     }
     return s;
 }

@@ -1,5 +1,6 @@
 #include "studies/danby_sweeps.hpp"
 
+#include "common/budget.hpp"
 #include "common/errors.hpp"
 #include "studies/sweep.hpp"
 
@@ -9,6 +10,7 @@
 #include <chrono>
 #include <cmath>
 #include <set>
+#include <stdexcept>
 
 namespace demlab::studies::danby {
 namespace {
@@ -25,6 +27,10 @@ std::vector<double> lin_spaced(double lo, double hi, int n) {
 
 int points_or(const SweepOptions& o, int normal, int quick) {
     if (o.points < 0) throw InputError(fmt::format("--points: expected >= 1, got {}", o.points));
+    if (o.points > max_study_points)
+        throw InputError(fmt::format("--points: {} points exceed the study budget of {} (each "
+                                     "point is a run)",
+                                     o.points, max_study_points));
     return o.points > 0 ? o.points : (o.quick ? quick : normal);
 }
 
@@ -64,8 +70,22 @@ std::vector<Case> make_cases(const SweepOptions& o) {
     return cases;
 }
 
+// The number of cases make_cases makes (known before any is calibrated).
+std::size_t case_count(const SweepOptions& o) {
+    switch (o.sweep) {
+    case Sweep::dt:
+    case Sweep::nfm:
+        return 2;
+    case Sweep::alpha:
+        return 5;
+    case Sweep::restitution:
+        return static_cast<std::size_t>(points_or(o, 11, 3));
+    }
+    return 0;
+}
+
 std::vector<Point> make_points(const SweepOptions& o, const std::vector<std::string>& methods,
-                               const std::vector<Case>& cases) {
+                               std::size_t ncases) {
     std::vector<double> as, nfms;
     switch (o.sweep) {
     case Sweep::dt:
@@ -83,9 +103,18 @@ std::vector<Point> make_points(const SweepOptions& o, const std::vector<std::str
         nfms = o.nfms.empty() ? std::vector<double>{0.0, 0.5} : o.nfms;
         break;
     }
+    // Checked before any point is made: methods x cases x N_FM values x steps.
+    const double total = static_cast<double>(methods.size()) * static_cast<double>(ncases) *
+                         static_cast<double>(nfms.size()) * static_cast<double>(as.size());
+    if (total > static_cast<double>(max_study_points))
+        throw InputError(fmt::format("--points/--nfm/--methods: {:.0f} sweep points ({} methods x "
+                                     "{} cases x {} N_FM values x {} steps) exceed the study "
+                                     "budget of {} points",
+                                     total, methods.size(), ncases, nfms.size(), as.size(),
+                                     max_study_points));
     std::vector<Point> pts;
     for (const auto& m : methods)
-        for (std::size_t c = 0; c < cases.size(); ++c)
+        for (std::size_t c = 0; c < ncases; ++c)
             for (double nfm : nfms)
                 for (double a : as) {
                     Point p;
@@ -158,6 +187,7 @@ void run_point(Point& p, const Case& c, const dem::Options& engine, int free_ste
     o.dt = p.dt;
     o.sample_dt = pl.end_time;
     o.record_trajectory = false;
+    o.blow_up = dem::BlowUpCheck::mark;
     Result r;
     try {
         r = dem::run(scene, o);
@@ -166,6 +196,7 @@ void run_point(Point& p, const Case& c, const dem::Options& engine, int free_ste
         return;
     }
     p.cost = r.cost;
+    p.unstable = r.unstable;
     if (r.episodes.size() != 1) {
         p.failure = fmt::format("{} contact episodes (expected one)", r.episodes.size());
         return;
@@ -217,7 +248,9 @@ SweepResult run_sweep(const SweepOptions& opt) {
     }
     SweepResult r;
     r.sweep = opt.sweep;
+    r.points = make_points(opt, methods, case_count(opt)); // budget checked before any solve
     r.cases = make_cases(opt);
+    if (r.cases.size() != case_count(opt)) throw std::logic_error("danby: case_count is stale");
     const bool any_damped = std::any_of(r.cases.begin(), r.cases.end(),
                                         [](const Case& c) { return c.collision.damped(); });
     // Error floors: round-off (elastic, closed form), and ten times the
@@ -230,7 +263,6 @@ SweepResult run_sweep(const SweepOptions& opt) {
     } else {
         r.fit_floor_damped = r.fit_floor_elastic;
     }
-    r.points = make_points(opt, methods, r.cases);
     run_points(r, opt);
     if (opt.sweep == Sweep::dt || opt.sweep == Sweep::alpha) {
         std::set<std::tuple<std::string, int, double>> seen;

@@ -55,6 +55,9 @@ struct Point {
     double duration_error = nan;    // (num - exact) / exact
     Cost cost;
     std::string failure; // empty when the run succeeded
+    // The energy/rebound check (dem/blowup.hpp) failed: the point is kept
+    // (the sweep maps accuracy up to instability), its status says so.
+    std::string unstable;
     bool ok() const { return failure.empty(); }
 };
 

@@ -59,6 +59,10 @@ struct Outcome {
     bool finite = true; // every output finite (NaN only where documented: open episodes)
     long steps = 0;
     double wall_s = 0;
+    // The run's energy grew past what the scene supplies, or a contact
+    // rebounded faster than its passive law allows (dem/blowup.hpp); the
+    // run is kept (this study maps where that happens), status unchanged.
+    std::string unstable; // why; empty when not
     bool ok() const { return status == "ok"; }
 };
 
@@ -145,6 +149,7 @@ struct Drift { // section 4
     double per_contact = nan;              // energy_rel / contacts
     double wall_s = 0;
     std::string status = "ok", message;
+    std::string unstable; // Outcome::unstable of the run
 };
 
 struct Options {

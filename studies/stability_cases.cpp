@@ -125,6 +125,8 @@ Outcome run_scene(const Scene& scene, const std::string& method, double dt, Resu
         dem::Options eo;
         eo.method = method;
         eo.dt = dt;
+        eo.blow_up = dem::BlowUpCheck::mark; // mapped, not refused
+        eo.max_steps = max_count;            // the study sets its own step counts
         {
             reference::TablePlan plan;
             plan.use_cache = false;
@@ -140,6 +142,7 @@ Outcome run_scene(const Scene& scene, const std::string& method, double dt, Resu
         o.wall_s = r.cost.wall_s;
         o.episodes = static_cast<int>(r.episodes.size());
         o.finite = outputs_finite(r);
+        o.unstable = r.unstable;
         if (!o.finite) {
             o.status = "non-finite";
             o.message = "an output is NaN or infinite";

@@ -76,6 +76,7 @@ Drift run_drift(const std::string& method, long contacts, double a) {
     Result res;
     const Outcome o = run_scene(bouncing_ball(contacts), method, contact_time() / a, &res);
     d.wall_s = o.wall_s;
+    d.unstable = o.unstable;
     if (!o.ok()) {
         d.status = o.status;
         d.message = o.message;

@@ -197,18 +197,19 @@ void write(const Study& st, const Options& opt) {
     const std::filesystem::path dir(opt.out_dir);
     std::string csv = "section,case,method,a,dt,status,restitution,restitution_ref,"
                       "err_restitution,max_overlap,max_overlap_ref,err_max_overlap,duration,"
-                      "duration_ref,err_duration,ref_source,finite,steps,wall_s,message\n";
+                      "duration_ref,err_duration,ref_source,finite,steps,wall_s,message,unstable\n";
     nlohmann::json rows = nlohmann::json::array(), lims = nlohmann::json::array(),
                    drs = nlohmann::json::array();
     auto jn = [](double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(); };
     for (const Row& r : st.rows) {
         const Outcome& o = r.outcome;
-        csv += fmt::format(
-            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", r.section,
-            csv_field(r.case_name), r.method, g(r.a), g(r.dt), o.status, g(o.restitution),
-            g(r.restitution_ref), g(r.err_restitution), g(o.max_overlap), g(r.max_overlap_ref),
-            g(r.err_max_overlap), g(o.duration), g(r.duration_ref), g(r.err_duration),
-            csv_field(r.ref_source), o.finite ? 1 : 0, o.steps, g(o.wall_s), csv_field(o.message));
+        csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
+                           r.section, csv_field(r.case_name), r.method, g(r.a), g(r.dt), o.status,
+                           g(o.restitution), g(r.restitution_ref), g(r.err_restitution),
+                           g(o.max_overlap), g(r.max_overlap_ref), g(r.err_max_overlap),
+                           g(o.duration), g(r.duration_ref), g(r.err_duration),
+                           csv_field(r.ref_source), o.finite ? 1 : 0, o.steps, g(o.wall_s),
+                           csv_field(o.message), o.unstable.empty() ? 0 : 1);
         rows.push_back({{"section", r.section},
                         {"case", r.case_name},
                         {"method", r.method},
@@ -228,7 +229,9 @@ void write(const Study& st, const Options& opt) {
                         {"err_duration", jn(r.err_duration)},
                         {"finite", o.finite},
                         {"steps", o.steps},
-                        {"wall_s", jn(o.wall_s)}});
+                        {"wall_s", jn(o.wall_s)},
+                        {"unstable", !o.unstable.empty()}});
+        if (!o.unstable.empty()) rows.back()["unstable_reason"] = o.unstable;
     }
     std::string lcsv = "case,method,a_min,omega_dt,theory_omega_dt,stable_rungs_below,failure,"
                        "wall_s\n";
@@ -247,11 +250,11 @@ void write(const Study& st, const Options& opt) {
                         {"wall_s", l.wall_s}});
     }
     std::string dcsv = "method,a,contacts_asked,contacts,energy_rel,per_contact,wall_s,status,"
-                       "message\n";
+                       "message,unstable\n";
     for (const Drift& d : st.drift) {
-        dcsv += fmt::format("{},{},{},{},{},{},{},{},{}\n", d.method, g(d.a), d.contacts_asked,
+        dcsv += fmt::format("{},{},{},{},{},{},{},{},{},{}\n", d.method, g(d.a), d.contacts_asked,
                             d.contacts, g(d.energy_rel), g(d.per_contact), g(d.wall_s), d.status,
-                            csv_field(d.message));
+                            csv_field(d.message), d.unstable.empty() ? 0 : 1);
         drs.push_back({{"method", d.method},
                        {"a", jn(d.a)},
                        {"contacts_asked", d.contacts_asked},
@@ -260,7 +263,8 @@ void write(const Study& st, const Options& opt) {
                        {"per_contact", jn(d.per_contact)},
                        {"wall_s", d.wall_s},
                        {"status", d.status},
-                       {"message", d.message}});
+                       {"message", d.message},
+                       {"unstable", !d.unstable.empty()}});
     }
     nlohmann::json j = {{"criterion",
                          {{"energy_tol", opt.limits.energy_tol},

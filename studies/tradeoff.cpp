@@ -122,6 +122,7 @@ TradeoffPoint measure_point(const Scene& scene, const Result& ref, const std::st
     p.steps_per_collision = tc / dt;
     try {
         dem::Options eo = engine_options(method, dt, opt);
+        eo.blow_up = dem::BlowUpCheck::mark; // a point of the map, marked below
         attach_tables(eo, scene, opt.table_accuracy);
         Result r = dem::run(scene, eo);
         p.steps = r.cost.steps;
@@ -137,6 +138,9 @@ TradeoffPoint measure_point(const Scene& scene, const Result& ref, const std::st
         } else if (p.error > opt.instability) {
             p.status = "unstable";
             p.message = fmt::format("relative error {:.3g} above {:g}", p.error, opt.instability);
+        } else if (!r.unstable.empty()) {
+            p.status = "unstable";
+            p.message = r.unstable;
         } else if (per_episode && (p.errors.episodes_matched != p.errors.episodes_reference ||
                                    p.errors.episodes_run != p.errors.episodes_reference)) {
             p.status = "episodes";

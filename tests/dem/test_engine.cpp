@@ -52,7 +52,12 @@ TEST_CASE("a blow-up is a NumericalError naming the time and the body") {
     opt.dt = 0.01;
     CHECK_THROWS_AS(dem::run(s, opt), NumericalError);
     CHECK_THROWS_WITH(dem::run(s, opt), Contains("blow-up") && Contains("t = ") && Contains("A"));
-    opt.dt = 1e-4; // resolved: no blow-up
+    // At omega dt = 0.05 forward Euler still multiplies the energy by
+    // 1 + (omega dt)^2 per step: finite after the 1e5 steps, but 1e108 times
+    // the initial energy, which the energy check (dem/blowup.hpp) refuses.
+    opt.dt = 1e-4;
+    CHECK_THROWS_WITH(dem::run(s, opt), Contains("blow-up") && Contains("energy"));
+    opt.method = "verlet"; // resolved with a stable scheme: no blow-up
     CHECK_NOTHROW(dem::run(s, opt));
 }
 
