@@ -47,7 +47,18 @@ Energy energy_of(const Scene& scene, const std::vector<int>& scene_index, const 
 BlowUpMonitor::BlowUpMonitor(const Scene& scene, const std::vector<int>& scene_index,
                              const State& s0, std::string method, double dt, BlowUpCheck mode)
     : scene_(scene), index_(scene_index), e0_(energy_of(scene, scene_index, s0)),
-      method_(std::move(method)), dt_(dt), mode_(mode) {}
+      method_(std::move(method)), dt_(dt), mode_(mode) {
+    // Contacts per body: a contact whose bodies touch nothing else is the
+    // only way energy enters or leaves their relative motion.
+    std::vector<int> per_body(scene.bodies.size(), 0);
+    for (const Contact& c : scene.contacts) {
+        ++per_body[static_cast<std::size_t>(c.a)];
+        if (!c.b_is_wall) ++per_body[static_cast<std::size_t>(c.b)];
+    }
+    for (const Contact& c : scene.contacts)
+        isolated_.push_back(per_body[static_cast<std::size_t>(c.a)] == 1 &&
+                            (c.b_is_wall || per_body[static_cast<std::size_t>(c.b)] == 1));
+}
 
 void BlowUpMonitor::fail(std::string what, Result& out) {
     failed_ = true;
@@ -62,6 +73,9 @@ void BlowUpMonitor::check(long n, double t, const State& s, Result& out) {
         const Episode& ep = out.episodes[episodes_checked_];
         if (std::isnan(ep.separation)) break;                 // still open: checked once it ends
         if (!(ep.onset > 0 && ep.impact_speed > 0)) continue; // open at t = 0: no impact
+        // A pair sharing a body with another contact can be fed by it (a
+        // stack, a chain of balls): only the energy balance below applies.
+        if (!isolated_[static_cast<std::size_t>(ep.contact)]) continue;
         const Contact& c = scene_.contacts[static_cast<std::size_t>(ep.contact)];
         const double allowed = ep.impact_speed + (c.b_is_wall ? g * ep.duration() : 0.0);
         if (!(ep.rebound_speed <= 2 * allowed)) {

@@ -6,7 +6,9 @@
 // elastic energy plus the work gravity has done since (the drop in
 // gravitational potential); and a contact's rebound speed at most its impact
 // speed plus what gravity adds during the contact (|g| x duration; nothing
-// for two bodies, which fall together). A run past twice either bound (a
+// for two bodies, which fall together), as long as neither body touches
+// anything else (in a stack or a chain one contact feeds another, so there
+// only the energy bound holds). A run past twice either bound (a
 // generous margin: explicit schemes such as fe legitimately gain energy at
 // coarse steps, and docs/stability.md measures how much) is a numerical
 // failure, not a result.
@@ -47,6 +49,7 @@ private:
     std::string method_;
     double dt_;
     BlowUpCheck mode_;
+    std::vector<bool> isolated_; // per contact: its bodies take part in no other contact
     std::size_t episodes_checked_ = 0;
     bool failed_ = false;
 };

@@ -67,6 +67,19 @@ TEST_CASE("environment: threads that cannot be created leave the jobs to those r
     // Under a 30 MB address-space limit only a few 8 MB thread stacks fit:
     // before, std::thread's std::system_error ended in "terminate called"
     // (exit 134); now the threads started take every job.
+#if defined(__SANITIZE_ADDRESS__)
+    constexpr bool asan = true;
+#elif defined(__has_feature)
+    constexpr bool asan = __has_feature(address_sanitizer);
+#else
+    constexpr bool asan = false;
+#endif
+    if (asan) {
+        // AddressSanitizer reserves terabytes of shadow address space at
+        // start-up, so no ASan build starts under a 30 MB limit at all.
+        WARN("skipped under AddressSanitizer: the address-space limit stops the process itself");
+        return;
+    }
     const unsigned want = std::min(8u, 4 * std::max(1u, std::thread::hardware_concurrency()));
     const fs::path out =
         fs::temp_directory_path() / ("demlab-test-env-limit-" + std::to_string(::getpid()));
