@@ -19,3 +19,33 @@ foreach(part common reference dem studies cli)
                          PROPERTIES TIMEOUT 300)
   endif()
 endforeach()
+
+# VTK output read back by the real VTK reader (python3-vtk9, tests only).
+# The interpreter is the first python3 that imports vtk (Debian's module is
+# in the system python, which a python3 earlier on PATH may not see); with
+# none the script exits 77 and ctest reports the test as skipped.
+add_executable(vtk_write_sample vtk/vtk_write_sample.cpp)
+target_link_libraries(vtk_write_sample PRIVATE demlab_common demlab_warnings)
+set(DEMLAB_VTK_PYTHON "")
+foreach(candidate python3 /usr/bin/python3)
+  find_program(found_${candidate} NAMES ${candidate} NAMES_PER_DIR)
+  if(NOT DEMLAB_VTK_PYTHON AND found_${candidate})
+    execute_process(COMMAND ${found_${candidate}} -c "import vtkmodules.vtkIOXML"
+                    RESULT_VARIABLE vtk_missing OUTPUT_QUIET ERROR_QUIET)
+    if(vtk_missing EQUAL 0)
+      set(DEMLAB_VTK_PYTHON ${found_${candidate}})
+    elseif(NOT DEMLAB_VTK_PYTHON_FALLBACK)
+      set(DEMLAB_VTK_PYTHON_FALLBACK ${found_${candidate}})
+    endif()
+  endif()
+endforeach()
+if(NOT DEMLAB_VTK_PYTHON)
+  set(DEMLAB_VTK_PYTHON ${DEMLAB_VTK_PYTHON_FALLBACK})
+endif()
+if(DEMLAB_VTK_PYTHON)
+  add_test(NAME "common: VTK files read back by vtkXMLPolyDataReader"
+           COMMAND ${DEMLAB_VTK_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/vtk/read_back.py
+                   $<TARGET_FILE:vtk_write_sample> ${CMAKE_CURRENT_BINARY_DIR}/vtk_read_back)
+  set_tests_properties("common: VTK files read back by vtkXMLPolyDataReader"
+                       PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
+endif()
