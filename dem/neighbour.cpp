@@ -180,6 +180,7 @@ void NeighbourSearch::bin(const SpheresView& s) {
         lv.start.assign(cells + 1, 0);
         lv.body.resize(per_level[k]);
         lv.id.resize(per_level[k]);
+        lv.wrap.resize(per_level[k]);
     }
     // Counting sort: count, prefix sums, scatter in index order (stable).
     count_.resize(n);
@@ -208,6 +209,7 @@ void NeighbourSearch::bin(const SpheresView& s) {
         const std::uint32_t slot = lv.start[count_[i]]++;
         lv.body[slot] = wrapped_[i];
         lv.id[slot] = static_cast<std::int32_t>(i);
+        lv.wrap[slot] = wraps_[i];
     }
     for (Level& lv : levels_) {
         for (std::size_t c = lv.start.size() - 1; c > 0; --c)
@@ -230,6 +232,16 @@ const std::vector<Candidate>& NeighbourSearch::build(const SpheresView& s) {
     sort_output();
     stats_.candidates = out_.size();
     return out_;
+}
+
+std::size_t NeighbourSearch::bytes() const {
+    std::size_t b = wrapped_.capacity() * sizeof(Packed) + wraps_.capacity() * 3 +
+                    level_of_.capacity() + (raw_.capacity() + out_.capacity()) * sizeof(Candidate) +
+                    count_.capacity() * sizeof(std::uint32_t);
+    for (const Level& lv : levels_)
+        b += lv.start.capacity() * sizeof(std::uint32_t) + lv.body.capacity() * sizeof(Packed) +
+             lv.id.capacity() * sizeof(std::int32_t) + lv.wrap.capacity() * 3;
+    return b;
 }
 
 void NeighbourSearch::sort_output() {

@@ -105,24 +105,28 @@ public:
     const std::vector<Candidate>& pairs() const { return out_; }
     const NeighbourStats& stats() const { return stats_; }
     const NeighbourSettings& settings() const { return set_; }
+    /// Heap bytes held now (list and buffers), for memory per body.
+    std::size_t bytes() const;
 
 private:
     struct Packed {
         double x, y, z, r;
     };
     struct Level {
-        double h = 0;                     // wanted cell size
-        std::array<int, 3> n{1, 1, 1};    // cells per axis
-        std::array<double, 3> inv{};      // cells per metre
-        std::vector<std::uint32_t> start; // body range of each cell (size cells + 1)
-        std::vector<Packed> body;         // sorted by cell
-        std::vector<std::int32_t> id;     // original index of each sorted body
+        double h = 0;                                 // wanted cell size
+        std::array<int, 3> n{1, 1, 1};                // cells per axis
+        std::array<double, 3> inv{};                  // cells per metre
+        std::vector<std::uint32_t> start;             // body range of each cell (size cells + 1)
+        std::vector<Packed> body;                     // sorted by cell
+        std::vector<std::int32_t> id;                 // original index of each sorted body
+        std::vector<std::array<std::int8_t, 3>> wrap; // its wraps_, sorted alike
     };
     void check_and_wrap(const SpheresView& s);
     void bin(const SpheresView& s);
     void search_level(const Level& lv);
     void search_across(const Level& fine, const Level& coarse);
-    void emit(std::int32_t a, std::int32_t b, const std::array<std::int8_t, 3>& k);
+    void emit(std::int32_t a, const std::array<std::int8_t, 3>& wa, std::int32_t b,
+              const std::array<std::int8_t, 3>& wb, const std::array<std::int8_t, 3>& k);
     [[noreturn]] void over_budget() const;
     void sort_output();
 

@@ -55,9 +55,32 @@ bool neighbour_cell(const Level& lv, const std::array<int, 3>& c, const std::arr
 }
 } // namespace
 
+// Found: body b (shifted by k box lengths) within range of body a.
+[[gnu::always_inline]] inline void
+NeighbourSearch::emit(std::int32_t a, const std::array<std::int8_t, 3>& wa, std::int32_t b,
+                      const std::array<std::int8_t, 3>& wb, const std::array<std::int8_t, 3>& k) {
+    // Separation x_b + (k - m_b + m_a) L - x_a with x = wrapped + m L.
+    Candidate cand;
+    const int sgn = a < b ? 1 : -1;
+    cand.i = a < b ? a : b;
+    cand.j = a < b ? b : a;
+    for (std::size_t x = 0; x < 3; ++x)
+        cand.image[x] = static_cast<std::int8_t>(sgn * (k[x] - wb[x] + wa[x]));
+    raw_.push_back(cand);
+}
+
 void NeighbourSearch::search_level(const Level& lv) {
-    const int dz = set_.dimension == 3 ? 1 : 0;
+    const int d = set_.dimension;
     const double skin = set_.skin;
+    // The half shell: offsets after (0, 0, 0) in z, y, x order.
+    std::array<std::array<int, 3>, 13> half{};
+    int nhalf = 0;
+    for (int oz = 0; oz <= (d == 3 ? 1 : 0); ++oz)
+        for (int oy = (oz > 0 ? -1 : 0); oy <= 1; ++oy)
+            for (int ox = (oz > 0 || oy > 0 ? -1 : 1); ox <= 1; ++ox)
+                half[static_cast<std::size_t>(nhalf++)] = {ox, oy, oz};
+    const std::array<std::int8_t, 3> none{0, 0, 0};
+    Neighbour nbs[13];
     std::array<int, 3> c{};
     for (c[2] = 0; c[2] < lv.n[2]; ++c[2])
         for (c[1] = 0; c[1] < lv.n[1]; ++c[1])
@@ -74,30 +97,49 @@ void NeighbourSearch::search_level(const Level& lv) {
                         const double dx = q.x - p.x, dy = q.y - p.y, dz2 = q.z - p.z;
                         const double cut = p.r + q.r + skin;
                         if (dx * dx + dy * dy + dz2 * dz2 < cut * cut)
-                            emit(lv.id[a], lv.id[b], {0, 0, 0});
+                            emit(lv.id[a], lv.wrap[a], lv.id[b], lv.wrap[b], none);
                     }
                 }
                 stats_.distance_checks += std::size_t{a1 - a0} * (a1 - a0 - 1) / 2;
-                // The half shell of other cells.
-                for (int oz = 0; oz <= dz; ++oz)
-                    for (int oy = (oz > 0 ? -1 : 0); oy <= 1; ++oy)
-                        for (int ox = (oz > 0 || oy > 0 ? -1 : 1); ox <= 1; ++ox) {
-                            Neighbour nb;
-                            if (!neighbour_cell(lv, c, {ox, oy, oz}, box_, len_, nb)) continue;
-                            const std::uint32_t b0 = lv.start[nb.cell], b1 = lv.start[nb.cell + 1];
-                            stats_.distance_checks += std::size_t{a1 - a0} * (b1 - b0);
-                            for (std::uint32_t a = a0; a < a1; ++a) {
-                                const Packed& p = lv.body[a];
-                                const double px = p.x - nb.sx, py = p.y - nb.sy, pz = p.z - nb.sz;
-                                for (std::uint32_t b = b0; b < b1; ++b) {
-                                    const Packed& q = lv.body[b];
-                                    const double dx = q.x - px, dy = q.y - py, dz2 = q.z - pz;
-                                    const double cut = p.r + q.r + skin;
-                                    if (dx * dx + dy * dy + dz2 * dz2 < cut * cut)
-                                        emit(lv.id[a], lv.id[b], nb.k);
-                                }
-                            }
+                // The cells of the half shell; away from the faces without
+                // any wrapping.
+                bool interior = true;
+                for (int x = 0; x < d; ++x)
+                    interior =
+                        interior && c[static_cast<std::size_t>(x)] > 0 &&
+                        c[static_cast<std::size_t>(x)] + 1 < lv.n[static_cast<std::size_t>(x)];
+                int nn = 0;
+                for (int o = 0; o < nhalf; ++o) {
+                    const auto& off = half[static_cast<std::size_t>(o)];
+                    Neighbour& nb = nbs[nn];
+                    if (interior) {
+                        nb.cell = static_cast<std::size_t>(
+                            static_cast<std::ptrdiff_t>(cell) +
+                            (static_cast<std::ptrdiff_t>(off[2]) * lv.n[1] + off[1]) * lv.n[0] +
+                            off[0]);
+                        nb.sx = nb.sy = nb.sz = 0;
+                        nb.k = none;
+                    } else if (!neighbour_cell(lv, c, off, box_, len_, nb)) {
+                        continue;
+                    }
+                    if (lv.start[nb.cell] != lv.start[nb.cell + 1]) ++nn;
+                }
+                for (int o = 0; o < nn; ++o) {
+                    const Neighbour& nb = nbs[o];
+                    const std::uint32_t b0 = lv.start[nb.cell], b1 = lv.start[nb.cell + 1];
+                    stats_.distance_checks += std::size_t{a1 - a0} * (b1 - b0);
+                    for (std::uint32_t a = a0; a < a1; ++a) {
+                        const Packed& p = lv.body[a];
+                        const double px = p.x - nb.sx, py = p.y - nb.sy, pz = p.z - nb.sz;
+                        for (std::uint32_t b = b0; b < b1; ++b) {
+                            const Packed& q = lv.body[b];
+                            const double dx = q.x - px, dy = q.y - py, dz2 = q.z - pz;
+                            const double cut = p.r + q.r + skin;
+                            if (dx * dx + dy * dy + dz2 * dz2 < cut * cut)
+                                emit(lv.id[a], lv.wrap[a], lv.id[b], lv.wrap[b], nb.k);
                         }
+                    }
+                }
                 if (raw_.size() * candidate_bytes > set_.memory_budget) over_budget();
             }
 }
@@ -126,25 +168,11 @@ void NeighbourSearch::search_across(const Level& fine, const Level& coarse) {
                         const double dx = o.x - px, dy = o.y - py, dz2 = o.z - pz;
                         const double cut = p.r + o.r + skin;
                         if (dx * dx + dy * dy + dz2 * dz2 < cut * cut)
-                            emit(fine.id[a], coarse.id[b], nb.k);
+                            emit(fine.id[a], fine.wrap[a], coarse.id[b], coarse.wrap[b], nb.k);
                     }
                 }
         if ((a & 1023) == 0 && raw_.size() * candidate_bytes > set_.memory_budget) over_budget();
     }
-}
-
-// Found: body b (shifted by k box lengths) within range of body a.
-void NeighbourSearch::emit(std::int32_t a, std::int32_t b, const std::array<std::int8_t, 3>& k) {
-    // Separation x_b + (k - m_b + m_a) L - x_a with x = wrapped + m L.
-    const auto& wa = wraps_[static_cast<std::size_t>(a)];
-    const auto& wb = wraps_[static_cast<std::size_t>(b)];
-    Candidate cand;
-    const int sgn = a < b ? 1 : -1;
-    cand.i = a < b ? a : b;
-    cand.j = a < b ? b : a;
-    for (std::size_t x = 0; x < 3; ++x)
-        cand.image[x] = static_cast<std::int8_t>(sgn * (k[x] - wb[x] + wa[x]));
-    raw_.push_back(cand);
 }
 
 void NeighbourSearch::over_budget() const {
