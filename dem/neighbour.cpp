@@ -134,17 +134,49 @@ void NeighbourSearch::check_and_wrap(const SpheresView& s) {
         rmin = std::min(rmin, s.radius[i]);
     while (nlev < set_.max_levels && 2 * rmin + set_.skin <= h0 / std::ldexp(1.0, nlev))
         ++nlev;
-    levels_.resize(static_cast<std::size_t>(nlev));
+    std::vector<double> h(static_cast<std::size_t>(nlev));
     for (int k = 0; k < nlev; ++k)
-        levels_[static_cast<std::size_t>(k)].h = h0 / std::ldexp(1.0, k);
+        h[static_cast<std::size_t>(k)] = h0 / std::ldexp(1.0, k);
     level_of_.resize(n);
+    std::vector<std::size_t> count(h.size(), 0);
     for (std::size_t i = 0; i < n; ++i) {
-        int k = 0;
+        std::size_t k = 0;
         const double reach = 2 * s.radius[i] + set_.skin;
-        while (k + 1 < nlev && reach <= levels_[static_cast<std::size_t>(k + 1)].h)
+        while (k + 1 < h.size() && reach <= h[k + 1])
             ++k;
         level_of_[i] = static_cast<std::uint8_t>(k);
+        ++count[k];
     }
+    // A level pays only where its bodies are dense: one holding fewer bodies
+    // than the next coarser level has cells joins that level (it adds less
+    // than a body per cell there), finest first. Empty levels go.
+    std::vector<std::size_t> into(h.size());
+    for (std::size_t k = 0; k < h.size(); ++k)
+        into[k] = k;
+    for (std::size_t k = h.size() - 1; k > 0; --k) {
+        double cells = 1;
+        for (int a = 0; a < d; ++a)
+            cells *= std::max(1.0, std::floor(len_[a] / h[k - 1]));
+        if (set_.merge_sparse_levels && static_cast<double>(count[k]) < cells) {
+            count[k - 1] += count[k];
+            count[k] = 0;
+            into[k] = k - 1;
+        }
+    }
+    std::vector<std::uint8_t> renumber(h.size(), 0);
+    levels_.clear();
+    for (std::size_t k = 0; k < h.size(); ++k) {
+        std::size_t t = k;
+        while (into[t] != t)
+            t = into[t];
+        if (t == k && (count[k] > 0 || k == 0)) {
+            levels_.emplace_back();
+            levels_.back().h = h[k];
+        }
+        renumber[k] = static_cast<std::uint8_t>(t == k ? levels_.size() - 1 : renumber[t]);
+    }
+    for (std::size_t i = 0; i < n; ++i)
+        level_of_[i] = renumber[level_of_[i]];
 }
 
 void NeighbourSearch::bin(const SpheresView& s) {
@@ -181,6 +213,7 @@ void NeighbourSearch::bin(const SpheresView& s) {
         lv.body.resize(per_level[k]);
         lv.id.resize(per_level[k]);
         lv.wrap.resize(per_level[k]);
+        lv.rmax = 0;
     }
     // Counting sort: count, prefix sums, scatter in index order (stable).
     count_.resize(n);
@@ -210,6 +243,7 @@ void NeighbourSearch::bin(const SpheresView& s) {
         lv.body[slot] = wrapped_[i];
         lv.id[slot] = static_cast<std::int32_t>(i);
         lv.wrap[slot] = wraps_[i];
+        lv.rmax = std::max(lv.rmax, wrapped_[i].r);
     }
     for (Level& lv : levels_) {
         for (std::size_t c = lv.start.size() - 1; c > 0; --c)

@@ -16,6 +16,10 @@
 // searched from the finer body among the 3^d cells of the coarser level
 // (r_i + r_j + skin <= h_coarse). A small body thus never scans cells sized
 // for the largest one (Ogarko and Luding 2012, Comput. Phys. Commun. 183).
+// A level with fewer bodies than the next coarser level has cells joins that
+// level: sparse small bodies cost less there than a grid of their own (a
+// uniform radius spread in [0.1, 1] mm ends on 2 levels, a bimodal bed keeps
+// the small spheres apart; docs/many-body.md).
 //
 // The list is sorted by (i, j), whatever the order the cells were visited
 // in, so a result never depends on the thread count or the grid.
@@ -66,10 +70,11 @@ struct WallCandidate {
 
 struct NeighbourSettings {
     int dimension = 3;
-    double skin = 0;               // m, >= 0
-    std::optional<Box> box;        // none: the bodies' bounding box, no periodic axis
-    int max_levels = 8;            // 1: a plain single-level grid (for comparisons)
-    std::size_t memory_budget = 0; // bytes; 0: half the machine's physical memory
+    double skin = 0;                 // m, >= 0
+    std::optional<Box> box;          // none: the bodies' bounding box, no periodic axis
+    int max_levels = 8;              // 1: a plain single-level grid (for comparisons)
+    std::size_t memory_budget = 0;   // bytes; 0: half the machine's physical memory
+    bool merge_sparse_levels = true; // false: keep every level however sparse (tests)
 };
 
 /// What the last build did (for benchmarks and docs).
@@ -114,6 +119,7 @@ private:
     };
     struct Level {
         double h = 0;                                 // wanted cell size
+        double rmax = 0;                              // largest radius on the level
         std::array<int, 3> n{1, 1, 1};                // cells per axis
         std::array<double, 3> inv{};                  // cells per metre
         std::vector<std::uint32_t> start;             // body range of each cell (size cells + 1)
@@ -127,6 +133,7 @@ private:
     void search_across(const Level& fine, const Level& coarse);
     void emit(std::int32_t a, const std::array<std::int8_t, 3>& wa, std::int32_t b,
               const std::array<std::int8_t, 3>& wb, const std::array<std::int8_t, 3>& k);
+    void pairs(const Level& lv, std::uint32_t a, std::uint32_t b0, std::uint32_t b1);
     [[noreturn]] void over_budget() const;
     void sort_output();
 

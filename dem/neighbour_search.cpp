@@ -69,6 +69,20 @@ NeighbourSearch::emit(std::int32_t a, const std::array<std::int8_t, 3>& wa, std:
     raw_.push_back(cand);
 }
 
+// Body a against the unshifted bodies [b0, b1) of the same level.
+[[gnu::always_inline]] inline void NeighbourSearch::pairs(const Level& lv, std::uint32_t a,
+                                                          std::uint32_t b0, std::uint32_t b1) {
+    const Packed& p = lv.body[a];
+    const double skin = set_.skin;
+    for (std::uint32_t b = b0; b < b1; ++b) {
+        const Packed& q = lv.body[b];
+        const double dx = q.x - p.x, dy = q.y - p.y, dz = q.z - p.z;
+        const double cut = p.r + q.r + skin;
+        if (dx * dx + dy * dy + dz * dz < cut * cut)
+            emit(lv.id[a], lv.wrap[a], lv.id[b], lv.wrap[b], {0, 0, 0});
+    }
+}
+
 void NeighbourSearch::search_level(const Level& lv) {
     const int d = set_.dimension;
     const double skin = set_.skin;
@@ -79,7 +93,6 @@ void NeighbourSearch::search_level(const Level& lv) {
         for (int oy = (oz > 0 ? -1 : 0); oy <= 1; ++oy)
             for (int ox = (oz > 0 || oy > 0 ? -1 : 1); ox <= 1; ++ox)
                 half[static_cast<std::size_t>(nhalf++)] = {ox, oy, oz};
-    const std::array<std::int8_t, 3> none{0, 0, 0};
     Neighbour nbs[13];
     std::array<int, 3> c{};
     for (c[2] = 0; c[2] < lv.n[2]; ++c[2])
@@ -89,39 +102,43 @@ void NeighbourSearch::search_level(const Level& lv) {
                     (static_cast<std::size_t>(c[2]) * lv.n[1] + c[1]) * lv.n[0] + c[0];
                 const std::uint32_t a0 = lv.start[cell], a1 = lv.start[cell + 1];
                 if (a0 == a1) continue;
-                // The own cell: each pair once.
-                for (std::uint32_t a = a0; a < a1; ++a) {
-                    const Packed& p = lv.body[a];
-                    for (std::uint32_t b = a + 1; b < a1; ++b) {
-                        const Packed& q = lv.body[b];
-                        const double dx = q.x - p.x, dy = q.y - p.y, dz2 = q.z - p.z;
-                        const double cut = p.r + q.r + skin;
-                        if (dx * dx + dy * dy + dz2 * dz2 < cut * cut)
-                            emit(lv.id[a], lv.wrap[a], lv.id[b], lv.wrap[b], none);
-                    }
-                }
-                stats_.distance_checks += std::size_t{a1 - a0} * (a1 - a0 - 1) / 2;
-                // The cells of the half shell; away from the faces without
-                // any wrapping.
                 bool interior = true;
                 for (int x = 0; x < d; ++x)
                     interior =
                         interior && c[static_cast<std::size_t>(x)] > 0 &&
                         c[static_cast<std::size_t>(x)] + 1 < lv.n[static_cast<std::size_t>(x)];
+                if (interior) {
+                    // Cells (x-1, x, x+1) of a row hold consecutive bodies: the
+                    // half shell is the rest of the own cell with cell x+1, and
+                    // whole rows y+1 (2-D), or y+1 and the three of z+1 (3-D).
+                    const std::uint32_t own_end = lv.start[cell + 2];
+                    for (std::uint32_t a = a0; a < a1; ++a)
+                        pairs(lv, a, a + 1, own_end);
+                    stats_.distance_checks += std::size_t{a1 - a0} * (own_end - a1) +
+                                              std::size_t{a1 - a0} * (a1 - a0 - 1) / 2;
+                    const std::ptrdiff_t nx = lv.n[0], nxy = std::ptrdiff_t{lv.n[0]} * lv.n[1];
+                    const std::ptrdiff_t rows[4] = {nx, nxy - nx, nxy, nxy + nx};
+                    for (int r = 0; r < (d == 3 ? 4 : 1); ++r) {
+                        const auto rc =
+                            static_cast<std::size_t>(static_cast<std::ptrdiff_t>(cell) + rows[r]);
+                        const std::uint32_t b0 = lv.start[rc - 1], b1 = lv.start[rc + 2];
+                        stats_.distance_checks += std::size_t{a1 - a0} * (b1 - b0);
+                        for (std::uint32_t a = a0; a < a1; ++a)
+                            pairs(lv, a, b0, b1);
+                    }
+                    if (raw_.size() * candidate_bytes > set_.memory_budget) over_budget();
+                    continue;
+                }
+                // The own cell: each pair once.
+                for (std::uint32_t a = a0; a < a1; ++a)
+                    pairs(lv, a, a + 1, a1);
+                stats_.distance_checks += std::size_t{a1 - a0} * (a1 - a0 - 1) / 2;
+                // The cells of the half shell near the faces, wrapped.
                 int nn = 0;
                 for (int o = 0; o < nhalf; ++o) {
                     const auto& off = half[static_cast<std::size_t>(o)];
                     Neighbour& nb = nbs[nn];
-                    if (interior) {
-                        nb.cell = static_cast<std::size_t>(
-                            static_cast<std::ptrdiff_t>(cell) +
-                            (static_cast<std::ptrdiff_t>(off[2]) * lv.n[1] + off[1]) * lv.n[0] +
-                            off[0]);
-                        nb.sx = nb.sy = nb.sz = 0;
-                        nb.k = none;
-                    } else if (!neighbour_cell(lv, c, off, box_, len_, nb)) {
-                        continue;
-                    }
+                    if (!neighbour_cell(lv, c, off, box_, len_, nb)) continue;
                     if (lv.start[nb.cell] != lv.start[nb.cell + 1]) ++nn;
                 }
                 for (int o = 0; o < nn; ++o) {
@@ -150,14 +167,21 @@ void NeighbourSearch::search_across(const Level& fine, const Level& coarse) {
     for (std::uint32_t a = 0; a < fine.body.size(); ++a) {
         const Packed& p = fine.body[a];
         const double q[3] = {p.x, p.y, p.z};
-        std::array<int, 3> c{};
-        for (std::size_t x = 0; x < 3; ++x)
-            c[x] =
-                std::clamp(static_cast<int>((q[x] - box_.min[static_cast<int>(x)]) * coarse.inv[x]),
-                           0, coarse.n[x] - 1);
-        for (int oz = -dz; oz <= dz; ++oz)
-            for (int oy = -1; oy <= 1; ++oy)
-                for (int ox = -1; ox <= 1; ++ox) {
+        // Only the coarse cells the pair range can reach (often 2 a side,
+        // never more than 3): r + the level's largest radius + skin, with a
+        // margin against rounding at a cell face.
+        const double reach = (p.r + coarse.rmax + skin) * (1 + 1e-9);
+        std::array<int, 3> c{}, lo{0, 0, 0}, hi{0, 0, 0};
+        for (std::size_t x = 0; x < 3; ++x) {
+            const double m = box_.min[static_cast<int>(x)], inv = coarse.inv[x];
+            c[x] = std::clamp(static_cast<int>((q[x] - m) * inv), 0, coarse.n[x] - 1);
+            if (static_cast<int>(x) == 2 && dz == 0) continue;
+            lo[x] = std::max(-1, static_cast<int>(std::floor((q[x] - reach - m) * inv)) - c[x]);
+            hi[x] = std::min(1, static_cast<int>(std::floor((q[x] + reach - m) * inv)) - c[x]);
+        }
+        for (int oz = lo[2]; oz <= hi[2]; ++oz)
+            for (int oy = lo[1]; oy <= hi[1]; ++oy)
+                for (int ox = lo[0]; ox <= hi[0]; ++ox) {
                     Neighbour nb;
                     if (!neighbour_cell(coarse, c, {ox, oy, oz}, box_, len_, nb)) continue;
                     const std::uint32_t b0 = coarse.start[nb.cell], b1 = coarse.start[nb.cell + 1];

@@ -122,6 +122,7 @@ TEST_CASE("the neighbour list equals the brute-force list on random beds") {
                     set.dimension = dim;
                     set.skin = skin;
                     set.box = box;
+                    set.merge_sparse_levels = false; // every level, however sparse
                     NeighbourSearch search(set);
                     const auto want = brute_force(bed, dim, box, skin);
                     INFO(describe(box, dim, ratio) << ", seed " << seed);
@@ -129,7 +130,9 @@ TEST_CASE("the neighbour list equals the brute-force list on random beds") {
                     REQUIRE(got.size() == want.size());
                     CHECK(got == want);
                     CHECK((search.stats().levels > 1) == (ratio > 1));
-                    // A single-level grid finds the same list.
+                    // So do the default grid and a single-level grid.
+                    set.merge_sparse_levels = true;
+                    CHECK(NeighbourSearch(set).build(bed.view()) == want);
                     set.max_levels = 1;
                     NeighbourSearch flat(set);
                     CHECK(flat.build(bed.view()) == want);
