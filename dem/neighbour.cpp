@@ -147,9 +147,10 @@ void NeighbourSearch::check_and_wrap(const SpheresView& s) {
         level_of_[i] = static_cast<std::uint8_t>(k);
         ++count[k];
     }
-    // A level pays only where its bodies are dense: one holding fewer bodies
-    // than the next coarser level has cells joins that level (it adds less
-    // than a body per cell there), finest first. Empty levels go.
+    // A level pays only where its bodies are dense: one holding fewer than 4
+    // bodies per cell of the next coarser level joins that level (measured:
+    // below that, the extra cell visits cost more than the distance tests
+    // saved), finest first. Empty levels go.
     std::vector<std::size_t> into(h.size());
     for (std::size_t k = 0; k < h.size(); ++k)
         into[k] = k;
@@ -157,7 +158,7 @@ void NeighbourSearch::check_and_wrap(const SpheresView& s) {
         double cells = 1;
         for (int a = 0; a < d; ++a)
             cells *= std::max(1.0, std::floor(len_[a] / h[k - 1]));
-        if (set_.merge_sparse_levels && static_cast<double>(count[k]) < cells) {
+        if (set_.merge_sparse_levels && static_cast<double>(count[k]) < 4 * cells) {
             count[k - 1] += count[k];
             count[k] = 0;
             into[k] = k - 1;

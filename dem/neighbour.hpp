@@ -16,10 +16,10 @@
 // searched from the finer body among the 3^d cells of the coarser level
 // (r_i + r_j + skin <= h_coarse). A small body thus never scans cells sized
 // for the largest one (Ogarko and Luding 2012, Comput. Phys. Commun. 183).
-// A level with fewer bodies than the next coarser level has cells joins that
-// level: sparse small bodies cost less there than a grid of their own (a
-// uniform radius spread in [0.1, 1] mm ends on 2 levels, a bimodal bed keeps
-// the small spheres apart; docs/many-body.md).
+// A level with fewer than 4 bodies per cell of the next coarser level joins
+// that level: sparse small bodies cost less there than a grid of their own
+// (radii uniform in [0.1, 1] mm end on one level, a bimodal bed keeps its
+// small spheres on their own; docs/many-body.md).
 //
 // The list is sorted by (i, j), whatever the order the cells were visited
 // in, so a result never depends on the thread count or the grid.
