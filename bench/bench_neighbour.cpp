@@ -14,7 +14,11 @@
 // BM_build_single_level/poly/N: the same with one grid level (cells sized
 //   for the largest pair), to show what the levels save.
 // BM_displacement/N: the rebuild check over N bodies (per_body).
+// BM_fill_random/N, BM_fill_lattice/N: common/fill at volume fraction 0.25
+//   (per_body).
+// BM_vtp/N: one .vtp file's bytes in memory (per_body, bytes_per_body).
 #include "common/fill.hpp"
+#include "common/vtk.hpp"
 #include "dem/neighbour.hpp"
 
 #include <benchmark/benchmark.h>
@@ -179,6 +183,40 @@ void BM_displacement(benchmark::State& state) {
                                                        benchmark::Counter::kInvert);
 }
 
+void BM_fill(benchmark::State& state, Arrangement a) {
+    const long long n = state.range(0);
+    FillSpec s = fill_spec(n, 1e-3, 1e-3, 1e-9, 0.25);
+    s.arrangement = a;
+    for (auto _ : state)
+        benchmark::DoNotOptimize(fill_bodies(s).data());
+    state.counters["per_body"] =
+        benchmark::Counter(static_cast<double>(n), benchmark::Counter::kIsIterationInvariantRate |
+                                                       benchmark::Counter::kInvert);
+}
+void BM_fill_random(benchmark::State& state) {
+    BM_fill(state, Arrangement::random);
+}
+void BM_fill_lattice(benchmark::State& state) {
+    BM_fill(state, Arrangement::lattice);
+}
+
+void BM_vtp(benchmark::State& state) {
+    const Bed& b = bed(state.range(0), Kind::mono, true);
+    std::vector<Vec3> x, v(b.r.size(), Vec3(0.1, 0.2, 0.3));
+    for (std::size_t i = 0; i < b.r.size(); ++i)
+        x.emplace_back(b.x[i], b.y[i], b.z[i]);
+    std::size_t bytes = 0;
+    for (auto _ : state) {
+        const std::string f = vtp_file({0.5, x, v, b.r});
+        bytes = f.size();
+        benchmark::DoNotOptimize(f.data());
+    }
+    state.counters["per_body"] = benchmark::Counter(static_cast<double>(b.r.size()),
+                                                    benchmark::Counter::kIsIterationInvariantRate |
+                                                        benchmark::Counter::kInvert);
+    state.counters["bytes_per_body"] = static_cast<double>(bytes) / static_cast<double>(b.r.size());
+}
+
 } // namespace
 
 BENCHMARK(BM_build_mono)->Name("BM_build/mono")->Arg(1000)->Arg(10000)->Arg(100000);
@@ -188,5 +226,8 @@ BENCHMARK(BM_build_poly_single)->Name("BM_build_single_level/poly10")->Arg(10000
 BENCHMARK(BM_build_bimodal)->Name("BM_build/bimodal10")->Arg(10000);
 BENCHMARK(BM_build_bimodal_single)->Name("BM_build_single_level/bimodal10")->Arg(10000);
 BENCHMARK(BM_displacement)->Arg(10000)->Arg(100000);
+BENCHMARK(BM_fill_random)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_fill_lattice)->Arg(100000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_vtp)->Arg(100000)->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();

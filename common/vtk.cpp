@@ -27,11 +27,16 @@ void append_block(std::string& data, const T* values, std::size_t count) {
 }
 
 void append_vec3(std::string& data, std::span<const Vec3> v) {
-    std::vector<double> flat(3 * v.size());
-    for (std::size_t i = 0; i < v.size(); ++i)
-        for (int a = 0; a < 3; ++a)
-            flat[3 * i + static_cast<std::size_t>(a)] = v[i][a];
-    append_block(data, flat.data(), flat.size());
+    const std::uint64_t bytes = 3 * sizeof(double) * v.size();
+    std::size_t at = data.size();
+    data.resize(at + sizeof bytes + bytes);
+    std::memcpy(data.data() + at, &bytes, sizeof bytes);
+    at += sizeof bytes;
+    for (const Vec3& x : v) {
+        const double xyz[3] = {x[0], x[1], x[2]};
+        std::memcpy(data.data() + at, xyz, sizeof xyz);
+        at += sizeof xyz;
+    }
 }
 
 std::string array_tag(const char* type, const char* name, int components, std::size_t offset) {
@@ -59,6 +64,7 @@ std::string vtp_file(const VtkFrame& f) {
     // Appended data in the order the tags list it; each tag's offset is
     // where its block starts.
     std::string data;
+    data.reserve(7 * sizeof(std::uint64_t) + n * sizeof(double) * (spin ? 13 : 10));
     std::size_t off[7];
     off[0] = data.size(), append_block(data, index.data(), n);
     off[1] = data.size(), append_block(data, f.radius.data(), n);
@@ -89,6 +95,7 @@ std::string vtp_file(const VtkFrame& f) {
     s += array_tag("Int64", "offsets", 1, off[6]);
     s += "      </Verts>\n    </Piece>\n  </PolyData>\n"
          "  <AppendedData encoding=\"raw\">\n   _";
+    s.reserve(s.size() + data.size() + 64);
     s += data;
     s += "\n  </AppendedData>\n</VTKFile>\n";
     return s;

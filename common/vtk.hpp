@@ -5,7 +5,7 @@
 // Encoding: appended raw binary (header_type UInt64, the machine's byte
 // order declared). It is the smallest form ParaView reads (base64 adds a
 // third) and costs one copy to write; a body takes 8 * (3 + 3 + 1 + 2) + 8 =
-// 80 bytes (100 with angular velocity). The writer needs no VTK library.
+// 80 bytes (104 with angular velocity). The writer needs no VTK library.
 #pragma once
 #include "common/vec.hpp"
 
