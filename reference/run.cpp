@@ -1,5 +1,7 @@
 #include "reference/run.hpp"
 
+#include "common/budget.hpp"
+#include "common/sample_budget.hpp"
 #include "reference/integrator.hpp"
 
 #include <fmt/core.h>
@@ -34,11 +36,12 @@ public:
         : scene_(scene), opt_(opt), hooks_(hooks),
           model_(scene), where_{
                              [this] { return t_base_ + (active_ ? active_->current_time() : 0.0); },
-                             [this] { return model_.in_contact(); }, nullptr},
+                             [this] { return model_.in_contact(); }, nullptr,
+                             [this] { return t_base_; }},
           ctx_(where_), y_(model_.size(), ctx_.get(), where_),
           yd_(model_.size(), ctx_.get(), where_), atol_(model_.size(), ctx_.get(), where_),
           info_(2 * model_.pairs.size()), dir_(2 * model_.pairs.size()),
-          decided_(model_.pairs.size()) {
+          g_(2 * model_.pairs.size()), decided_(model_.pairs.size()) {
         if (opt.max_norm) y_.get()->ops->nvwrmsnorm = max_norm; // CVODE clones y: all its vectors
         for (Pair& p : model_.pairs)
             p.arm = free_arm();
@@ -73,6 +76,7 @@ private:
     sun::Vector y_, yd_, atol_;
     std::unique_ptr<Integrator> adams_, bdf_;
     std::vector<int> info_, dir_;
+    std::vector<double> g_;
     std::vector<Mode> decided_;
     bool stop_ = false;
     std::vector<Vec3> xs_, vs_;
@@ -265,9 +269,37 @@ void Run::on_roots(double tau) {
         else
             diag_.bdf_time += t - bdf_since_;
     }
+    // A root function exactly 0 here without a restart: CVODE's next call
+    // evaluates it at this time and just after, and one still exactly 0
+    // there (a pair moving in lockstep: its overlap rate is identically 0;
+    // or several lockstep pairs whose roots fell together) is CV_ILL_INPUT,
+    // "Root found at and very near t". A restart instead lets CVODE set it
+    // aside until it is non-zero (CVodeReInit: cvRcheck1).
+    // An overlap rate exactly 0 whose change over CVODE's probe interval
+    // (100 eps (|t| + |h|) >= 100 eps tau) stays within 4 eps of the bodies'
+    // speeds is taken as stuck; an ordinary maximum (rate 0, acceleration
+    // far from 0) is not, so its run is unchanged.
+    if (!restart && !g_.empty()) {
+        model_.roots(y_.data(), g_.data());
+        for (int i = 0; i < np && !restart; ++i) {
+            const Pair& p = model_.pairs[i];
+            bool stuck = g_[2 * i] == 0;
+            if (g_[2 * i + 1] == 0) {
+                const double a = model_.overlap_accel(i, y_.data(), yd_.data());
+                const double speeds = model_.velocity(y_.data(), p.a).norm() +
+                                      (p.wall ? 0.0 : model_.velocity(y_.data(), p.b).norm());
+                stuck = stuck || 25 * tau * std::abs(a) <= speeds;
+            }
+            if (stuck) {
+                restart = true;
+                ++diag_.zero_root_restarts;
+            }
+        }
+    }
     if (restart) {
         model_.rebase(y_.data());
         t_base_ = t;
+        diag_.guarded_boundaries += model_.guard_boundaries(y_.data());
         active_ = &integrator(bdf);
         active_->restart(y_);
         set_tolerances();
@@ -291,6 +323,13 @@ void Run::record_sample(double t) {
 Result Run::go(Diagnostics* diag) {
     const auto wall0 = std::chrono::steady_clock::now();
     const double dt = opt_.sample_dt > 0 ? opt_.sample_dt : scene_.sample_dt;
+    {
+        const std::string source =
+            opt_.sample_dt > 0 ? fmt::format("--sample {:g} s", dt)
+                               : fmt::format("{}: sample_interval = {:g} s", scene_.source, dt);
+        check_sample_memory(scene_.end_time, dt, scene_.bodies.size(), scene_.dimension,
+                            opt_.max_memory, source);
+    }
     const std::vector<double> samples = sample_times(scene_.end_time, dt);
     res_.trajectory.dimension = scene_.dimension;
     for (const Body& b : scene_.bodies)
@@ -306,6 +345,7 @@ Result Run::go(Diagnostics* diag) {
         if (model_.decide(i, y_.data(), yd_.data(), &boundary) == Mode::contact) begin(i, 0.0);
         diag_.boundary_decisions += boundary;
     }
+    diag_.guarded_boundaries += model_.guard_boundaries(y_.data());
     const bool bdf = want_bdf();
     set_tolerances(); // before the first integrator: it is built with atol_
     active_ = &integrator(bdf);

@@ -50,6 +50,9 @@ struct Options {
     // Newton refinement of contact roots and maximum overlaps (false only to
     // measure what it closes: CVODE's root tolerance, ~100 eps x local time).
     bool refine_roots = true;
+    // Added: memory budget for the samples, bytes (0: half the machine's;
+    // common/budget.hpp), checked before any sample is stored.
+    double max_memory = 0;
 };
 
 /// What the solver did besides the result (tests check the traps with it).
@@ -63,6 +66,9 @@ struct Diagnostics {
     long persistent_contacts = 0; // contacts found persistent (overlap minimum inside an episode)
     double bdf_time = 0;          // simulated time spent with BDF, s
     long refined_roots = 0;       // roots and maxima moved by a Newton step
+    // Added (compatible): degenerate roots (docs/reference-solver.md).
+    long guarded_boundaries = 0;       // engagement roots offset at a restart (Pair::guard)
+    long zero_root_restarts = 0;       // restarts because a root function was exactly 0 at a root
     std::vector<std::string> warnings; // Inaccuracy::warn: what missed Options::accuracy
 };
 
@@ -82,6 +88,13 @@ struct Calibration {
 /// The scene with every target-restitution contact's damping calibrated.
 /// Scenes without targets come back unchanged.
 Scene calibrate(const Scene& scene, const Options& opt, std::vector<Calibration>* report = nullptr);
+
+/// A calibrated damping value (of the law's damping parameter) set on
+/// contact `contact`: the one place a calibration is written into a scene
+/// (calibrate, the caches' stored calibrations, `run --reference`).
+void apply_calibration(Scene& scene, int contact, double damping);
+/// The scene with stored calibrations applied (contact index, damping).
+Scene with_calibration(const Scene& scene, const std::vector<std::pair<int, double>>& damping);
 
 /// Solves the scene (calibrated first when needed). Throws NumericalError
 /// naming the time, the bodies in contact and the CVODE flag on failure.

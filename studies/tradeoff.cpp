@@ -123,6 +123,7 @@ TradeoffPoint measure_point(const Scene& scene, const Result& ref, const std::st
     p.steps_per_collision = tc / dt;
     try {
         dem::Options eo = engine_options(method, dt, opt);
+        eo.blow_up = dem::BlowUpCheck::mark; // a point of the map, marked below
         attach_tables(eo, scene, opt.table_accuracy);
         Result r = dem::run(scene, eo);
         p.steps = r.cost.steps;
@@ -138,6 +139,9 @@ TradeoffPoint measure_point(const Scene& scene, const Result& ref, const std::st
         } else if (p.error > opt.instability) {
             p.status = "unstable";
             p.message = fmt::format("relative error {:.3g} above {:g}", p.error, opt.instability);
+        } else if (!r.unstable.empty()) {
+            p.status = "unstable";
+            p.message = r.unstable;
         } else if (per_episode && (p.errors.episodes_matched != p.errors.episodes_reference ||
                                    p.errors.episodes_run != p.errors.episodes_reference)) {
             p.status = "episodes";
@@ -210,16 +214,13 @@ TradeoffResult run_tradeoff(const Scene& input, const TradeoffOptions& opt) {
     TradeoffResult r;
     r.scene = input.name;
     r.scene_file = input.source;
-    say("calibrating target restitutions");
-    const Scene scene = reference::calibrate(input, opt.reference);
-    say("reference solution");
-    auto t0 = std::chrono::steady_clock::now();
-    const Result ref =
-        tradeoff_detail::cached_reference(scene, opt.reference, opt.out_dir, &r.reference_cached);
-    r.reference_wall_s =
-        r.reference_cached
-            ? ref.cost.wall_s
-            : std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    say("reference solution (target restitutions calibrated first)");
+    tradeoff_detail::CalibratedReference cr =
+        tradeoff_detail::cached_reference(input, opt.reference, opt.out_dir);
+    const Scene& scene = cr.scene;
+    const Result& ref = cr.result;
+    r.reference_cached = cr.cached;
+    r.reference_wall_s = ref.cost.wall_s; // the solve's own time, cached or not
     r.reference_cost = static_cast<double>(ref.cost.rhs_evals) *
                        static_cast<double>(std::max<std::size_t>(scene.contacts.size(), 1));
     r.reference_episodes = static_cast<int>(ref.episodes.size());
