@@ -13,6 +13,8 @@
 #include <fstream>
 #include <string>
 
+#include <unistd.h>
+
 namespace fs = std::filesystem;
 using Catch::Matchers::Contains;
 using demlab::test::run_demlab;
@@ -47,8 +49,11 @@ k = 1e5
 alpha = 0.5
 )";
 
-fs::path write_scene() {
-    const fs::path d = fs::temp_directory_path() / "demlab-test-inaccuracy";
+// Each test case has its own folder: ctest runs the cases of this file in
+// parallel processes.
+fs::path write_scene(const std::string& tag) {
+    const fs::path d = fs::temp_directory_path() /
+                       ("demlab-test-inaccuracy-" + tag + "-" + std::to_string(::getpid()));
     fs::remove_all(d);
     fs::create_directories(d);
     std::ofstream(d / "scene.toml") << scene;
@@ -58,7 +63,7 @@ fs::path write_scene() {
 } // namespace
 
 TEST_CASE("reference: a duration below the stated accuracy is an error unless --inaccuracy warn") {
-    const fs::path d = write_scene();
+    const fs::path d = write_scene("duration");
     const std::string sc = (d / "scene.toml").string();
 
     const auto err = run_demlab("reference " + sc + " -o " + (d / "strict").string());
@@ -85,7 +90,7 @@ TEST_CASE("reference: a duration below the stated accuracy is an error unless --
 }
 
 TEST_CASE("reference: an rtol looser than the default is an error unless --inaccuracy warn") {
-    const fs::path d = write_scene();
+    const fs::path d = write_scene("rtol");
     const std::string sc = demlab::test::source_path("data/scenes/danby_elastic.toml");
 
     const auto err = run_demlab("reference " + sc + " --rtol 1e-6 -o " + (d / "strict").string());
