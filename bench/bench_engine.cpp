@@ -35,23 +35,19 @@ using namespace demlab;
 
 namespace {
 
-struct NamedLaw {
-    const char* name;
-    Law law;
-};
-const NamedLaw laws[] = {
-    {"linear", Linear{1e4, 20.0, EndRule::overlap}},
-    {"hertz", PowerLaw{1e5, 1.5, EndRule::overlap}},
-    {"tsuji", Tsuji{1e5, 0.3, EndRule::overlap}},
-    {"kuwabara-kono", KuwabaraKono{1e5, 50.0, EndRule::overlap}},
-    {"general", General{1e5, 1.5, 50.0, 0.5, 1.0, EndRule::overlap}},
+const Law laws[] = {
+    Linear{1e4, 20.0, EndRule::overlap},
+    Hertz{1e5, EndRule::overlap},
+    Tsuji{1e5, 0.3, EndRule::overlap},
+    KuwabaraKono{1e5, 50.0, EndRule::overlap},
+    General{1e5, 1.5, 50.0, 0.5, 1.0, EndRule::overlap},
 };
 
-void BM_contact_step(benchmark::State& state, std::string scheme, const NamedLaw& law) {
+void BM_contact_step(benchmark::State& state, std::string scheme, const Law& law) {
     const int balls = 8;
     const double dt = 5e-4;
     const long steps = 2000;
-    const Scene scene = bench::resting_balls(law.name, law.law, balls, steps * dt);
+    const Scene scene = bench::resting_balls(law, balls, steps * dt);
     dem::Options opt;
     opt.method = scheme;
     opt.dt = dt;
@@ -223,7 +219,7 @@ void register_all() {
     for (const auto& s : dem::schemes())
         for (const auto& l : laws)
             benchmark::RegisterBenchmark(
-                ("BM_contact_step/" + std::string(s.name) + "/" + l.name).c_str(),
+                ("BM_contact_step/" + std::string(s.name) + "/" + std::string(law_name(l))).c_str(),
                 [name = std::string(s.name), law = l](benchmark::State& st) {
                     BM_contact_step(st, name, law);
                 })

@@ -10,8 +10,7 @@ namespace demlab::bench {
 
 // 8 balls of 1 kg, radius 1, each on its own floor contact, started 50 %
 // above the static overlap (they oscillate and never leave contact).
-inline Scene resting_balls(const std::string& law_name, const Law& law, int balls,
-                           double end_time) {
+inline Scene resting_balls(const Law& law, int balls, double end_time) {
     Scene s;
     s.name = "resting";
     s.dimension = 3;
@@ -39,7 +38,6 @@ inline Scene resting_balls(const std::string& law_name, const Law& law, int ball
         c.a = i;
         c.b = 0;
         c.b_is_wall = true;
-        c.law_name = law_name;
         c.law = law;
         c.m_eff = 1;
         c.r_eff = 1;

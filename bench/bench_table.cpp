@@ -39,7 +39,6 @@ const Law zw_law = Tsuji{2000, 0.4, EndRule::overlap};
 
 void BM_build_motion(benchmark::State& state, double accuracy) {
     reference::MotionSpec spec;
-    spec.law_name = "tsuji";
     spec.law = zw_law;
     spec.m_eff = 40;
     spec.dt = 0.01;
@@ -55,7 +54,7 @@ void BM_build_motion(benchmark::State& state, double accuracy) {
 void BM_build_curve(benchmark::State& state) {
     table::Curve c;
     for (auto _ : state)
-        c = reference::build_curve("tsuji", zw_law, 40);
+        c = reference::build_curve(zw_law, 40);
     state.counters["samples"] = static_cast<double>(c.t.size());
 }
 
@@ -70,8 +69,7 @@ void BM_contact_step(benchmark::State& state, const std::string& method) {
     const int balls = 8;
     const double dt = 1e-3;
     const long steps = 2000;
-    const Scene scene =
-        bench::resting_balls("tsuji", Tsuji{2000, 0.4, EndRule::overlap}, balls, steps * dt);
+    const Scene scene = bench::resting_balls(Tsuji{2000, 0.4, EndRule::overlap}, balls, steps * dt);
     dem::Options opt;
     opt.method = method;
     opt.dt = dt;

@@ -50,9 +50,8 @@ const char* method_name(reference::Method m) {
 }
 
 std::string damping_name(const Contact& c) {
-    if (const LawInfo* info = find_law(c.law_name))
-        for (const ParamSpec& p : info->params)
-            if (p.damping) return std::string(p.name);
+    for (const ParamSpec& p : law_info(c.law).params)
+        if (p.damping) return std::string(p.name);
     return "damping";
 }
 
@@ -62,7 +61,7 @@ nlohmann::json calibration_json(const Scene& scene,
     for (const auto& c : cals) {
         const Contact& ct = scene.contacts.at(static_cast<std::size_t>(c.contact));
         j.push_back({{"pair", {scene.bodies[ct.a].id, scene.id_b(ct)}},
-                     {"law", ct.law_name},
+                     {"law", law_name(ct.law)},
                      {"parameter", damping_name(ct)},
                      {"value", c.damping},
                      {"target_restitution", c.target_restitution},

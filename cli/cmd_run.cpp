@@ -78,9 +78,8 @@ dem::Options options(const Args& a, const Scene& scene) {
 }
 
 std::string damping_name(const Contact& c) {
-    if (const LawInfo* info = find_law(c.law_name))
-        for (const ParamSpec& p : info->params)
-            if (p.damping) return std::string(p.name);
+    for (const ParamSpec& p : law_info(c.law).params)
+        if (p.damping) return std::string(p.name);
     return "damping";
 }
 

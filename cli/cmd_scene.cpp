@@ -51,43 +51,25 @@ void print_laws() {
                "reference solver calibrates the parameter to that target.\n");
 }
 
-// A law parameter's value, read back from the law by its registry name.
-double param_value(const Law& law, std::string_view name) {
-    return std::visit(
-        [&](const auto& l) -> double {
-            if (name == "k") return l.k;
-            if constexpr (requires { l.alpha; })
-                if (name == "alpha") return l.alpha;
-            if constexpr (requires { l.c; })
-                if (name == "c") return l.c;
-            if constexpr (requires { l.a; })
-                if (name == "a") return l.a;
-            if constexpr (requires { l.beta; })
-                if (name == "beta") return l.beta;
-            if constexpr (requires { l.gamma; })
-                if (name == "gamma") return l.gamma;
-            return std::nan("");
-        },
-        law);
-}
-
 std::string params_of(const Contact& c) {
     std::string s;
-    for (const ParamSpec& p : find_law(c.law_name)->params) {
+    const LawInfo& info = law_info(c.law);
+    for (std::size_t i = 0; i < info.params.size(); ++i) {
+        const ParamSpec& p = info.params[i];
         if (!s.empty()) s += ", ";
         if (p.damping && c.target_restitution)
             s += fmt::format("{} to be calibrated", p.name);
         else
-            s += fmt::format("{} = {:g}{}{}", p.name, param_value(c.law, p.name),
-                             p.unit == "1" ? "" : " ", p.unit == "1" ? "" : p.unit);
+            s += fmt::format("{} = {:g}{}{}", p.name, info.get(c.law, i), p.unit == "1" ? "" : " ",
+                             p.unit == "1" ? "" : p.unit);
     }
     return s;
 }
 
 void describe_contact(const Scene& s, const Contact& c) {
-    const LawInfo* info = find_law(c.law_name);
-    fmt::print("  {}-{}: {} ({}), {}; ends at zero {}\n", s.bodies[c.a].id, s.id_b(c), c.law_name,
-               info->formula, params_of(c),
+    const LawInfo& info = law_info(c.law);
+    fmt::print("  {}-{}: {} ({}), {}; ends at zero {}\n", s.bodies[c.a].id, s.id_b(c), info.name,
+               info.formula, params_of(c),
                end_rule(c.law) == EndRule::overlap ? "overlap" : "force");
     fmt::print("    effective mass {:g} kg, effective radius {:g} m\n", c.m_eff, c.r_eff);
     if (c.target_restitution)

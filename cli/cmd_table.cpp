@@ -32,7 +32,6 @@ struct BuildArgs {
 };
 
 struct Resolved {
-    std::string law_name;
     Law law;
     double m_eff;
     double v_max;
@@ -70,7 +69,7 @@ Resolved from_flags(const BuildArgs& a) {
     if (!a.curve && !(a.v_max > 0))
         throw InputError("--vmax: the largest overlap rate the table covers (m/s) is needed "
                          "when the table is not built from a scene");
-    return {a.law, law, a.mass, a.v_max};
+    return {law, a.mass, a.v_max};
 }
 
 Resolved from_scene(const BuildArgs& a) {
@@ -81,8 +80,7 @@ Resolved from_scene(const BuildArgs& a) {
             fmt::format("{}-{}", scene.bodies[static_cast<std::size_t>(c.a)].id, scene.id_b(c));
         names += (names.empty() ? "" : ", ") + name;
         if (name == a.contact || (a.contact.empty() && scene.contacts.size() == 1))
-            return {c.law_name, c.law, c.m_eff,
-                    a.v_max > 0 ? a.v_max : reference::speed_bound(scene, c)};
+            return {c.law, c.m_eff, a.v_max > 0 ? a.v_max : reference::speed_bound(scene, c)};
     }
     throw InputError(fmt::format("--contact: {} has no contact \"{}\" (its contacts: {})", a.scene,
                                  a.contact, names));
@@ -105,15 +103,16 @@ void build(const BuildArgs& a) {
     check_numbers(a);
     const Resolved r = a.scene.empty() ? from_flags(a) : from_scene(a);
     if (a.curve) {
-        const table::Curve c = reference::build_curve(r.law_name, r.law, r.m_eff);
+        const table::Curve c = reference::build_curve(r.law, r.m_eff);
         table::write_curve(a.out, c);
         fmt::print("{}: normalised curve of {} ({} samples, restitution {:.12g}, measured "
                    "interpolation error {:.2e}, built in {:.3f} s)\n",
-                   a.out, r.law_name, c.t.size(), c.restitution(), c.interp_error, c.build_seconds);
+                   a.out, law_name(r.law), c.t.size(), c.restitution(), c.interp_error,
+                   c.build_seconds);
         return;
     }
     if (!(a.dt > 0)) throw InputError("--dt: the table step (s) is needed, > 0");
-    reference::MotionSpec spec{r.law_name, r.law, r.m_eff, a.dt, r.v_max};
+    reference::MotionSpec spec{r.law, r.m_eff, a.dt, r.v_max};
     spec.accuracy = a.accuracy;
     spec.grid_dx = a.grid_dx;
     spec.grid_dv = a.grid_dv;
@@ -123,9 +122,9 @@ void build(const BuildArgs& a) {
                "contact grid {} x {}, onset grid {} x {}; measured accuracy {:.2e} (asked "
                "{:.2e}; errors dv {:.2e} m/s, dx {:.2e} m); built in {:.2f} s ({} "
                "integrations)\n",
-               a.out, r.law_name, r.m_eff, a.dt, t.v_max, t.x_max, t.contact.x.n, t.contact.v.n,
-               t.onset.x.n, t.onset.v.n, t.accuracy(), t.requested_accuracy, t.err_dv, t.err_dx,
-               t.build_seconds, t.integrations);
+               a.out, law_name(r.law), r.m_eff, a.dt, t.v_max, t.x_max, t.contact.x.n,
+               t.contact.v.n, t.onset.x.n, t.onset.v.n, t.accuracy(), t.requested_accuracy,
+               t.err_dv, t.err_dx, t.build_seconds, t.integrations);
     if (t.accuracy() > a.accuracy)
         fmt::print(stderr,
                    "demlab: warning: the accuracy asked for ({:.2e}) was not reached within the "

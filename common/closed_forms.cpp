@@ -114,10 +114,14 @@ namespace {
 // The elastic part of a law as (k, alpha); the linear law is exact instead.
 template <class L>
 double elastic_alpha(const L& l) {
-    if constexpr (std::is_same_v<L, PowerLaw> || std::is_same_v<L, General>)
+    if constexpr (std::is_same_v<L, PowerLaw> || std::is_same_v<L, General> ||
+                  std::is_same_v<L, Hertz>) {
         return l.alpha;
-    else
+    } else {
+        static_assert(std::is_same_v<L, Tsuji> || std::is_same_v<L, KuwabaraKono>,
+                      "closed_forms.cpp: say what the new law's elastic exponent is");
         return 1.5;
+    }
 }
 } // namespace
 

@@ -1,6 +1,8 @@
-// The one registry of contact-law names. The scene reader, `demlab laws`
-// and the restitution calibration all go through it; an unknown name is an
-// error that lists the valid ones.
+// The one registry of contact laws, generated from the law types' own
+// parameter lists (laws.hpp, law_param.hpp). The scene reader, `demlab
+// laws`, `scene check`, table identities, the regress contact hash and the
+// restitution calibration all go through it; an unknown name is an error
+// that lists the valid ones.
 #pragma once
 #include "common/laws.hpp"
 
@@ -9,9 +11,12 @@
 #include <span>
 #include <string>
 #include <string_view>
+#include <utility>
+#include <vector>
 
 namespace demlab {
 
+/// A law parameter without its law type (for code that works by name).
 struct ParamSpec {
     std::string_view name;        // key in the scene's [[contact]] table
     std::string_view unit;        // SI unit, e.g. "N/m^1.5"
@@ -25,17 +30,29 @@ struct LawInfo {
     std::string_view name;    // "linear", "hertz", "power", ...
     std::string_view formula; // human-readable force law
     std::span<const ParamSpec> params;
+    std::size_t index; // of the law type in Law
     /// Builds the law from validated parameter values (every param present,
     /// defaults filled in) and the end rule.
     Law (*make)(const std::map<std::string, double>& params, EndRule end);
+    /// Parameter i (index into params) of a law of this type.
+    double (*get)(const Law& law, std::size_t i);
+    /// A copy of a law of this type with parameter i set to value.
+    Law (*set)(const Law& law, std::size_t i, double value);
 };
 
 /// All registered laws, in a fixed order.
 std::span<const LawInfo> law_registry();
 /// nullptr when the name is unknown.
 const LawInfo* find_law(std::string_view name);
+/// The registry row of the law's type.
+const LawInfo& law_info(const Law& law);
 /// "linear, hertz, power, ..." for error messages.
 std::string law_names();
+/// "linear, tsuji, ...": the laws with a damping parameter.
+std::string damped_law_names();
+
+/// The law's parameters by name, in the order of its params list.
+std::vector<std::pair<std::string_view, double>> law_params(const Law& law);
 
 /// The damping parameter's value and a copy of the law with it replaced
 /// (restitution calibration). Laws without damping parameter: nullopt/throw.

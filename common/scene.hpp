@@ -40,8 +40,7 @@ struct Contact {
     int a = 0;
     int b = 0;
     bool b_is_wall = false;
-    std::string law_name; // registry name as written in the scene
-    Law law;
+    Law law; // its registry name: law_name(law)
     std::optional<double> target_restitution{};
     std::optional<double> calibration_speed{}; // impact speed the target refers to
     double m_eff = 0;                          // effective mass of the pair, kg

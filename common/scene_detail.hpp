@@ -30,7 +30,6 @@ struct ContactDecl {
     long rule_line = 0;
     std::string wall; // for "bodies-with-wall"
     long wall_line = 0;
-    std::string law_name;
     Law law;
     std::optional<double> target_restitution;
     std::optional<double> calibration_speed;

@@ -319,7 +319,6 @@ void read_contact(const std::string& source, const toml::table& t, std::size_t i
                                      guess.empty() ? "" : " (did you mean \"", guess,
                                      guess.empty() ? "" : "\"?)", law_names()));
     }
-    c.law_name = *law;
     std::vector<std::string_view> valid(contact_keys.begin(), contact_keys.end());
     for (const auto& p : info->params)
         valid.push_back(p.name);
@@ -388,8 +387,8 @@ void read_contact(const std::string& source, const toml::table& t, std::size_t i
         if (!damping)
             r.fail_at("restitution",
                       fmt::format("law \"{}\" has no damping parameter to calibrate; use a "
-                                  "damped law (linear, tsuji, kuwabara-kono, general)",
-                                  info->name));
+                                  "damped law ({})",
+                                  info->name, damped_law_names()));
         if (r.has(damping->name))
             r.fail_at("restitution",
                       fmt::format("give either '{}' (line {}) or 'restitution', not both",

@@ -134,7 +134,6 @@ struct Resolver {
         out.a = a;
         out.b = b;
         out.b_is_wall = wall;
-        out.law_name = c.law_name;
         out.law = c.law;
         out.target_restitution = c.target_restitution;
         out.calibration_speed = c.calibration_speed;

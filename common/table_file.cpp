@@ -25,34 +25,14 @@ double speed_exponent(double alpha, double beta, double gamma) {
     return gamma + beta - 1 - (beta + 1) * (alpha - 1) / (alpha + 1);
 }
 
-double param_value(const Law& law, std::string_view name) {
-    return std::visit(
-        [&](const auto& l) -> double {
-            using L = std::decay_t<decltype(l)>;
-            if (name == "k") return l.k;
-            if constexpr (requires { l.c; })
-                if (name == "c") return l.c;
-            if constexpr (requires { l.a; })
-                if (name == "a") return l.a;
-            if constexpr (requires { l.alpha; })
-                if (name == "alpha") return l.alpha;
-            if constexpr (std::is_same_v<L, General>) {
-                if (name == "beta") return l.beta;
-                if (name == "gamma") return l.gamma;
-            }
-            throw InputError(
-                fmt::format("internal: law '{}' has no parameter '{}'", L::name, name));
-        },
-        law);
-}
-
 } // namespace
 
 const char* to_string(EndRule e) {
     return e == EndRule::force ? "force" : "overlap";
 }
 
-Normalisation normalise(std::string_view law_name, const Law& law, double m) {
+Normalisation normalise(const Law& law, double m) {
+    const std::string_view law_name = demlab::law_name(law);
     require(std::isfinite(m) && m > 0, law_name,
             fmt::format("the table method needs a finite effective mass > 0 (got {})", m));
     Normalisation n;
@@ -64,7 +44,7 @@ Normalisation normalise(std::string_view law_name, const Law& law, double m) {
             n.form.end = l.end;
             if constexpr (std::is_same_v<L, Linear>) {
                 n.form = {1.0, 0.0, 1.0, l.c / std::sqrt(m * l.k), l.end};
-            } else if constexpr (std::is_same_v<L, PowerLaw>) {
+            } else if constexpr (std::is_same_v<L, PowerLaw> || std::is_same_v<L, Hertz>) {
                 n.form = {l.alpha, 0.0, 1.0, 0.0, l.end};
             } else if constexpr (std::is_same_v<L, Tsuji>) {
                 n.form = {1.5, 0.25, 1.0, l.a, l.end};
@@ -100,15 +80,11 @@ Normalisation normalise(std::string_view law_name, const Law& law, double m) {
     return n;
 }
 
-Identity identify(std::string_view law_name, const Law& law, double m_eff) {
-    const LawInfo* info = find_law(law_name);
-    if (!info)
-        throw InputError(
-            fmt::format("unknown contact law '{}' (expected one of: {})", law_name, law_names()));
+Identity identify(const Law& law, double m_eff) {
     Identity id;
-    id.law = std::string(law_name);
-    for (const ParamSpec& p : info->params)
-        id.params.emplace_back(std::string(p.name), param_value(law, p.name));
+    id.law = std::string(law_name(law));
+    for (const auto& [name, value] : law_params(law))
+        id.params.emplace_back(std::string(name), value);
     id.end = end_rule(law);
     id.m_eff = m_eff;
     return id;

@@ -66,7 +66,7 @@ struct Normalisation {
         return std::atan2(std::sqrt(k_over_m * std::pow(std::max(x, 0.0), form.alpha + 1)), v);
     }
 };
-Normalisation normalise(std::string_view law_name, const Law& law, double m_eff);
+Normalisation normalise(const Law& law, double m_eff);
 
 /// The normalised single-contact solution, sampled at t[i] from onset
 /// (t = 0, x = 0, v = 1) to the end of the contact (x = 0, or zero force for
@@ -193,7 +193,7 @@ struct Identity {
     EndRule end = EndRule::overlap;
     double m_eff = 0; // kg
 };
-Identity identify(std::string_view law_name, const Law& law, double m_eff);
+Identity identify(const Law& law, double m_eff);
 /// "" when `want` may use a table built for `have`, else what differs
 /// (e.g. "parameter a: table 0.4, scene 0.5"), every difference named.
 std::string mismatch(const Identity& have, const Identity& want);

@@ -43,16 +43,24 @@ void check(const Scene& scene, const Options& opt) {
         throw InputError(fmt::format("newton_max_iter = {}: expected >= 1", opt.newton_max_iter));
 }
 
-/// Calls f(LawPack<...>{}) with the law types the scene uses: none, the one
-/// type of all its contacts, or all five when it mixes types.
+/// The law type the kernel evaluates a law with (kernel_law: Hertz runs as
+/// PowerLaw), as its index in Law.
+std::size_t kernel_index(const Law& law) {
+    return std::visit(
+        [](const auto& l) { return Law(kernel_law_t<std::decay_t<decltype(l)>>{}).index(); }, law);
+}
+
+/// Calls f(LawPack<...>{}) with the kernel law types the scene uses: none,
+/// the one type of all its contacts, or all five when it mixes types.
 template <class F>
 Result with_law_pack(const Scene& scene, F&& f) {
     if (scene.contacts.empty()) return f(LawPack<>{});
-    const std::size_t first = scene.contacts.front().law.index();
+    const std::size_t first = kernel_index(scene.contacts.front().law);
     for (const auto& c : scene.contacts)
-        if (c.law.index() != first) return f(MixedLaws{});
-    return std::visit([&](const auto& law) { return f(LawPack<std::decay_t<decltype(law)>>{}); },
-                      scene.contacts.front().law);
+        if (kernel_index(c.law) != first) return f(MixedLaws{});
+    return std::visit(
+        [&](const auto& law) { return f(LawPack<kernel_law_t<std::decay_t<decltype(law)>>>{}); },
+        scene.contacts.front().law);
 }
 
 } // namespace

@@ -49,7 +49,8 @@ System<Ls...> build_system(const Scene& scene, State& state) {
         const Body& A = scene.bodies.at(static_cast<std::size_t>(c.a));
         const int a = internal[static_cast<std::size_t>(c.a)];
         std::visit(
-            [&](const auto& law) {
+            [&](const auto& written) {
+                const auto& law = kernel_law(written);
                 using L = std::decay_t<decltype(law)>;
                 if constexpr (!detail::one_of<L, Ls...>) {
                     throw std::logic_error("dem::build_system: law type not in the kernel");

@@ -37,8 +37,7 @@ Result kernel_table(const RunSetup& rs, TableMethod m) {
         lookups.reserve(scene.contacts.size());
         for (std::size_t i = 0; i < scene.contacts.size(); ++i) {
             const Contact& c = scene.contacts[i];
-            lookups.emplace_back(ts.curves[i],
-                                 table::normalise(c.law_name, c.law, c.m_eff).k_over_m);
+            lookups.emplace_back(ts.curves[i], table::normalise(c.law, c.m_eff).k_over_m);
         }
         std::vector<const CurveLookup*> ptrs;
         for (const auto& l : lookups)

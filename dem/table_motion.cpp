@@ -14,7 +14,7 @@ double table_k_over_m(const table::MotionTable& t) {
     const LawInfo* info = find_law(t.id.law);
     if (!info) throw InputError("table for unknown law '" + t.id.law + "'");
     std::map<std::string, double> p(t.id.params.begin(), t.id.params.end());
-    return table::normalise(t.id.law, info->make(p, t.id.end), t.id.m_eff).k_over_m;
+    return table::normalise(info->make(p, t.id.end), t.id.m_eff).k_over_m;
 }
 } // namespace
 

@@ -59,7 +59,7 @@ std::vector<std::string> check_tables(const Scene& scene, double dt, const table
             i < ts.sources.size() ? fmt::format(" ({})", ts.sources[i]) : std::string();
         if (curve) {
             if (!ts.curves[i]) throw InputError("--method table-curve: no curve for " + who);
-            const table::NormalForm want = table::normalise(c.law_name, c.law, c.m_eff).form;
+            const table::NormalForm want = table::normalise(c.law, c.m_eff).form;
             const std::string m = form_mismatch(ts.curves[i]->form, want);
             if (!m.empty())
                 throw InputError(fmt::format("the curve for contact {}{} does not match the "
@@ -70,11 +70,11 @@ std::vector<std::string> check_tables(const Scene& scene, double dt, const table
         if (!ts.motion[i]) throw InputError("--method table: no table for " + who);
         const table::MotionTable& t = *ts.motion[i];
         try {
-            table::normalise(c.law_name, c.law, c.m_eff); // unsupported laws: named error
+            table::normalise(c.law, c.m_eff); // unsupported laws: named error
         } catch (const InputError& e) {
             throw InputError(fmt::format("contact {}{}: {}", who, from, e.what()));
         }
-        std::string m = table::mismatch(t.id, table::identify(c.law_name, c.law, c.m_eff));
+        std::string m = table::mismatch(t.id, table::identify(c.law, c.m_eff));
         if (!(ts.table_dt > 0) || !near(t.dt, ts.table_dt))
             m += fmt::format("{}step: table {} s, the run asked for a table step of {} s",
                              m.empty() ? "" : "; ", t.dt, ts.table_dt);

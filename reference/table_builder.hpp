@@ -25,15 +25,13 @@ struct CurveOptions {
 table::Curve build_curve(const table::NormalForm& form, const CurveOptions& opt = {});
 
 /// The curve of a scene contact's law (normalise + build_curve).
-table::Curve build_curve(std::string_view law_name, const Law& law, double m_eff,
-                         const CurveOptions& opt = {});
+table::Curve build_curve(const Law& law, double m_eff, const CurveOptions& opt = {});
 
 /// Largest |interpolant - CVODE solution| of x* and v* over `probes` times
 /// spread over the contact (an independent check of the stored figure).
 double check_curve(const table::Curve& c, int probes, double rtol = 1e-12);
 
 struct MotionSpec {
-    std::string law_name;
     Law law;
     double m_eff = 0;
     double dt = 0;            // table step, s
@@ -64,8 +62,7 @@ struct StepResult {
 };
 class StepIntegrator {
 public:
-    StepIntegrator(std::string_view law_name, const Law& law, double m_eff, double rtol,
-                   double dv_scale);
+    StepIntegrator(const Law& law, double m_eff, double rtol, double dv_scale);
     ~StepIntegrator();
     StepIntegrator(const StepIntegrator&) = delete;
     StepIntegrator& operator=(const StepIntegrator&) = delete;

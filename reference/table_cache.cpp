@@ -66,9 +66,8 @@ double speed_bound(const Scene& scene, const Contact& c) {
     return 1.25 * s;
 }
 
-std::string cache_file(const TablePlan& plan, const std::string& law_name, const Law& law,
-                       double m_eff, double v_max) {
-    const table::Identity id = table::identify(law_name, law, m_eff);
+std::string cache_file(const TablePlan& plan, const Law& law, double m_eff, double v_max) {
+    const table::Identity id = table::identify(law, m_eff);
     const double tdt = plan.table_dt > 0 ? plan.table_dt : plan.dt;
     const std::string key =
         plan.curve ? fmt::format("curve|v{}|{}|{}|{}|{}", table::format_version, id.law,
@@ -78,7 +77,7 @@ std::string cache_file(const TablePlan& plan, const std::string& law_name, const
                                  plan.accuracy);
     const std::string dir = plan.cache_dir.empty() ? default_cache_dir() : plan.cache_dir;
     return (fs::path(dir) /
-            fmt::format("{}-{}-{:016x}.dlt", plan.curve ? "curve" : "motion", law_name, fnv(key)))
+            fmt::format("{}-{}-{:016x}.dlt", plan.curve ? "curve" : "motion", id.law, fnv(key)))
         .string();
 }
 
@@ -96,13 +95,12 @@ table::TableSet prepare_tables(const Scene& scene, const TablePlan& plan) {
     std::map<std::string, std::size_t> done; // file -> first contact using it
     for (std::size_t i = 0; i < n; ++i) {
         const Contact& c = scene.contacts[i];
-        table::normalise(c.law_name, c.law, c.m_eff); // unsupported law: named error
+        table::normalise(c.law, c.m_eff); // unsupported law: named error
         const bool given = !plan.files.empty();
         const double v_max = plan.v_max > 0 ? plan.v_max : speed_bound(scene, c);
-        const std::string file = given ? plan.files[plan.files.size() == 1 ? 0 : i]
-                                 : plan.use_cache
-                                     ? cache_file(plan, c.law_name, c.law, c.m_eff, v_max)
-                                     : std::string();
+        const std::string file = given            ? plan.files[plan.files.size() == 1 ? 0 : i]
+                                 : plan.use_cache ? cache_file(plan, c.law, c.m_eff, v_max)
+                                                  : std::string();
         ts.sources.push_back(file.empty() ? "built in memory" : file);
         if (!file.empty()) {
             auto it = done.find(file);
@@ -123,8 +121,7 @@ table::TableSet prepare_tables(const Scene& scene, const TablePlan& plan) {
                 curve = std::make_shared<const table::Curve>(table::read_curve(file));
                 ts.load_seconds += seconds_since(t0), ++ts.loaded;
             } else {
-                curve =
-                    std::make_shared<const table::Curve>(build_curve(c.law_name, c.law, c.m_eff));
+                curve = std::make_shared<const table::Curve>(build_curve(c.law, c.m_eff));
                 if (!file.empty()) {
                     fs::create_directories(fs::path(file).parent_path());
                     table::write_curve(file, *curve);
@@ -144,7 +141,7 @@ table::TableSet prepare_tables(const Scene& scene, const TablePlan& plan) {
             t = std::make_shared<const table::MotionTable>(table::read_motion_table(file));
             ts.load_seconds += seconds_since(t0), ++ts.loaded;
         } else {
-            MotionSpec spec{c.law_name, c.law, c.m_eff, tdt, v_max};
+            MotionSpec spec{c.law, c.m_eff, tdt, v_max};
             spec.accuracy = plan.accuracy;
             t = std::make_shared<const table::MotionTable>(build_motion_table(spec));
             if (!file.empty()) {

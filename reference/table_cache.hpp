@@ -41,7 +41,6 @@ double speed_bound(const Scene& scene, const Contact& c);
 table::TableSet prepare_tables(const Scene& scene, const TablePlan& plan);
 
 /// The cache file a table would have (exposed for tests and `table show`).
-std::string cache_file(const TablePlan& plan, const std::string& law_name, const Law& law,
-                       double m_eff, double v_max);
+std::string cache_file(const TablePlan& plan, const Law& law, double m_eff, double v_max);
 
 } // namespace demlab::reference

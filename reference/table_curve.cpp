@@ -162,15 +162,14 @@ Curve build_curve(const NormalForm& f, const CurveOptions& opt) {
     return c;
 }
 
-Curve build_curve(std::string_view law_name, const Law& law, double m_eff,
-                  const CurveOptions& opt) {
-    const table::Normalisation n = table::normalise(law_name, law, m_eff);
+Curve build_curve(const Law& law, double m_eff, const CurveOptions& opt) {
+    const table::Normalisation n = table::normalise(law, m_eff);
     CurveOptions o = opt;
     if (o.label.empty()) {
         std::string params;
-        for (const auto& [name, value] : table::identify(law_name, law, m_eff).params)
+        for (const auto& [name, value] : table::identify(law, m_eff).params)
             params += fmt::format("{}{} = {}", params.empty() ? "" : ", ", name, value);
-        o.label = fmt::format("law '{}' ({}, m_eff = {} kg; {})", law_name, params, m_eff,
+        o.label = fmt::format("law '{}' ({}, m_eff = {} kg; {})", law_name(law), params, m_eff,
                               describe_form(n.form));
     }
     return build_curve(n.form, o);

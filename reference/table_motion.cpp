@@ -169,7 +169,7 @@ Refined refine(DyadicGrid& d, const Assemble& assemble, bool strip, double targe
         "table step dt = {} s is too long for a motion table of law '{}' (m_eff = {} kg): a "
         "contact from overlap {} m, rate {} m/s ends within one step, which the 2-D table does "
         "not cover; use a step below about half the contact duration, or --method table-curve",
-        s.dt, s.law_name, s.m_eff, x, v));
+        s.dt, law_name(s.law), s.m_eff, x, v));
 }
 
 } // namespace
@@ -182,13 +182,13 @@ table::MotionTable build_motion_table(const MotionSpec& s) {
         throw InputError(fmt::format("table v_max = {}: expected > 0", s.v_max));
     if (!(s.accuracy > 0))
         throw InputError(fmt::format("table accuracy = {}: expected > 0", s.accuracy));
-    const table::Normalisation n = table::normalise(s.law_name, s.law, s.m_eff);
+    const table::Normalisation n = table::normalise(s.law, s.m_eff);
     table::MotionTable t;
-    t.id = table::identify(s.law_name, s.law, s.m_eff);
+    t.id = table::identify(s.law, s.m_eff);
     t.dt = s.dt;
     t.v_max = s.v_max;
     t.requested_accuracy = s.accuracy;
-    t.curve = build_curve(s.law_name, s.law, s.m_eff);
+    t.curve = build_curve(s.law, s.m_eff);
     const double alpha = n.form.alpha;
     t.x_max = s.x_max > 0 ? s.x_max
                           : n.length(1.1 * s.v_max) * std::pow((alpha + 1) / 2, 1 / (alpha + 1));
@@ -198,7 +198,7 @@ table::MotionTable build_motion_table(const MotionSpec& s) {
         s.law);
     // Integration error well below the interpolation error asked for.
     const double rtol = s.rtol > 0 ? s.rtol : std::clamp(1e-3 * s.accuracy, 1e-13, 1e-9);
-    StepIntegrator step(s.law_name, s.law, s.m_eff, rtol, std::min(f_max * s.dt, s.v_max));
+    StepIntegrator step(s.law, s.m_eff, rtol, std::min(f_max * s.dt, s.v_max));
 
     const bool fixed = s.grid_dx > 0 || s.grid_dv > 0;
     if (fixed) { // the node count, before it is cast to int

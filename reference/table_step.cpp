@@ -35,15 +35,15 @@ struct StepIntegrator::Impl {
               rtol, aw, aw, what) {}
 };
 
-StepIntegrator::StepIntegrator(std::string_view law_name, const Law& law, double m_eff, double rtol,
-                               double dv_scale) {
+StepIntegrator::StepIntegrator(const Law& law, double m_eff, double rtol, double dv_scale) {
     auto f = std::visit(
         [m_eff](const auto& l) -> std::function<double(double, double)> {
             return [l, m_eff](double x, double v) { return l.force(x, v, m_eff) / m_eff; };
         },
         law);
-    impl_ = std::make_unique<Impl>(std::move(f), end_rule(law), rtol, 1e-3 * rtol * dv_scale,
-                                   fmt::format("a one-step table entry of law '{}'", law_name));
+    impl_ =
+        std::make_unique<Impl>(std::move(f), end_rule(law), rtol, 1e-3 * rtol * dv_scale,
+                               fmt::format("a one-step table entry of law '{}'", law_name(law)));
 }
 
 StepIntegrator::~StepIntegrator() = default;

@@ -47,21 +47,6 @@ std::string vec(const Vec3& v) {
     return fmt::format("({},{},{})", v[0], v[1], v[2]);
 }
 
-// The fields of the law's value type, by name, in declaration order.
-std::vector<std::pair<std::string, double>> fields(const Law& law) {
-    return std::visit(
-        [](const auto& l) {
-            std::vector<std::pair<std::string, double>> f{{"k", l.k}};
-            if constexpr (requires { l.alpha; }) f.emplace_back("alpha", l.alpha);
-            if constexpr (requires { l.a; }) f.emplace_back("a", l.a);
-            if constexpr (requires { l.c; }) f.emplace_back("c", l.c);
-            if constexpr (requires { l.beta; }) f.emplace_back("beta", l.beta);
-            if constexpr (requires { l.gamma; }) f.emplace_back("gamma", l.gamma);
-            return f;
-        },
-        law);
-}
-
 std::string pair_name(const Scene& s, const Contact& c) {
     return s.bodies.at(static_cast<std::size_t>(c.a)).id + "-" + s.id_b(c);
 }
@@ -69,17 +54,19 @@ std::string pair_name(const Scene& s, const Contact& c) {
 } // namespace
 
 std::string law_parameters(const Contact& c) {
-    const std::string_view type = std::visit([](const auto& l) { return l.name; }, c.law);
-    std::string damping;
-    if (const LawInfo* info = find_law(c.law_name))
-        for (const ParamSpec& p : info->params)
-            if (p.damping) damping = p.name;
-    std::string s = fmt::format("{} ({})", c.law_name, type);
-    for (const auto& [name, value] : fields(c.law)) {
-        if (c.target_restitution && name == damping)
-            s += fmt::format(" {}=calibrated", name);
+    // The registry name as written, then the law as the kernel evaluates it
+    // (kernel_law: hertz is the power law with alpha = 1.5) with every
+    // parameter of its params list, so a change of any one makes the
+    // golden case stale.
+    const Law kernel = std::visit([](const auto& l) -> Law { return kernel_law(l); }, c.law);
+    const LawInfo& info = law_info(kernel);
+    std::string s = fmt::format("{} ({})", law_name(c.law), info.name);
+    for (std::size_t i = 0; i < info.params.size(); ++i) {
+        const ParamSpec& p = info.params[i];
+        if (c.target_restitution && p.damping)
+            s += fmt::format(" {}=calibrated", p.name);
         else
-            s += fmt::format(" {}={}", name, value);
+            s += fmt::format(" {}={}", p.name, info.get(kernel, i));
     }
     s += end_rule(c.law) == EndRule::force ? " end=force" : " end=overlap";
     if (c.target_restitution) {
@@ -110,7 +97,7 @@ std::vector<ContactRecord> contact_records(const Scene& s) {
         ContactRecord r;
         r.a = s.bodies.at(static_cast<std::size_t>(c.a)).id;
         r.b = s.id_b(c);
-        r.law = c.law_name;
+        r.law = std::string(law_name(c.law));
         r.parameters = law_parameters(c);
         r.hash = fnv1a_hex(r.parameters);
         out.push_back(std::move(r));

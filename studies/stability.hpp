@@ -27,7 +27,6 @@ namespace demlab::studies::stability {
 /// the run ends at t_i + 3 t_c.
 struct Collision {
     std::string name;
-    std::string law_name = "linear";
     Law law = Linear{1, 0, EndRule::overlap};
     double m = 1, radius = 1, speed = 1;
     double mass_ratio = 0;

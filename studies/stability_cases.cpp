@@ -45,7 +45,6 @@ Scene collision_scene(const Collision& c) {
     a.v = Vec3(0, -c.speed, 0);
     Contact k;
     k.a = 0;
-    k.law_name = c.law_name;
     k.law = c.law;
     k.m_eff = effective_mass(c);
     if (c.mass_ratio == 0) {
@@ -74,15 +73,17 @@ Scene collision_scene(const Collision& c) {
 Exact collision_exact(const Collision& c) {
     const double m = effective_mass(c);
     Exact e;
-    if (const auto* l = std::get_if<Linear>(&c.law)) {
+    // As the kernel sees it: hertz is the power law with alpha = 1.5.
+    const Law law = std::visit([](const auto& l) -> Law { return kernel_law(l); }, c.law);
+    if (const auto* l = std::get_if<Linear>(&law)) {
         e.restitution = closed_form::linear_restitution(m, l->k, l->c, l->end);
         e.duration = closed_form::linear_duration(m, l->k, l->c, l->end);
         e.max_overlap = closed_form::linear_max_overlap(m, l->k, l->c, c.speed);
-    } else if (const auto* p = std::get_if<PowerLaw>(&c.law)) {
+    } else if (const auto* p = std::get_if<PowerLaw>(&law)) {
         e.restitution = 1;
         e.duration = closed_form::power_collision_time(m, p->k, p->alpha, c.speed);
         e.max_overlap = closed_form::power_max_overlap(m, p->k, p->alpha, c.speed);
-    } else if (const auto* t = std::get_if<Tsuji>(&c.law)) {
+    } else if (const auto* t = std::get_if<Tsuji>(&law)) {
         if (t->end == EndRule::overlap) e.restitution = closed_form::tsuji_restitution_claim(t->a);
     }
     return e;

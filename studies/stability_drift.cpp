@@ -17,7 +17,7 @@ namespace {
 // Hertz ball on a floor: m = 1 kg, r = 0.1 m, k = 1e6 N/m^1.5, impact at
 // 0.1 m/s: contact time (no gravity) 0.0185 s, flight 2v/g = 0.0204 s.
 constexpr double m = 1, r = 0.1, k = 1e6, v_impact = 0.1, g = 9.81;
-const Law law = PowerLaw{k, 1.5, EndRule::overlap};
+const Hertz law{k, EndRule::overlap};
 
 double contact_time() {
     return closed_form::power_collision_time(m, k, 1.5, v_impact);
@@ -29,7 +29,7 @@ double bounce_period() {
 // Total energy relative to the ball at rest touching the floor.
 double energy(const Vec3& x, const Vec3& v) {
     const double overlap = r - x.y();
-    const double U = overlap > 0 ? std::get<PowerLaw>(law).energy(overlap) : 0.0;
+    const double U = overlap > 0 ? law.energy(overlap) : 0.0;
     return 0.5 * m * v.squaredNorm() + m * g * (x.y() - r) + U;
 }
 
@@ -58,7 +58,6 @@ Scene bouncing_ball(long contacts) {
     s.walls = {Wall{}};
     s.walls[0].id = "floor";
     Contact c;
-    c.law_name = "hertz";
     c.law = law;
     c.b_is_wall = true;
     c.m_eff = m;

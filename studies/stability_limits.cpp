@@ -37,7 +37,6 @@ Scene oscillator_scene(const Oscillator& o) {
     s.walls = {Wall{}};
     s.walls[0].id = "floor";
     Contact c;
-    c.law_name = "linear";
     c.law = Linear{k_osc, 2 * o.zeta * std::sqrt(m * k_osc), EndRule::overlap};
     c.b_is_wall = true;
     c.m_eff = m;

@@ -26,13 +26,13 @@ std::vector<std::string> methods_of(const Options& opt) {
 
 Collision linear(const std::string& name, double k, double zeta, EndRule end, double m = 1,
                  double v = 1) {
-    return {name, "linear", Linear{k, 2 * zeta * std::sqrt(m * k), end}, m, 1.0, v, 0};
+    return {name, Linear{k, 2 * zeta * std::sqrt(m * k), end}, m, 1.0, v, 0};
 }
 Collision power(const std::string& name, double alpha, double v = danby::impact_speed,
                 double k = danby::stiffness, double ratio = 0) {
     return {name,
-            alpha == 1.5 ? "hertz" : "power",
-            PowerLaw{k, alpha, EndRule::overlap},
+            alpha == 1.5 ? Law(Hertz{k, EndRule::overlap})
+                         : Law(PowerLaw{k, alpha, EndRule::overlap}),
             danby::particle_mass(),
             danby::radius_p,
             v,
@@ -181,10 +181,9 @@ std::vector<Row> robustness(const Options& opt) {
         linear("linear e=0.5 end=overlap", 1, zeta_for(0.5, EndRule::overlap), EndRule::overlap),
         linear("linear e=0.5 end=force", 1, zeta_for(0.5, EndRule::force), EndRule::force),
         power("hertz (danby elastic)", 1.5),
-        {"tsuji a=0.4", "tsuji", Tsuji{2000, 0.4, EndRule::overlap}, 40, 1, 5, 0},
-        {"kuwabara-kono c=16.7", "kuwabara-kono",
-         KuwabaraKono{danby::stiffness, 16.7, EndRule::overlap}, danby::particle_mass(),
-         danby::radius_p, danby::impact_speed, 0},
+        {"tsuji a=0.4", Tsuji{2000, 0.4, EndRule::overlap}, 40, 1, 5, 0},
+        {"kuwabara-kono c=16.7", KuwabaraKono{danby::stiffness, 16.7, EndRule::overlap},
+         danby::particle_mass(), danby::radius_p, danby::impact_speed, 0},
     };
     std::vector<Scene> scenes;
     for (const char* name : {"danby_elastic", "danby_damped", "zhang_whiten_1", "zhang_whiten_2"}) {
@@ -248,7 +247,7 @@ std::vector<Limit> limits(const Options& opt) {
     cases.push_back({"collision hertz elastic", false, power("hertz", 1.5), {}, false});
     cases.push_back({"collision tsuji a=0.4",
                      false,
-                     {"tsuji a=0.4", "tsuji", Tsuji{2000, 0.4, EndRule::overlap}, 40, 1, 5, 0},
+                     {"tsuji a=0.4", Tsuji{2000, 0.4, EndRule::overlap}, 40, 1, 5, 0},
                      {},
                      false});
     auto methods = methods_of(opt);

@@ -39,15 +39,14 @@ TEST_CASE("every law round-trips name -> make -> std::visit name") {
         REQUIRE(find_law(info.name) == &info);
         for (EndRule end : {EndRule::overlap, EndRule::force}) {
             Law law = info.make(params_for(info, 0.3), end);
-            // hertz is the power law with alpha fixed at 3/2
-            std::string_view expected = info.name == "hertz" ? "power" : info.name;
-            CHECK(name_of(law) == expected);
+            CHECK(name_of(law) == info.name);
             CHECK(end_rule(law) == end);
             std::visit([](const auto& l) { CHECK(l.k == 1234.5); }, law);
         }
     }
     Law hertz = find_law("hertz")->make({{"k", 1e5}}, EndRule::overlap);
-    CHECK(std::get<PowerLaw>(hertz).alpha == 1.5);
+    REQUIRE(std::holds_alternative<Hertz>(hertz));
+    CHECK(kernel_law(std::get<Hertz>(hertz)).alpha == 1.5);
 }
 
 TEST_CASE("parameter specs: units, descriptions, one damping parameter per damped law") {

@@ -105,9 +105,9 @@ TEST_CASE("danby scenes: density gives the mass, q is immovable, end time is p's
         double gap = (s->bodies[1].x - s->bodies[0].x).norm() - 0.11;
         CHECK(gap == Approx(4e-4).epsilon(1e-9));
     }
-    REQUIRE(std::holds_alternative<PowerLaw>(el.contacts[0].law));
-    CHECK(std::get<PowerLaw>(el.contacts[0].law).alpha == 1.5);
-    CHECK(std::get<PowerLaw>(el.contacts[0].law).k == 1e5);
+    REQUIRE(std::holds_alternative<Hertz>(el.contacts[0].law));
+    CHECK(law_name(el.contacts[0].law) == "hertz");
+    CHECK(std::get<Hertz>(el.contacts[0].law).k == 1e5);
     // elastic: back at the start after impact, contact and return at 4 m/s
     double tc = closed_form::power_collision_time(m, 1e5, 1.5, 4.0);
     CHECK(el.end_time == Approx(2 * 1e-4 + tc).epsilon(1e-11));
@@ -227,7 +227,7 @@ k = 10
                           "rules.toml");
     std::vector<std::string> pairs;
     for (const Contact& c : s.contacts)
-        pairs.push_back(s.bodies[c.a].id + "-" + s.id_b(c) + ":" + c.law_name);
+        pairs.push_back(s.bodies[c.a].id + "-" + s.id_b(c) + ":" + std::string(law_name(c.law)));
     // all-body-pairs: A-F1, A-F2, B-F1, B-F2 (A-B is explicit, F1-F2 both fixed);
     // bodies-with-wall: the movable A and B only
     CHECK(pairs == std::vector<std::string>{"A-F1:hertz", "A-F2:hertz", "B-F1:hertz", "B-F2:hertz",

@@ -59,7 +59,6 @@ Scene collision(const Law& law, double m, double v, double tc, double dt = 0) {
     s.bodies.push_back(test::ball("A", m, 1.0, Vec3(0, 1 + v * t_i, 0), Vec3(0, -v, 0)));
     s.walls.push_back(test::floor_wall());
     s.contacts.push_back(test::wall_contact(s, 0, 0, law));
-    s.contacts[0].law_name = std::visit([](const auto& l) { return std::string(l.name); }, law);
     return s;
 }
 
@@ -73,17 +72,13 @@ Result run(const Scene& s, const std::string& method, double dt) {
     o.method = method;
     o.dt = dt;
     if (method == "table-curve") {
-        Scene named = s;
-        for (Contact& c : named.contacts)
-            if (c.law_name.empty())
-                c.law_name = std::visit([](const auto& l) { return std::string(l.name); }, c.law);
         reference::TablePlan plan;
         plan.curve = true;
         plan.dt = dt;
         plan.use_cache = false;
         plan.verbose = false;
-        o.tables = std::make_shared<const table::TableSet>(reference::prepare_tables(named, plan));
-        return dem::run(named, o);
+        o.tables = std::make_shared<const table::TableSet>(reference::prepare_tables(s, plan));
+        return dem::run(s, o);
     }
     return dem::run(s, o);
 }
@@ -109,7 +104,6 @@ TEST_CASE("extremes: at a = 2, 3, 5, 9 every scheme ends with finite outputs or 
     for (int w : {0, 1}) {
         squeeze.contacts.push_back(
             test::wall_contact(squeeze, 0, w, Linear{1.0, 0, EndRule::overlap}));
-        squeeze.contacts.back().law_name = "linear";
     }
     const double t_sq = std::numbers::pi; // omega = sqrt(k / m) = 1
     const test::Danby d;

@@ -40,7 +40,6 @@ Scene one_contact(double end_time, double sample_dt, double speed = v0) {
     c.a = 0;
     c.b = 0;
     c.b_is_wall = true;
-    c.law_name = "tsuji";
     c.law = Tsuji{k, a, EndRule::overlap};
     c.m_eff = m;
     c.r_eff = 1;
@@ -81,7 +80,7 @@ Outcome compare(const Scene& scene, const dem::Options& opt, const Result& ref, 
 }
 
 void check_steps(bool curve, double divisor) {
-    const table::Curve c = reference::build_curve("tsuji", Tsuji{k, a}, m);
+    const table::Curve c = reference::build_curve(Tsuji{k, a}, m);
     const double tc = collision_time(c, v0);
     const double dt = tc / divisor;
     const double t_end = gap / v0 + tc + 0.1;
@@ -99,7 +98,7 @@ void check_steps(bool curve, double divisor) {
         ts->curves = {std::make_shared<const table::Curve>(c)};
         stated = 1e-8; // the curve's stated interpolation error (docs/table-method.md)
     } else {
-        reference::MotionSpec spec{"tsuji", Tsuji{k, a}, m, dt, 1.2 * v0};
+        reference::MotionSpec spec{Tsuji{k, a}, m, dt, 1.2 * v0};
         spec.accuracy = 1e-4;
         auto t = std::make_shared<const table::MotionTable>(reference::build_motion_table(spec));
         ts->table_dt = dt;
@@ -150,7 +149,7 @@ TEST_CASE("table-curve: one tsuji contact, dt = t_c/5 ... t_c/500") {
 }
 
 TEST_CASE("table: mismatched tables refused naming the mismatch; a smaller step warns") {
-    reference::MotionSpec spec{"tsuji", Tsuji{k, a}, m, 0.02, 6};
+    reference::MotionSpec spec{Tsuji{k, a}, m, 0.02, 6};
     spec.grid_dx = 0.1;
     spec.grid_dv = 1;
     auto t = std::make_shared<const table::MotionTable>(reference::build_motion_table(spec));
@@ -185,8 +184,7 @@ TEST_CASE("table: mismatched tables refused naming the mismatch; a smaller step 
     other.contacts[0].m_eff = 4;
     refused(other, ts, "effective mass: table 40 kg, scene 4 kg");
     other = scene;
-    other.contacts[0].law_name = "hertz";
-    other.contacts[0].law = PowerLaw{k, 1.5};
+    other.contacts[0].law = Hertz{k};
     refused(other, ts, "law: table 'tsuji', scene 'hertz'");
     other = scene;
     other.contacts[0].law = Tsuji{k, a, EndRule::force};
@@ -196,18 +194,17 @@ TEST_CASE("table: mismatched tables refused naming the mismatch; a smaller step 
     refused(scene, step, "step: table 0.02 s, the run asked for a table step of 0.01 s");
     // Kuwabara-Kono cannot use the table method at all.
     other = scene;
-    other.contacts[0].law_name = "kuwabara-kono";
     other.contacts[0].law = KuwabaraKono{k, 10};
     refused(other, ts, "not supported by the table method");
 }
 
 TEST_CASE("table: an impact faster than the table covers is stepped by the curve and counted") {
-    const table::Curve c = reference::build_curve("tsuji", Tsuji{k, a}, m);
+    const table::Curve c = reference::build_curve(Tsuji{k, a}, m);
     const double fast = 2 * v0;
     const double tc = collision_time(c, fast);
     const double dt = tc / 50;
     const Scene scene = one_contact(gap / fast + tc + 0.1, dt, fast);
-    reference::MotionSpec spec{"tsuji", Tsuji{k, a}, m, dt, 1.2 * v0}; // covers v0, not 2 v0
+    reference::MotionSpec spec{Tsuji{k, a}, m, dt, 1.2 * v0}; // covers v0, not 2 v0
     spec.accuracy = 1e-4;
     auto t = std::make_shared<const table::MotionTable>(reference::build_motion_table(spec));
     dem::MotionLookup lookup(t);

@@ -42,7 +42,7 @@ TEST_CASE("tsuji curves: restitution exp(-pi a / sqrt(5 - a^2)), z monotonic, in
 }
 
 TEST_CASE("hertz curve: the elastic maximum overlap and collision time of Danby's appendix") {
-    const table::Normalisation n = table::normalise("hertz", PowerLaw{1e5, 1.5}, 2.0);
+    const table::Normalisation n = table::normalise(Hertz{1e5}, 2.0);
     const table::Curve c = reference::build_curve(n.form);
     // Normalised: m = k = v0 = 1.
     CHECK(c.x_peak == Approx(closed_form::power_max_overlap(1, 1, 1.5, 1)).epsilon(1e-11));
@@ -58,7 +58,7 @@ TEST_CASE("linear curves: both end rules against the closed forms (Schwager & Po
             CAPTURE(zeta, table::to_string(end));
             const double c_dash = 2 * zeta * std::sqrt(m * k);
             const Law law = Linear{k, c_dash, end};
-            const table::Curve c = reference::build_curve("linear", law, m);
+            const table::Curve c = reference::build_curve(law, m);
             REQUIRE(c.form.lambda == Approx(2 * zeta));
             CHECK(c.restitution() ==
                   Approx(closed_form::linear_restitution(m, k, c_dash, end)).epsilon(1e-9));
@@ -75,7 +75,7 @@ TEST_CASE("normal forms: general with tsuji's exponents is tsuji; speed-dependen
           "by name") {
     const double m = 40, k = 2000, a = 0.4;
     const table::Normalisation g =
-        table::normalise("general", General{k, 1.5, a * std::sqrt(m * k), 0.25, 1.0}, m);
+        table::normalise(General{k, 1.5, a * std::sqrt(m * k), 0.25, 1.0}, m);
     CHECK(g.form.lambda == Approx(a).epsilon(1e-14));
     CHECK(g.form.alpha == 1.5);
     CHECK(g.k_over_m == Approx(k / m));
@@ -83,20 +83,21 @@ TEST_CASE("normal forms: general with tsuji's exponents is tsuji; speed-dependen
     CHECK(g.length(3.0) == Approx(std::pow(m * 9 / k, 0.4)));
     CHECK(g.speed_from_length(g.length(3.0)) == Approx(3.0).epsilon(1e-14));
 
-    auto message = [&](const std::string& name, const Law& law) {
+    auto message = [&](const Law& law) {
         try {
-            table::normalise(name, law, m);
+            table::normalise(law, m);
         } catch (const InputError& e) {
             return std::string(e.what());
         }
         return std::string("accepted");
     };
-    const std::string kk = message("kuwabara-kono", KuwabaraKono{k, 10});
+    const std::string kk = message(KuwabaraKono{k, 10});
     CHECK(kk.find("'kuwabara-kono' is not supported by the table method") != std::string::npos);
-    const std::string gen = message("general", General{k, 1.5, 10, 0.5, 1});
+    const std::string gen = message(General{k, 1.5, 10, 0.5, 1});
     CHECK(gen.find("'general'") != std::string::npos);
     CHECK(gen.find("not supported by the table method") != std::string::npos);
-    CHECK(message("hertz", PowerLaw{k, 1.5}) == "accepted");
+    CHECK(message(PowerLaw{k, 1.5}) == "accepted");
+    CHECK(message(Hertz{k}) == "accepted");
 }
 
 TEST_CASE("z not monotonic (attractive total force): refused naming the law and parameters") {
@@ -105,7 +106,7 @@ TEST_CASE("z not monotonic (attractive total force): refused naming the law and 
                              {"linear", Linear{2000, 2 * 1.2 * std::sqrt(40 * 2000.0)}}}) {
         CAPTURE(name);
         try {
-            reference::build_curve(name, law, 40);
+            reference::build_curve(law, 40);
             FAIL("accepted a curve whose z is not monotonic");
         } catch (const InputError& e) {
             const std::string s = e.what();
@@ -115,7 +116,7 @@ TEST_CASE("z not monotonic (attractive total force): refused naming the law and 
         }
     }
     // Just below the tsuji limit it is monotonic and still ends.
-    const table::Curve c = reference::build_curve("tsuji", Tsuji{2000, 2.2}, 40);
+    const table::Curve c = reference::build_curve(Tsuji{2000, 2.2}, 40);
     CHECK(c.ended);
     require_monotonic(c);
 }

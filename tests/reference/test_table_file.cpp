@@ -26,7 +26,7 @@ namespace {
 // A small table on a fixed grid: quick to build, every part present.
 const table::MotionTable& small_table() {
     static const table::MotionTable t = [] {
-        reference::MotionSpec s{"tsuji", Tsuji{2000, 0.4}, 40, 0.02, 5};
+        reference::MotionSpec s{Tsuji{2000, 0.4}, 40, 0.02, 5};
         s.grid_dx = 0.1;
         s.grid_dv = 1;
         return reference::build_motion_table(s);
