@@ -2,6 +2,7 @@
 // user command (docs/regress.md). Exit status of check: 0 none regressed,
 // 1 some regressed (or stale with --fail-stale), 2 bad golden file.
 #include "cli/commands.hpp"
+#include "common/budget.hpp"
 #include "common/errors.hpp"
 #include "common/output.hpp"
 #include "studies/regress_run.hpp"
@@ -73,22 +74,35 @@ void run_record(const RecordArgs& a) {
     o.rule.tolerance = a.tolerance;
     o.rule.abs_tolerance = a.abs_tolerance;
     o.out = a.out;
-    if (o.out.empty()) {
-        const Scene s = read_scene(a.scene);
-        o.out = fmt::format("{}.{}.dt{}.json", s.name, a.method, a.dt);
-    }
+    const Scene s = read_scene(a.scene);
+    if (o.out.empty()) o.out = fmt::format("{}.{}.dt{}.json", s.name, a.method, a.dt);
+    // Before the reference is solved: a golden case within the engine's
+    // step budget (common/budget.hpp), like `run` without --max-steps.
+    const std::int64_t steps = count_of(s.end_time, a.dt, "--dt (steps to end_time)");
+    if (steps > default_max_steps)
+        throw InputError(fmt::format("--dt {:g} s: {} steps to end_time {:g} s exceed the step "
+                                     "budget of {} of a golden case",
+                                     a.dt, steps, s.end_time, default_max_steps));
     ReferenceCache cache(cache_dir(a.cache, a.no_cache));
-    const Golden g = record(o, cache, "");
+    Golden g;
+    try {
+        g = record(o, cache, "");
+    } catch (const NumericalError& e) {
+        throw NumericalError(
+            fmt::format("regress record: not recorded, the run failed: {}", e.what()));
+    }
     write_golden(g);
     print_recorded(g);
 }
 
-// --jobs given must be at least 1 (left out: all cores).
-void check_jobs(const CLI::Option& opt, unsigned jobs) {
+// --jobs given must be at least 1 (left out: all cores), and is capped as
+// every thread count is (studies::checked_threads).
+void check_jobs(const CLI::Option& opt, unsigned& jobs) {
     if (opt.count() > 0 && jobs < 1)
         throw InputError(fmt::format("--jobs: expected at least 1 (leave it out for all cores), "
                                      "got {}",
                                      jobs));
+    jobs = studies::checked_threads(jobs, "--jobs");
 }
 
 std::vector<Golden> read_all(const std::vector<std::string>& files) {

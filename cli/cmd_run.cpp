@@ -7,10 +7,12 @@
 // used when --reference gives one (both runs then see the same law);
 // otherwise the reference solver calibrates it here (cli/ may call it, dem/
 // never does).
+#include "cli/budget_flags.hpp"
 #include "cli/commands.hpp"
 #include "common/errors.hpp"
 #include "common/law_registry.hpp"
 #include "common/output.hpp"
+#include "common/output_folder.hpp"
 #include "common/scene.hpp"
 #include "common/score.hpp"
 #include "dem/engine.hpp"
@@ -37,6 +39,8 @@ struct Args {
     double dt = 0, sample = 0;
     double newton_tol = dem::Options{}.newton_tol;
     int newton_max_iter = dem::Options{}.newton_max_iter;
+    bool sample_given = false;
+    BudgetFlags budget;
 };
 
 dem::Options options(const Args& a, const Scene& scene) {
@@ -48,8 +52,10 @@ dem::Options options(const Args& a, const Scene& scene) {
     if (a.dt > scene.end_time)
         throw InputError(fmt::format("--dt: {} s exceeds the scene's end_time {} s ({})", a.dt,
                                      scene.end_time, scene.source));
-    if (!(std::isfinite(a.sample) && a.sample >= 0))
-        throw InputError(fmt::format("--sample: expected an interval > 0 s, got {}", a.sample));
+    if (!(std::isfinite(a.sample) && (a.sample > 0 || (a.sample == 0 && !a.sample_given))))
+        throw InputError(fmt::format("--sample: expected an interval > 0 s (leave it out for the "
+                                     "scene's), got {}",
+                                     a.sample));
     if (a.sample > scene.end_time)
         throw InputError(fmt::format("--sample: {} s exceeds the scene's end_time {} s", a.sample,
                                      scene.end_time));
@@ -64,6 +70,9 @@ dem::Options options(const Args& a, const Scene& scene) {
         throw InputError(
             fmt::format("--newton-max-iter: expected at least 1, got {}", a.newton_max_iter));
     dem::Options o;
+    o.max_steps = a.budget.steps();
+    o.max_memory = a.budget.memory_bytes();
+    o.progress = true;
     o.method = a.method;
     o.dt = a.dt;
     o.sample_dt = a.sample;
@@ -104,7 +113,7 @@ Scene calibrated(const Scene& scene, const nlohmann::json* ref_summary, nlohmann
                 if (pair.size() == 2 &&
                     ((pair[0] == a && pair[1] == b) || (pair[0] == b && pair[1] == a))) {
                     const double value = cal.at("value").get<double>();
-                    c.law = with_damping(c.law, value);
+                    reference::apply_calibration(s, static_cast<int>(i), value);
                     record.push_back({{"pair", {a, b}},
                                       {"parameter", damping_name(c)},
                                       {"value", value},
@@ -145,6 +154,7 @@ void run(const Args& a) {
     const Scene scene =
         calibrated(scene0, a.reference.empty() ? nullptr : &ref_summary, calibration);
     const std::string dir = a.dir.empty() ? "out/" + scene.name + "-run-" + a.method : a.dir;
+    check_output_folder(dir, "-o");
 
     // The table methods read pre-integrated tables: found in (or built into)
     // the cache folder before the run; their cost is reported apart.
@@ -166,7 +176,6 @@ void run(const Args& a) {
     const dem::SchemeInfo& s = *dem::find_scheme(a.method);
     nlohmann::json summary = summary_json(scene, r);
     summary["command"] = "run";
-    summary["cost"]["jacobian_evals"] = r.cost.jacobian_evals;
     summary["scheme"] = {{"method", a.method},
                          {"description", s.description},
                          {"family", s.family},
@@ -217,7 +226,9 @@ void add_run_command(CLI::App& app) {
                     "table methods: table files to use instead of the cache (demlab table "
                     "build), one per contact in scene order or one for all; each is checked "
                     "against its contact");
-    cmd->add_option("--sample", args->sample, "output sample interval, s (default: the scene's)");
+    CLI::Option* sample = cmd->add_option("--sample", args->sample,
+                                          "output sample interval, s (default: the scene's)");
+    add_budget_flags(cmd, args->budget, true);
     cmd->add_option("--startup", args->startup,
                     "multistep start-up: rk4 (RK4 steps) or low-order (the family's lower orders)")
         ->check(CLI::IsMember({"rk4", "low-order"}))
@@ -237,7 +248,10 @@ void add_run_command(CLI::App& app) {
     cmd->add_option("--newton-max-iter", args->newton_max_iter,
                     "implicit schemes: Newton iteration cap")
         ->capture_default_str();
-    cmd->callback([args] { run(*args); });
+    cmd->callback([args, sample] {
+        args->sample_given = sample->count() > 0;
+        run(*args);
+    });
 }
 
 } // namespace demlab::cli

@@ -3,11 +3,14 @@
 //               [--points N] [--quick] [--write-golden FILE] [--check-golden FILE]
 //   study zhang-whiten [-o DIR]      (added by the table-method work, below)
 #include "cli/commands.hpp"
+#include "cli/option_checks.hpp"
+#include "common/budget.hpp"
 #include "common/errors.hpp"
 #include "common/output.hpp"
 #include "studies/danby_golden.hpp"
 #include "studies/danby_output.hpp"
 #include "studies/danby_sweeps.hpp"
+#include "studies/sweep.hpp"
 #include "studies/zhang_whiten.hpp"
 
 #include <CLI/CLI.hpp>
@@ -25,7 +28,8 @@ struct DanbyArgs {
     std::string sweep;
     std::string out;
     std::vector<std::string> methods;
-    int points = 0;
+    int points = 0; // 0: not given (the sweep's default)
+    bool points_given = false;
     bool quick = false;
     unsigned threads = 0;
     int free_steps = studies::danby::default_free_steps;
@@ -46,12 +50,15 @@ studies::danby::SweepOptions sweep_options(const DanbyArgs& a) {
     o.methods = a.methods;
     o.points = a.points;
     o.quick = a.quick;
-    o.threads = a.threads;
-    if (a.free_steps < 1)
-        throw InputError(
-            fmt::format("--free-steps: expected a whole number >= 1, got {}", a.free_steps));
-    if (a.points < 0)
-        throw InputError(fmt::format("--points: expected a number >= 1, got {}", a.points));
+    o.threads = studies::checked_threads(a.threads, "--threads");
+    if (a.free_steps < 1 || a.free_steps > max_free_steps)
+        throw InputError(fmt::format("--free-steps: expected a whole number from 1 to {} (a point "
+                                     "runs ~3x as many steps), got {}",
+                                     max_free_steps, a.free_steps));
+    if (a.points < 0 || (a.points == 0 && a.points_given))
+        throw InputError(fmt::format("--points: expected a number >= 1 (leave it out for the "
+                                     "sweep's default), got {}",
+                                     a.points));
     o.free_steps = a.free_steps;
     for (double n : a.nfms)
         if (!(std::abs(n) <= 0.5))
@@ -135,7 +142,8 @@ void add_danby(CLI::App& study) {
     c->add_option("-o,--output", args->out, "output folder (default out/study-danby-<sweep>)");
     c->add_option("--methods", args->methods, "schemes, comma-separated (default: every classic)")
         ->delimiter(',');
-    c->add_option("--points", args->points, "points along the swept axis (default per sweep)");
+    CLI::Option* points =
+        c->add_option("--points", args->points, "points along the swept axis (default per sweep)");
     c->add_flag("--quick", args->quick, "a coarse sweep (for tests)");
     c->add_option("--threads", args->threads, "threads (default: all cores)");
     c->add_option("--free-steps", args->free_steps, "time points before the impact (default 10)");
@@ -155,7 +163,10 @@ void add_danby(CLI::App& study) {
                   "write the a = 50 accuracy-regression file (data/golden/danby_a50.json)");
     c->add_option("--check-golden", args->check_golden,
                   "compare the a = 50 errors with a golden file (exit 3 when outside the band)");
-    c->callback([args] { run_danby(*args); });
+    c->callback([args, points] {
+        args->points_given = points->count() > 0;
+        run_danby(*args);
+    });
 }
 
 void add_zhang_whiten(CLI::App& study) {
@@ -172,9 +183,9 @@ void add_zhang_whiten(CLI::App& study) {
                   "data/scenes)");
     c->add_option("--table-cache", o->table_cache, "table cache folder (default build/tables)");
     c->add_option("--accuracy", o->accuracy, "motion tables' requested accuracy (default 1e-5)")
-        ->check(CLI::Range(1e-9, 0.1));
+        ->check(in_range(1e-9, 0.1));
     c->add_option("--repeats", o->repeats, "wall-time repeats per run (median; default 3)")
-        ->check(CLI::Range(1, 100));
+        ->check(in_range(1, 100));
     c->add_flag("!--no-classic", o->classic,
                 "only the paper's runs (table, table-curve, force summation)");
     c->add_flag("!--no-plot", o->plot, "write the data, draw no figure");
