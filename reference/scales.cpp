@@ -25,7 +25,7 @@ void check_scales(const Scene& scene) {
         const std::string basis = fmt::format(
             "closed-form estimate for law {} with effective mass {:.6g} kg at the pair's impact "
             "speed bound {:.6g} m/s",
-            c.law_name, c.m_eff, v);
+            law_name(c.law), c.m_eff, v);
         const double t_min = min_collision_time_ratio * scene.end_time;
         if (!(tc >= t_min))
             throw NumericalError(fmt::format(
