@@ -89,7 +89,7 @@ void run_record(const RecordArgs& a) {
         g = record(o, cache, "");
     } catch (const NumericalError& e) {
         throw NumericalError(
-            fmt::format("regress record: not recorded, the run failed: {}", e.what()));
+            e.kind(), fmt::format("regress record: not recorded, the run failed: {}", e.what()));
     }
     write_golden(g);
     print_recorded(g);

@@ -115,7 +115,8 @@ void run_danby(const DanbyArgs& a) {
             fmt::print("{}: {} of {} points within the golden band\n", a.check_golden,
                        g.points.size() - std::min(bad.size(), g.points.size()), g.points.size());
             if (!bad.empty())
-                throw NumericalError(fmt::format("{}: {} value(s) outside the golden band",
+                throw NumericalError(NumericalKind::golden_band,
+                                     fmt::format("{}: {} value(s) outside the golden band",
                                                  a.check_golden, bad.size()));
         }
         if (a.sweep.empty()) return;

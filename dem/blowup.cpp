@@ -51,7 +51,7 @@ BlowUpMonitor::BlowUpMonitor(const Scene& scene, const std::vector<int>& scene_i
 
 void BlowUpMonitor::fail(std::string what, Result& out) {
     failed_ = true;
-    if (mode_ == BlowUpCheck::error) throw NumericalError(what);
+    if (mode_ == BlowUpCheck::error) throw NumericalError(NumericalKind::energy_growth, what);
     out.unstable = std::move(what);
 }
 

@@ -31,8 +31,8 @@ void Progress::tick(long n, long nsteps) {
     last_ = now;
     shown_ = true;
     const double done = static_cast<double>(n) / static_cast<double>(nsteps);
-    fmt::print(stderr, "\r\033[K{}: {:.1f}% (step {} of {}), {:.0f} s left", method_, 100 * done,
-               n, nsteps, elapsed * (1 - done) / done);
+    fmt::print(stderr, "\r\033[K{}: {:.1f}% (step {} of {}), {:.0f} s left", method_, 100 * done, n,
+               nsteps, elapsed * (1 - done) / done);
     std::fflush(stderr);
 }
 
@@ -75,21 +75,26 @@ void throw_blow_up(const RunSetup& rs, long step, double t, const std::vector<st
     if (bodies.empty()) // only the sum over bodies overflowed
         for (int b = 0; b < nfree; ++b)
             bodies += (bodies.empty() ? "" : ", ") + ids[static_cast<std::size_t>(b)];
-    throw NumericalError(fmt::format(
-        "{}: blow-up: non-finite position or velocity at t = {:.9g} s (step {}, dt = {:g} s) "
-        "in bodies {}; the step is too large for the contact stiffness or the scheme is "
-        "unstable here (try a smaller --dt)",
-        rs.method, t, step, rs.dt, bodies));
+    throw NumericalError(
+        NumericalKind::blow_up,
+        fmt::format(
+            "{}: blow-up: non-finite position or velocity at t = {:.9g} s (step {}, dt = {:g} s) "
+            "in bodies {}; the step is too large for the contact stiffness or the scheme is "
+            "unstable here (try a smaller --dt)",
+            rs.method, t, step, rs.dt, bodies));
 }
 
 void throw_newton(const RunSetup& rs, long step, double t, const NewtonFailure& f,
                   const std::string& bodies) {
-    throw NumericalError(fmt::format(
-        "{}: Newton's method did not converge in step {} (ending at t = {:.9g} s, dt = {:g} s): "
-        "{} iterations, last update {:.3g} m/s, needed <= {:.3g} m/s (newton_tol = {:g}); "
-        "bodies in contact: {}",
-        rs.method, step, t, rs.dt, f.iterations, f.update, f.tolerance, rs.opt->newton_tol,
-        bodies));
+    throw NumericalError(
+        NumericalKind::newton,
+        fmt::format(
+            "{}: Newton's method did not converge in step {} (ending at t = {:.9g} s, dt = {:g} "
+            "s): "
+            "{} iterations, last update {:.3g} m/s, needed <= {:.3g} m/s (newton_tol = {:g}); "
+            "bodies in contact: {}",
+            rs.method, step, t, rs.dt, f.iterations, f.update, f.tolerance, rs.opt->newton_tol,
+            bodies));
 }
 
 } // namespace detail

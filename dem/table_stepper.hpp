@@ -80,10 +80,12 @@ private:
             who += ", " + sys.ids[g.b];
         else
             who += " (with a wall)";
-        throw NumericalError(fmt::format(
-            "table method at t = {} s, bodies {}: overlap {} m, rate {} m/s lies past the end "
-            "of a normalised curve whose contact never ended (no v0 can be found for it)",
-            t, who, k.overlap, k.rate));
+        throw NumericalError(
+            NumericalKind::table_out_of_range,
+            fmt::format(
+                "table method at t = {} s, bodies {}: overlap {} m, rate {} m/s lies past the end "
+                "of a normalised curve whose contact never ended (no v0 can be found for it)",
+                t, who, k.overlap, k.rate));
     }
 
     std::vector<const Lookup*> lookups_;

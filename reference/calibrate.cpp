@@ -114,7 +114,8 @@ SingleContact single_contact(const Law& law, double m, double v, const Options& 
     o.sample_dt = 0;
     const Result r = integrate(s, o, hooks);
     if (r.episodes.empty())
-        throw NumericalError("single-contact problem: no contact at t = 0 (internal error)");
+        throw NumericalError(NumericalKind::missing_contact,
+                             "single-contact problem: no contact at t = 0 (internal error)");
     const Episode& e = r.episodes.front();
     SingleContact out;
     out.max_overlap = e.max_overlap;
@@ -156,9 +157,11 @@ Damping calibrate_damping(const Law& law, double m, double v, double target, con
     double fhi = f(hi);
     for (int k = 0; fhi > 0; ++k) {
         if (k == 60)
-            throw NumericalError(fmt::format(
-                "restitution calibration: no damping reaches restitution {} (last tried {})",
-                target, hi));
+            throw NumericalError(
+                NumericalKind::calibration,
+                fmt::format(
+                    "restitution calibration: no damping reaches restitution {} (last tried {})",
+                    target, hi));
         lo = hi, flo = fhi;
         hi *= 4;
         fhi = f(hi);

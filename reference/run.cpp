@@ -107,7 +107,8 @@ Integrator& Run::integrator(bool bdf) {
 void Run::event(double t, EventKind kind, int pair) {
     res_.events.push_back({t, kind, model_.pairs[pair].contact});
     if (static_cast<long>(res_.events.size()) > opt_.max_events)
-        sun::fail(fmt::format("more than {} contact events (chattering?)", opt_.max_events),
+        sun::fail(NumericalKind::event_limit,
+                  fmt::format("more than {} contact events (chattering?)", opt_.max_events),
                   where_);
 }
 
@@ -132,7 +133,8 @@ void Run::inaccurate(int i, const std::string& what) {
     const std::string msg = fmt::format("contact {}: {} (stated accuracy {:.0e} relative)", name(i),
                                         what, opt_.accuracy);
     if (opt_.inaccuracy == Inaccuracy::error)
-        sun::fail(msg + "; `demlab reference --inaccuracy warn` returns the result with this as a "
+        sun::fail(NumericalKind::inaccuracy,
+                  msg + "; `demlab reference --inaccuracy warn` returns the result with this as a "
                         "warning",
                   where_);
     diag_.warnings.push_back(fmt::format("{} at t = {:.9g} s", msg, where_.time()));
@@ -242,7 +244,8 @@ void Run::on_roots(double tau) {
             // A body pair past 99% of R: the centres (nearly) pass each
             // other, the normal flips; no contact law means anything there.
             if (!p.wall && e.max_overlap >= 0.99 * p.R)
-                sun::fail(fmt::format("contact {}: the overlap {:.6g} m reached the sum of the "
+                sun::fail(NumericalKind::overlap_limit,
+                          fmt::format("contact {}: the overlap {:.6g} m reached the sum of the "
                                       "radii {:.6g} m (the centres pass each other; the contact "
                                       "law is far outside its range)",
                                       name(i), e.max_overlap, p.R),
@@ -315,7 +318,8 @@ void Run::record_sample(double t) {
         xs_[i] = model_.position(y_.data(), i);
         vs_[i] = model_.velocity(y_.data(), i);
         if (!xs_[i].allFinite() || !vs_[i].allFinite())
-            sun::fail(fmt::format("non-finite state of body {}", scene_.bodies[i].id), where_);
+            sun::fail(NumericalKind::non_finite_state,
+                      fmt::format("non-finite state of body {}", scene_.bodies[i].id), where_);
     }
     res_.trajectory.push(t, xs_, vs_);
 }

@@ -28,23 +28,29 @@ void check_scales(const Scene& scene) {
             c.law_name, c.m_eff, v);
         const double t_min = min_collision_time_ratio * scene.end_time;
         if (!(tc >= t_min))
-            throw NumericalError(fmt::format(
-                "contact {}: its collision time, about {:.3g} s ({}), is below {:.0e} x end_time "
-                "= {:.3g} s, the shortest contact the reference solver resolves in double "
-                "precision (CVODE locates roots to 100 eps x the time, up to {:.2g} s here); "
-                "nothing was integrated (rescale the scene's units, or shorten end_time) at t = 0 "
-                "s (before integrating)",
-                name, tc, basis, min_collision_time_ratio, t_min,
-                100 * 2.220446049250313e-16 * scene.end_time));
+            throw NumericalError(
+                NumericalKind::unresolvable_scale,
+                fmt::format(
+                    "contact {}: its collision time, about {:.3g} s ({}), is below {:.0e} x "
+                    "end_time "
+                    "= {:.3g} s, the shortest contact the reference solver resolves in double "
+                    "precision (CVODE locates roots to 100 eps x the time, up to {:.2g} s here); "
+                    "nothing was integrated (rescale the scene's units, or shorten end_time) at t "
+                    "= 0 "
+                    "s (before integrating)",
+                    name, tc, basis, min_collision_time_ratio, t_min,
+                    100 * 2.220446049250313e-16 * scene.end_time));
         const double x_min = min_overlap_ratio * R;
         if (!(xm >= x_min))
-            throw NumericalError(fmt::format(
-                "contact {}: its maximum overlap, about {:.3g} m ({}), is below {:.0e} x the "
-                "contact's radius sum {:.6g} m = {:.3g} m, the smallest overlap the reference "
-                "solver resolves in double precision (overlaps within 8 eps x that radius are "
-                "taken as 0); nothing was integrated (rescale the scene's units) at t = 0 s "
-                "(before integrating)",
-                name, xm, basis, min_overlap_ratio, R, x_min));
+            throw NumericalError(
+                NumericalKind::unresolvable_scale,
+                fmt::format(
+                    "contact {}: its maximum overlap, about {:.3g} m ({}), is below {:.0e} x the "
+                    "contact's radius sum {:.6g} m = {:.3g} m, the smallest overlap the reference "
+                    "solver resolves in double precision (overlaps within 8 eps x that radius are "
+                    "taken as 0); nothing was integrated (rescale the scene's units) at t = 0 s "
+                    "(before integrating)",
+                    name, xm, basis, min_overlap_ratio, R, x_min));
     }
 }
 

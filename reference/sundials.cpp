@@ -56,12 +56,13 @@ int check(int flag, const char* call, const Where& where) {
     if (flag >= 0) return flag;
     // CVodeGetReturnFlagName returns a malloc'ed string.
     std::unique_ptr<char, decltype(&std::free)> name(CVodeGetReturnFlagName(flag), &std::free);
-    throw NumericalError(fmt::format("{} failed with {} (flag {}){}", call, name ? name.get() : "?",
+    throw NumericalError(NumericalKind::cvode_failure,
+                         fmt::format("{} failed with {} (flag {}){}", call, name ? name.get() : "?",
                                      flag, context(where)));
 }
 
-void fail(const std::string& what, const Where& where) {
-    throw NumericalError(what + context(where));
+void fail(NumericalKind kind, const std::string& what, const Where& where) {
+    throw NumericalError(kind, what + context(where));
 }
 
 } // namespace demlab::reference::sun

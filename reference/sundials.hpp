@@ -6,6 +6,8 @@
 // solvers to vectors, everything to the context. Owners declared in that
 // order in a struct are destroyed in the reverse order, which is right.
 #pragma once
+#include "common/errors.hpp"
+
 #include <cvode/cvode.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
@@ -47,7 +49,7 @@ int check(int flag, const char* call, const Where& where);
 
 /// Throws NumericalError with the same context, for failures found by the
 /// solver itself (too many events, non-finite state).
-[[noreturn]] void fail(const std::string& what, const Where& where);
+[[noreturn]] void fail(NumericalKind kind, const std::string& what, const Where& where);
 
 /// A null pointer from a SUNDIALS constructor is a failure of `call`.
 template <class P>

@@ -135,7 +135,8 @@ Curve build_curve(const NormalForm& f, const CurveOptions& opt) {
         c.interp_error = worst;
         if (!refined) break;
         if (next.size() > 4'000'000)
-            throw NumericalError(fmt::format("{}: more than 4e6 samples needed for an "
+            throw NumericalError(NumericalKind::table_build,
+                                 fmt::format("{}: more than 4e6 samples needed for an "
                                              "interpolation error of {}",
                                              label, opt.target_interp_error));
         samples = std::move(next);

@@ -63,7 +63,8 @@ Ode2::State Ode2::advance(double tout) {
     s.y = y_.data()[0];
     s.w = y_.data()[1];
     if (!std::isfinite(s.y) || !std::isfinite(s.w))
-        sun::fail(fmt::format("non-finite state integrating {}", what_), where_);
+        sun::fail(NumericalKind::non_finite_state,
+                  fmt::format("non-finite state integrating {}", what_), where_);
     if (flag == CV_ROOT_RETURN) {
         std::vector<int> found(roots_.size());
         sun::check(CVodeGetRootInfo(m, found.data()), "CVodeGetRootInfo", where_);

@@ -88,9 +88,11 @@ DampedCase damped_case(double e, const reference::Options& ref, double beta) {
     std::vector<reference::Calibration> report;
     const Scene calibrated = reference::calibrate(target, ref, &report);
     if (report.size() != 1 || !(report[0].damping > 0))
-        throw NumericalError(fmt::format(
-            "danby: calibrating Kuwabara-Kono damping for e = {} (bodies p, q) gave no damping",
-            e));
+        throw NumericalError(
+            NumericalKind::calibration,
+            fmt::format(
+                "danby: calibrating Kuwabara-Kono damping for e = {} (bodies p, q) gave no damping",
+                e));
     d.collision.damping = report[0].damping;
 
     // The exact contact of the calibrated law, from the reference solver.
@@ -98,6 +100,7 @@ DampedCase damped_case(double e, const reference::Options& ref, double beta) {
     const Result r = reference::solve(s, ref);
     if (r.episodes.empty() || !std::isfinite(r.episodes[0].separation))
         throw NumericalError(
+            NumericalKind::missing_contact,
             fmt::format("danby: the reference contact of p and q (e = {}) did not end by t = {} s",
                         e, p.end_time));
     const Episode& ep = r.episodes[0];
@@ -110,7 +113,8 @@ double reference_accuracy(const reference::Options& ref) {
     const Collision c;
     const Result r = reference::solve(make_scene(c, place(exact, exact.duration / 100, 0.0)), ref);
     if (r.episodes.empty())
-        throw NumericalError("danby: the reference solver found no contact of p and q");
+        throw NumericalError(NumericalKind::missing_contact,
+                             "danby: the reference solver found no contact of p and q");
     return std::abs(r.episodes[0].max_overlap - exact.max_overlap) / exact.max_overlap;
 }
 
