@@ -72,7 +72,7 @@ nlohmann::json golden_json(const SweepResult& r, const GoldenTolerance& tol) {
                                {"n_fm", p.nfm},
                                {"epsilon", jnum(p.ok() ? p.epsilon : nan)},
                                {"restitution_error", jnum(p.ok() ? p.restitution_error : nan)},
-                               {"status", p.ok() ? "ok" : "failed: " + p.failure}});
+                               {"status", p.ok() ? "ok" : "failed: " + p.outcome.message}});
     }
     return j;
 }
@@ -106,7 +106,7 @@ std::vector<std::string> check_golden(const nlohmann::json& golden, const SweepR
         const double g_de = from(it->second->at("restitution_error"));
         if (!within(eps, g_eps, tol))
             bad.push_back(fmt::format("{}: epsilon {:.10g}, golden {:.10g}{}", k, eps, g_eps,
-                                      p.ok() ? "" : " (" + p.failure + ")"));
+                                      p.ok() ? "" : " (" + p.outcome.message + ")"));
         if (!within(de, g_de, tol))
             bad.push_back(
                 fmt::format("{}: restitution error {:.10g}, golden {:.10g}", k, de, g_de));

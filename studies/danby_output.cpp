@@ -2,6 +2,7 @@
 
 #include "common/errors.hpp"
 #include "common/output.hpp"
+#include "studies/csv_columns.hpp"
 
 #include <fmt/core.h>
 
@@ -97,23 +98,40 @@ nlohmann::json spread_json(const SweepResult& r, bool by_nfm) {
 } // namespace
 
 std::string points_csv(const SweepResult& r) {
-    std::string s = "sweep,scheme,nominal_order,case,alpha,target_restitution,damping,"
-                    "damping_beta,n_fm,a,"
-                    "dt_star,dt,epsilon,abs_epsilon,restitution,restitution_error,"
-                    "duration_error,steps,force_evals,wall_s,status\n";
-    for (const Point& p : r.points) {
-        const Case& c = r.cases[p.case_index];
-        s += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
-                         to_string(r.sweep), p.method, p.nominal_order, c.collision.kind(),
-                         num(c.collision.alpha), num(c.collision.target_e),
-                         num(c.collision.damping), num(c.collision.beta), num(p.nfm), num(p.a),
-                         num(1 / p.a), num(p.dt), num(p.epsilon), num(std::abs(p.epsilon)),
-                         num(p.restitution), num(p.restitution_error), num(p.duration_error),
-                         p.cost.steps, p.cost.force_evals, num(p.cost.wall_s),
-                         csv_field(!p.ok()              ? "failed: " + p.failure
-                                   : p.unstable.empty() ? std::string("ok")
-                                                        : "ok, unstable: " + p.unstable));
-    }
+    using P = Point;
+    auto col = [&](const P& p) -> const Collision& { return r.cases[p.case_index].collision; };
+    const std::string sweep = to_string(r.sweep);
+    const CsvColumns<P> cols = {
+        {"sweep", [&](const P&) { return sweep; }},
+        {"scheme", [](const P& p) { return p.method; }},
+        {"nominal_order", [](const P& p) { return int_field(p.nominal_order); }},
+        {"case", [&](const P& p) { return col(p).kind(); }},
+        {"alpha", [&](const P& p) { return num(col(p).alpha); }},
+        {"target_restitution", [&](const P& p) { return num(col(p).target_e); }},
+        {"damping", [&](const P& p) { return num(col(p).damping); }},
+        {"damping_beta", [&](const P& p) { return num(col(p).beta); }},
+        {"n_fm", [](const P& p) { return num(p.nfm); }},
+        {"a", [](const P& p) { return num(p.a); }},
+        {"dt_star", [](const P& p) { return num(1 / p.a); }},
+        {"dt", [](const P& p) { return num(p.dt); }},
+        {"epsilon", [](const P& p) { return num(p.epsilon); }},
+        {"abs_epsilon", [](const P& p) { return num(std::abs(p.epsilon)); }},
+        {"restitution", [](const P& p) { return num(p.restitution); }},
+        {"restitution_error", [](const P& p) { return num(p.restitution_error); }},
+        {"duration_error", [](const P& p) { return num(p.duration_error); }},
+        {"steps", [](const P& p) { return int_field(p.cost.steps); }},
+        {"force_evals", [](const P& p) { return int_field(p.cost.force_evals); }},
+        {"wall_s", [](const P& p) { return num(p.cost.wall_s); }},
+        {"status",
+         [](const P& p) {
+             return csv_field(!p.ok()              ? "failed: " + p.outcome.message
+                              : p.unstable.empty() ? std::string("ok")
+                                                   : "ok, unstable: " + p.unstable);
+         }},
+    };
+    std::string s = csv_header(cols);
+    for (const Point& p : r.points)
+        s += csv_row(cols, p);
     return s;
 }
 

@@ -189,16 +189,15 @@ void run_point(Point& p, const Case& c, const dem::Options& engine, int free_ste
     o.record_trajectory = false;
     o.blow_up = dem::BlowUpCheck::mark;
     Result r;
-    try {
-        r = dem::run(scene, o);
-    } catch (const NumericalError& e) {
-        p.failure = e.what();
-        return;
-    }
+    p.outcome = studies::run_point(scene, o, r);
+    // The sweep's options are checked before any point: a refusal is not a point's.
+    if (p.outcome.status == PointStatus::unsupported) throw InputError(p.outcome.message);
+    if (!p.ok()) return;
     p.cost = r.cost;
     p.unstable = r.unstable;
     if (r.episodes.size() != 1) {
-        p.failure = fmt::format("{} contact episodes (expected one)", r.episodes.size());
+        p.outcome.fail(PointStatus::episode_mismatch,
+                       fmt::format("{} contact episodes (expected one)", r.episodes.size()));
         return;
     }
     const Episode& ep = r.episodes[0];
@@ -207,9 +206,10 @@ void run_point(Point& p, const Case& c, const dem::Options& engine, int free_ste
     p.restitution_error = ep.restitution - c.exact.restitution;
     p.duration_error = (ep.duration() - c.exact.duration) / c.exact.duration;
     if (!std::isfinite(p.epsilon))
-        p.failure = "no maximum overlap";
+        p.outcome.fail(PointStatus::non_finite, "no maximum overlap");
     else if (!std::isfinite(ep.separation))
-        p.failure = fmt::format("contact still open at t = {} s", pl.end_time);
+        p.outcome.fail(PointStatus::no_separation,
+                       fmt::format("contact still open at t = {} s", pl.end_time));
 }
 
 SeriesFit fit_series(const SweepResult& r, const std::string& method, int case_index, double nfm) {

@@ -9,6 +9,7 @@
 #include "reference/solver.hpp"
 #include "studies/danby_collision.hpp"
 #include "studies/danby_fit.hpp"
+#include "studies/run_point.hpp"
 
 #include <optional>
 #include <string>
@@ -54,11 +55,13 @@ struct Point {
     double restitution_error = nan; // numerical - exact
     double duration_error = nan;    // (num - exact) / exact
     Cost cost;
-    std::string failure; // empty when the run succeeded
+    // numerical_error, episode_mismatch (not one episode), non_finite (no
+    // maximum overlap) or no_separation; written as "failed: " + message.
+    PointOutcome outcome;
     // The energy/rebound check (dem/blowup.hpp) failed: the point is kept
     // (the sweep maps accuracy up to instability), its status says so.
     std::string unstable;
-    bool ok() const { return failure.empty(); }
+    bool ok() const { return outcome.ok(); }
 };
 
 /// One physical case of a sweep (elastic alpha, or damped e).

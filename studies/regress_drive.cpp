@@ -4,6 +4,7 @@
 #include "dem/engine.hpp"
 #include "demlab_version.hpp"
 #include "studies/regress_run.hpp"
+#include "studies/run_point.hpp"
 #include "studies/sweep.hpp"
 
 #include <fmt/core.h>
@@ -142,11 +143,11 @@ std::vector<CaseResult> check(const std::vector<Golden>& cases, ReferenceCache& 
         firsts.size(),
         [&](std::size_t j) {
             const std::size_t i = firsts[j];
-            try {
+            const PointOutcome o = run_guarded([&](PointOutcome&) {
                 got[j] = reference_data(cache, scenes[i], cases[i].reference);
-            } catch (const NumericalError& e) {
-                failed[j] = e.what();
-            }
+            });
+            if (o.status == PointStatus::unsupported) throw InputError(o.message); // the file's
+            failed[j] = o.message;
         },
         "regress: references", opt.jobs);
     for (std::size_t j = 0; j < firsts.size(); ++j) {
@@ -170,18 +171,20 @@ std::vector<CaseResult> check(const std::vector<Golden>& cases, ReferenceCache& 
                 r.notes.push_back("reference failed: " + ref_failure.at(key[i]));
                 return;
             }
-            try {
-                const Measurement m =
-                    measure(scenes[i], g.method, g.dt, *ref, opt.table_cache, opt.engine_hook);
+            Measurement m;
+            const PointOutcome o = run_guarded([&](PointOutcome&) {
+                m = measure(scenes[i], g.method, g.dt, *ref, opt.table_cache, opt.engine_hook);
+            });
+            if (o.status == PointStatus::unsupported)
+                throw InputError(fmt::format("{}: {}", g.file, o.message));
+            if (o.ok()) {
                 CaseResult c = compare(g, m.figures);
                 c.notes = std::move(r.notes);
                 r = std::move(c);
                 note_calibration(g, m, r);
-            } catch (const NumericalError& e) {
+            } else {
                 r.status = Status::regressed;
-                r.notes.push_back(std::string("run failed: ") + e.what());
-            } catch (const InputError& e) {
-                throw InputError(fmt::format("{}: {}", g.file, e.what()));
+                r.notes.push_back("run failed: " + o.message);
             }
             r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         },

@@ -12,6 +12,7 @@
 #include "common/laws.hpp"
 #include "common/scene.hpp"
 #include "common/trajectory.hpp"
+#include "studies/run_point.hpp"
 
 #include <functional>
 #include <limits>
@@ -44,14 +45,13 @@ struct Exact {
 };
 Exact collision_exact(const Collision& c);
 
-/// What one engine run gave. status: ok, blow-up, newton (Newton failure),
-/// numerical-error (other NumericalError, e.g. the table method off its
-/// curve), unsupported (InputError: the method refused the scene),
-/// non-finite (a NaN or infinity in an output; never expected), no-separation
-/// (a single collision whose last episode was still open at the end of the run).
-struct Outcome {
-    std::string status = "ok";
-    std::string message;
+/// What one engine run gave. Its status (written with StatusNames::by_kind):
+/// ok, numerical_error (blow-up, newton: a Newton failure, numerical-error:
+/// any other kind, e.g. the table method off its curve), unsupported
+/// (InputError: the method refused the scene), non_finite (a NaN or
+/// infinity in an output; never expected), no_separation (a single
+/// collision whose last episode was still open at the end of the run).
+struct Outcome : PointOutcome {
     double restitution = nan; // final relative normal speed / impact speed
     double max_overlap = nan; // first episode
     double duration = nan;    // first episode
@@ -63,8 +63,11 @@ struct Outcome {
     // rebounded faster than its passive law allows (dem/blowup.hpp); the
     // run is kept (this study maps where that happens), status unchanged.
     std::string unstable; // why; empty when not
-    bool ok() const { return status == "ok"; }
 };
+/// The status string of stability.csv / .json.
+inline std::string stability_status(const PointOutcome& o) {
+    return studies::status_name(o, StatusNames::by_kind);
+}
 
 /// Every number the run returned is finite, except the separation,
 /// rebound and restitution of an episode still open at the end, and the
@@ -148,7 +151,7 @@ struct Drift { // section 4
     double energy_rel = nan;               // (E_end - E_0) / E_0, E_0 = impact kinetic energy
     double per_contact = nan;              // energy_rel / contacts
     double wall_s = 0;
-    std::string status = "ok", message;
+    PointOutcome outcome; // of the run (written with stability_status)
     std::string unstable; // Outcome::unstable of the run
 };
 

@@ -121,7 +121,7 @@ std::vector<std::string> all_methods() {
 Outcome run_scene(const Scene& scene, const std::string& method, double dt, Result* out,
                   const std::function<void(const Vec3& x, const Vec3& v, double t)>& observe) {
     Outcome o;
-    try {
+    static_cast<PointOutcome&>(o) = run_guarded([&](PointOutcome& po) {
         dem::Options eo;
         eo.method = method;
         eo.dt = dt;
@@ -143,24 +143,13 @@ Outcome run_scene(const Scene& scene, const std::string& method, double dt, Resu
         o.episodes = static_cast<int>(r.episodes.size());
         o.finite = outputs_finite(r);
         o.unstable = r.unstable;
-        if (!o.finite) {
-            o.status = "non-finite";
-            o.message = "an output is NaN or infinite";
-        }
+        if (!o.finite) po.fail(PointStatus::non_finite, "an output is NaN or infinite");
         if (!r.episodes.empty()) {
             o.max_overlap = r.episodes[0].max_overlap;
             o.duration = r.episodes[0].duration();
         }
         if (out) *out = std::move(r);
-    } catch (const NumericalError& e) {
-        o.message = e.what();
-        o.status = o.message.find("blow-up") != std::string::npos  ? "blow-up"
-                   : o.message.find("Newton") != std::string::npos ? "newton"
-                                                                   : "numerical-error";
-    } catch (const InputError& e) {
-        o.status = "unsupported";
-        o.message = e.what();
-    }
+    });
     return o;
 }
 
@@ -177,10 +166,10 @@ Outcome run_collision(const Collision& c, const std::string& method, double a) {
     // Ended: the last episode closed (with end = "force" the bodies may
     // still overlap geometrically while apart, so no gap test).
     if (r.episodes.empty() || std::isnan(r.episodes.back().separation)) {
-        o.status = "no-separation";
-        o.message = fmt::format("{} at a = {:g}: the contact of A had not ended at the end of "
-                                "the run, t = {:.6g} s",
-                                method, a, s.end_time);
+        o.fail(PointStatus::no_separation,
+               fmt::format("{} at a = {:g}: the contact of A had not ended at the end of "
+                           "the run, t = {:.6g} s",
+                           method, a, s.end_time));
     }
     return o;
 }

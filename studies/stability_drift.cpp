@@ -78,8 +78,7 @@ Drift run_drift(const std::string& method, long contacts, double a) {
     d.wall_s = o.wall_s;
     d.unstable = o.unstable;
     if (!o.ok()) {
-        d.status = o.status;
-        d.message = o.message;
+        d.outcome = o;
         return d;
     }
     d.contacts = static_cast<long>(res.episodes.size());
@@ -94,15 +93,12 @@ Drift run_reference_drift(long contacts) {
     d.contacts_asked = contacts;
     const double e0 = 0.5 * m * v_impact * v_impact;
     const auto t0 = std::chrono::steady_clock::now();
-    try {
+    d.outcome = run_guarded([&](PointOutcome&) {
         const Result res = reference::solve(bouncing_ball(contacts), reference::Options{});
         d.contacts = static_cast<long>(res.episodes.size());
         d.energy_rel = (final_energy(res) - e0) / e0;
         d.per_contact = d.energy_rel / static_cast<double>(std::max(1L, d.contacts));
-    } catch (const std::exception& e) {
-        d.status = "numerical-error";
-        d.message = e.what();
-    }
+    });
     d.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return d;
 }
@@ -121,7 +117,7 @@ std::vector<Drift> drift(const Options& opt) {
             const long pilot = std::min(10'000L, opt.drift_contacts);
             Drift p = run_drift(methods[i], pilot, opt.drift_a);
             long n = opt.drift_contacts;
-            if (p.status == "ok" && p.wall_s > 0) {
+            if (p.outcome.ok() && p.wall_s > 0) {
                 const double per = p.wall_s / static_cast<double>(pilot);
                 if (per * static_cast<double>(n) > opt.drift_budget_s) {
                     const double fit = opt.drift_budget_s / per;
@@ -129,9 +125,10 @@ std::vector<Drift> drift(const Options& opt) {
                     n = std::max(pilot, static_cast<long>(std::floor(fit / e) * e));
                 }
             }
-            out[i] = n == pilot || p.status != "ok" ? p : run_drift(methods[i], n, opt.drift_a);
-            if (p.status == "ok" && out[i].message.empty())
-                out[i].message = fmt::format("pilot {} contacts in {:.3g} s", pilot, p.wall_s);
+            out[i] = n == pilot || !p.outcome.ok() ? p : run_drift(methods[i], n, opt.drift_a);
+            if (p.outcome.ok() && out[i].outcome.message.empty())
+                out[i].outcome.message =
+                    fmt::format("pilot {} contacts in {:.3g} s", pilot, p.wall_s);
         },
         "stability: energy drift", opt.threads);
     return out;

@@ -62,7 +62,7 @@ bool oscillator_stable(const Oscillator& o, const std::string& method, double a,
             if (t >= t_last) last = std::max(last, e);
         });
     if (!out.ok()) {
-        if (why) *why = out.status + ": " + out.message;
+        if (why) *why = stability_status(out) + ": " + out.message;
         return false;
     }
     const bool ok = std::isfinite(last) && last <= (1 + tol) * first;
@@ -91,7 +91,7 @@ bool stable_at(const LimitCase& lc, const std::string& method, double a, const L
     if (lc.oscillator) return oscillator_stable(lc.osc, method, a, opt.energy_tol, why);
     const Outcome o = run_collision(lc.collision, method, a);
     if (!o.ok()) {
-        if (why) *why = o.status + ": " + o.message;
+        if (why) *why = stability_status(o) + ": " + o.message;
         return false;
     }
     const Exact ex = collision_exact(lc.collision);

@@ -2,6 +2,7 @@
 // and stability.json (studies/stability.hpp).
 #include "common/output.hpp"
 #include "common/output_folder.hpp"
+#include "studies/csv_columns.hpp"
 #include "studies/stability.hpp"
 
 #include <fmt/core.h>
@@ -15,14 +16,13 @@
 namespace demlab::studies::stability {
 namespace {
 
+// The robustness table's cell of a failed run, by its status string.
 std::string letter(const Outcome& o) {
-    if (o.status == "blow-up") return "BLOW";
-    if (o.status == "newton") return "NEWT";
-    if (o.status == "unsupported") return "refus";
-    if (o.status == "non-finite") return "NaN!";
-    if (o.status == "no-separation") return "stuck";
-    if (o.status == "numerical-error") return "NUM";
-    return "ok";
+    static const std::map<std::string, std::string> letters = {
+        {"blow-up", "BLOW"},    {"newton", "NEWT"},         {"unsupported", "refus"},
+        {"non-finite", "NaN!"}, {"no-separation", "stuck"}, {"numerical-error", "NUM"}};
+    const auto it = letters.find(stability_status(o));
+    return it == letters.end() ? "ok" : it->second;
 }
 
 std::string num(double x) {
@@ -60,7 +60,7 @@ std::string robustness_text(const std::vector<Row>& rows) {
         auto key = std::make_pair(r.case_name, r.a);
         if (!grid.count(key)) order.push_back(key);
         grid[key][r.method] = &r;
-        nonfinite += !r.outcome.finite || r.outcome.status == "non-finite";
+        nonfinite += !r.outcome.finite || r.outcome.status == PointStatus::non_finite;
         failures += !r.outcome.ok();
     }
     for (const auto& key : order) {
@@ -80,9 +80,9 @@ std::string robustness_text(const std::vector<Row>& rows) {
                      rows.size(), failures, nonfinite);
     std::set<std::string> shown;
     for (const Row& r : rows)
-        if (!r.outcome.ok() && shown.insert(r.outcome.status).second)
-            s += fmt::format("  e.g. {} ({}, {}, a={:g}): {}\n", r.outcome.status, r.case_name,
-                             r.method, r.a, r.outcome.message);
+        if (!r.outcome.ok() && shown.insert(stability_status(r.outcome)).second)
+            s += fmt::format("  e.g. {} ({}, {}, a={:g}): {}\n", stability_status(r.outcome),
+                             r.case_name, r.method, r.a, r.outcome.message);
     return s;
 }
 
@@ -164,7 +164,8 @@ std::string drift_text(const std::vector<Drift>& ds) {
         s += fmt::format("  {:<12} {:>5} {:>10} {:>10} {:>11} {:>11} {:>8}  {}\n", d.method,
                          d.a > 0 ? num(d.a) : "-", d.contacts_asked, d.contacts, num(d.energy_rel),
                          num(d.per_contact), num(d.wall_s),
-                         d.status == "ok" ? d.message : d.status + ": " + d.message);
+                         d.outcome.ok() ? d.outcome.message
+                                        : stability_status(d.outcome) + ": " + d.outcome.message);
     return s;
 }
 
@@ -177,6 +178,64 @@ std::string csv_field(const std::string& s) {
 
 std::string g(double x) {
     return fmt::format("{:.17g}", x);
+}
+
+// The columns of stability.csv, stability_limits.csv and stability_drift.csv.
+const CsvColumns<Row>& row_columns() {
+    static const CsvColumns<Row> cols = {
+        {"section", [](const Row& r) { return r.section; }},
+        {"case", [](const Row& r) { return csv_field(r.case_name); }},
+        {"method", [](const Row& r) { return r.method; }},
+        {"a", [](const Row& r) { return g(r.a); }},
+        {"dt", [](const Row& r) { return g(r.dt); }},
+        {"status", [](const Row& r) { return stability_status(r.outcome); }},
+        {"restitution", [](const Row& r) { return g(r.outcome.restitution); }},
+        {"restitution_ref", [](const Row& r) { return g(r.restitution_ref); }},
+        {"err_restitution", [](const Row& r) { return g(r.err_restitution); }},
+        {"max_overlap", [](const Row& r) { return g(r.outcome.max_overlap); }},
+        {"max_overlap_ref", [](const Row& r) { return g(r.max_overlap_ref); }},
+        {"err_max_overlap", [](const Row& r) { return g(r.err_max_overlap); }},
+        {"duration", [](const Row& r) { return g(r.outcome.duration); }},
+        {"duration_ref", [](const Row& r) { return g(r.duration_ref); }},
+        {"err_duration", [](const Row& r) { return g(r.err_duration); }},
+        {"ref_source", [](const Row& r) { return csv_field(r.ref_source); }},
+        {"finite", [](const Row& r) { return int_field(r.outcome.finite ? 1 : 0); }},
+        {"steps", [](const Row& r) { return int_field(r.outcome.steps); }},
+        {"wall_s", [](const Row& r) { return g(r.outcome.wall_s); }},
+        {"message", [](const Row& r) { return csv_field(r.outcome.message); }},
+        {"unstable", [](const Row& r) { return int_field(r.outcome.unstable.empty() ? 0 : 1); }},
+    };
+    return cols;
+}
+
+const CsvColumns<Limit>& limit_columns() {
+    static const CsvColumns<Limit> cols = {
+        {"case", [](const Limit& l) { return csv_field(l.case_name); }},
+        {"method", [](const Limit& l) { return l.method; }},
+        {"a_min", [](const Limit& l) { return g(l.a_min); }},
+        {"omega_dt", [](const Limit& l) { return g(l.omega_dt); }},
+        {"theory_omega_dt", [](const Limit& l) { return g(l.theory_omega_dt); }},
+        {"stable_rungs_below", [](const Limit& l) { return int_field(l.unstable_below); }},
+        {"failure", [](const Limit& l) { return csv_field(l.failure); }},
+        {"wall_s", [](const Limit& l) { return g(l.wall_s); }},
+    };
+    return cols;
+}
+
+const CsvColumns<Drift>& drift_columns() {
+    static const CsvColumns<Drift> cols = {
+        {"method", [](const Drift& d) { return d.method; }},
+        {"a", [](const Drift& d) { return g(d.a); }},
+        {"contacts_asked", [](const Drift& d) { return int_field(d.contacts_asked); }},
+        {"contacts", [](const Drift& d) { return int_field(d.contacts); }},
+        {"energy_rel", [](const Drift& d) { return g(d.energy_rel); }},
+        {"per_contact", [](const Drift& d) { return g(d.per_contact); }},
+        {"wall_s", [](const Drift& d) { return g(d.wall_s); }},
+        {"status", [](const Drift& d) { return stability_status(d.outcome); }},
+        {"message", [](const Drift& d) { return csv_field(d.outcome.message); }},
+        {"unstable", [](const Drift& d) { return int_field(d.unstable.empty() ? 0 : 1); }},
+    };
+    return cols;
 }
 
 } // namespace
@@ -196,27 +255,19 @@ std::string text(const Study& st, const Options&) {
 void write(const Study& st, const Options& opt) {
     const FolderLock lock(opt.out_dir, "-o", "stability.json"); // one run's files at a time
     const std::filesystem::path dir(opt.out_dir);
-    std::string csv = "section,case,method,a,dt,status,restitution,restitution_ref,"
-                      "err_restitution,max_overlap,max_overlap_ref,err_max_overlap,duration,"
-                      "duration_ref,err_duration,ref_source,finite,steps,wall_s,message,unstable\n";
+    std::string csv = csv_header(row_columns());
     nlohmann::json rows = nlohmann::json::array(), lims = nlohmann::json::array(),
                    drs = nlohmann::json::array();
     auto jn = [](double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(); };
     for (const Row& r : st.rows) {
         const Outcome& o = r.outcome;
-        csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
-                           r.section, csv_field(r.case_name), r.method, g(r.a), g(r.dt), o.status,
-                           g(o.restitution), g(r.restitution_ref), g(r.err_restitution),
-                           g(o.max_overlap), g(r.max_overlap_ref), g(r.err_max_overlap),
-                           g(o.duration), g(r.duration_ref), g(r.err_duration),
-                           csv_field(r.ref_source), o.finite ? 1 : 0, o.steps, g(o.wall_s),
-                           csv_field(o.message), o.unstable.empty() ? 0 : 1);
+        csv += csv_row(row_columns(), r);
         rows.push_back({{"section", r.section},
                         {"case", r.case_name},
                         {"method", r.method},
                         {"a", jn(r.a)},
                         {"dt", jn(r.dt)},
-                        {"status", o.status},
+                        {"status", stability_status(o)},
                         {"message", o.message},
                         {"restitution", jn(o.restitution)},
                         {"max_overlap", jn(o.max_overlap)},
@@ -234,12 +285,9 @@ void write(const Study& st, const Options& opt) {
                         {"unstable", !o.unstable.empty()}});
         if (!o.unstable.empty()) rows.back()["unstable_reason"] = o.unstable;
     }
-    std::string lcsv = "case,method,a_min,omega_dt,theory_omega_dt,stable_rungs_below,failure,"
-                       "wall_s\n";
+    std::string lcsv = csv_header(limit_columns());
     for (const Limit& l : st.limits) {
-        lcsv += fmt::format("{},{},{},{},{},{},{},{}\n", csv_field(l.case_name), l.method,
-                            g(l.a_min), g(l.omega_dt), g(l.theory_omega_dt), l.unstable_below,
-                            csv_field(l.failure), g(l.wall_s));
+        lcsv += csv_row(limit_columns(), l);
         lims.push_back({{"case", l.case_name},
                         {"method", l.method},
                         {"a_min", std::isinf(l.a_min) ? nlohmann::json("inf") : jn(l.a_min)},
@@ -250,12 +298,9 @@ void write(const Study& st, const Options& opt) {
                         {"failure_below", l.failure},
                         {"wall_s", l.wall_s}});
     }
-    std::string dcsv = "method,a,contacts_asked,contacts,energy_rel,per_contact,wall_s,status,"
-                       "message,unstable\n";
+    std::string dcsv = csv_header(drift_columns());
     for (const Drift& d : st.drift) {
-        dcsv += fmt::format("{},{},{},{},{},{},{},{},{},{}\n", d.method, g(d.a), d.contacts_asked,
-                            d.contacts, g(d.energy_rel), g(d.per_contact), g(d.wall_s), d.status,
-                            csv_field(d.message), d.unstable.empty() ? 0 : 1);
+        dcsv += csv_row(drift_columns(), d);
         drs.push_back({{"method", d.method},
                        {"a", jn(d.a)},
                        {"contacts_asked", d.contacts_asked},
@@ -263,8 +308,8 @@ void write(const Study& st, const Options& opt) {
                        {"energy_rel", jn(d.energy_rel)},
                        {"per_contact", jn(d.per_contact)},
                        {"wall_s", d.wall_s},
-                       {"status", d.status},
-                       {"message", d.message},
+                       {"status", stability_status(d.outcome)},
+                       {"message", d.outcome.message},
                        {"unstable", !d.unstable.empty()}});
     }
     nlohmann::json j = {{"criterion",

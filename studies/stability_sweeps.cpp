@@ -76,7 +76,7 @@ Row reference_row(const std::string& section, const Collision& c, Exact& ref) {
     row.duration_ref = ex.duration;
     row.ref_source = "closed form";
     ref = ex;
-    try {
+    static_cast<PointOutcome&>(row.outcome) = run_guarded([&](PointOutcome&) {
         const Scene s = collision_scene(c);
         const auto t0 = std::chrono::steady_clock::now();
         const Result r = reference::solve(s, reference::Options{});
@@ -85,7 +85,9 @@ Row reference_row(const std::string& section, const Collision& c, Exact& ref) {
         row.outcome.finite = outputs_finite(r);
         row.outcome.episodes = static_cast<int>(r.episodes.size());
         row.outcome.steps = r.cost.rhs_evals;
-        if (r.episodes.empty()) throw NumericalError("the reference solver found no contact");
+        if (r.episodes.empty())
+            throw NumericalError(NumericalKind::missing_contact,
+                                 "the reference solver found no contact");
         const Episode& e = r.episodes[0];
         row.outcome.restitution = e.restitution;
         row.outcome.max_overlap = e.max_overlap;
@@ -97,10 +99,7 @@ Row reference_row(const std::string& section, const Collision& c, Exact& ref) {
             row.ref_source = "reference solver";
         }
         fill_errors(row);
-    } catch (const std::exception& e) {
-        row.outcome.status = "numerical-error";
-        row.outcome.message = e.what();
-    }
+    });
     return row;
 }
 

@@ -121,7 +121,7 @@ TradeoffPoint measure_point(const Scene& scene, const Result& ref, const std::st
     p.method = method;
     p.dt = dt;
     p.steps_per_collision = tc / dt;
-    try {
+    p.outcome = run_guarded([&](PointOutcome& o) {
         dem::Options eo = engine_options(method, dt, opt);
         eo.blow_up = dem::BlowUpCheck::mark; // a point of the map, marked below
         attach_tables(eo, scene, opt.table_accuracy);
@@ -133,28 +133,19 @@ TradeoffPoint measure_point(const Scene& scene, const Result& ref, const std::st
         p.errors = score(r, ref);
         p.error = measure_of(p.errors, m, L);
         const bool per_episode = m != Measure::position;
-        if (!std::isfinite(p.error)) {
-            p.status = "non-finite";
-            p.message = "the error measure is not finite";
-        } else if (p.error > opt.instability) {
-            p.status = "unstable";
-            p.message = fmt::format("relative error {:.3g} above {:g}", p.error, opt.instability);
-        } else if (!r.unstable.empty()) {
-            p.status = "unstable";
-            p.message = r.unstable;
-        } else if (per_episode && (p.errors.episodes_matched != p.errors.episodes_reference ||
-                                   p.errors.episodes_run != p.errors.episodes_reference)) {
-            p.status = "episodes";
-            p.message = fmt::format("{} episodes, reference {}", p.errors.episodes_run,
-                                    p.errors.episodes_reference);
-        }
-    } catch (const NumericalError& e) {
-        p.status = "numerical-error";
-        p.message = e.what();
-    } catch (const InputError& e) {
-        p.status = "unsupported";
-        p.message = e.what();
-    }
+        if (!std::isfinite(p.error))
+            o.fail(PointStatus::non_finite, "the error measure is not finite");
+        else if (p.error > opt.instability)
+            o.fail(PointStatus::unstable,
+                   fmt::format("relative error {:.3g} above {:g}", p.error, opt.instability));
+        else if (!r.unstable.empty())
+            o.fail(PointStatus::unstable, r.unstable);
+        else if (per_episode && (p.errors.episodes_matched != p.errors.episodes_reference ||
+                                 p.errors.episodes_run != p.errors.episodes_reference))
+            o.fail(PointStatus::episode_mismatch,
+                   fmt::format("{} episodes, reference {}", p.errors.episodes_run,
+                               p.errors.episodes_reference));
+    });
     if (p.failed()) p.error = std::isfinite(p.error) ? p.error : nan;
     return p;
 }
@@ -188,9 +179,10 @@ void summarise(TradeoffResult& r, const std::vector<std::string>& methods) {
             if (!p.failed()) {
                 ++s.ok;
                 if (!(p.dt <= s.coarsest_ok_dt)) s.coarsest_ok_dt = p.dt;
-            } else if (p.status != "unsupported" && !(p.dt >= s.finest_failure_dt)) {
+            } else if (p.outcome.status != PointStatus::unsupported &&
+                       !(p.dt >= s.finest_failure_dt)) {
                 s.finest_failure_dt = p.dt;
-                s.finest_failure_status = p.status;
+                s.finest_failure_status = status_name(p.outcome);
             }
         }
         r.methods.push_back(s);
@@ -242,7 +234,7 @@ TradeoffResult run_tradeoff(const Scene& input, const TradeoffOptions& opt) {
                 ladders[i].push_back(measure_point(scene, ref, methods[i], dt, r.collision_time,
                                                    r.measure, r.length_scale, opt));
                 const TradeoffPoint& p = ladders[i].back();
-                if (p.status == "unsupported") break;
+                if (p.outcome.status == PointStatus::unsupported) break;
                 if (!p.failed() && 2 * p.cost > r.reference_cost) break;
             }
         },

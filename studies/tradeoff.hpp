@@ -7,6 +7,7 @@
 #include "common/score.hpp"
 #include "reference/solver.hpp"
 #include "studies/pareto.hpp"
+#include "studies/run_point.hpp"
 
 #include <optional>
 #include <string>
@@ -45,24 +46,24 @@ struct TradeoffOptions {
     bool verbose = true; // progress lines on stderr
 };
 
-/// One measured point. status: "ok"; failed: "numerical-error" (the engine
-/// threw NumericalError), "non-finite" (the error is NaN or infinite),
-/// "unstable" (error > instability), "episodes" (a per-episode measure
-/// whose episodes do not match the reference's), "unsupported" (the method
-/// refused the scene: InputError, e.g. a table law without a normal form).
+/// One measured point. Its outcome: ok; failed: numerical_error (the engine
+/// threw NumericalError), non_finite (the error is NaN or infinite),
+/// unstable (error > instability, or the run's energy check marked it),
+/// episode_mismatch (a per-episode measure whose episodes do not match the
+/// reference's), unsupported (the method refused the scene: InputError, e.g.
+/// a table law without a normal form). Written with StatusNames::plain.
 struct TradeoffPoint {
     std::string method;
     double dt = 0;
     double steps_per_collision = 0; // collision time estimate / dt
-    std::string status = "ok";
-    std::string message;
-    double error = nan; // the chosen measure
+    PointOutcome outcome;           // written as status_name(outcome) and outcome.message
+    double error = nan;             // the chosen measure
     Errors errors{};
     long steps = 0, force_evals = 0, jacobian_evals = 0;
     double cost = 0;     // force_evals + jacobian_evals
     double wall_s = nan; // median of the serial repeats (ok points only)
     bool on_front = false;
-    bool failed() const { return status != "ok"; }
+    bool failed() const { return !outcome.ok(); }
 };
 
 /// Per method: where it first fails going to coarser steps.

@@ -4,6 +4,7 @@
 #include "common/output_folder.hpp"
 #include "common/plot.hpp"
 #include "dem/engine.hpp"
+#include "studies/csv_columns.hpp"
 #include "studies/tradeoff_detail.hpp"
 
 #include <fmt/core.h>
@@ -195,20 +196,34 @@ plot::Figure work_precision(const TradeoffResult& r, bool wall) {
 } // namespace
 
 std::string points_csv(const TradeoffResult& r) {
-    std::string s = "method,dt,steps_per_collision,status,measure,error,max_position,"
-                    "rms_position,final_position,max_overlap_rel,restitution_rel,duration_rel,"
-                    "episodes_run,episodes_reference,steps,force_evals,jacobian_evals,cost,wall_s,"
-                    "on_front,message\n";
-    for (const TradeoffPoint& p : r.points) {
-        const Errors& e = p.errors;
-        s += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
-                         p.method, num(p.dt), num(p.steps_per_collision), p.status,
-                         to_string(r.measure), num(p.error), num(e.max_position),
-                         num(e.rms_position), num(e.final_position), num(e.max_overlap_rel),
-                         num(e.restitution_rel), num(e.duration_rel), e.episodes_run,
-                         e.episodes_reference, p.steps, p.force_evals, p.jacobian_evals,
-                         num(p.cost), num(p.wall_s), p.on_front ? 1 : 0, quoted(p.message));
-    }
+    using P = TradeoffPoint;
+    const std::string measure = to_string(r.measure);
+    const CsvColumns<P> cols = {
+        {"method", [](const P& p) { return p.method; }},
+        {"dt", [](const P& p) { return num(p.dt); }},
+        {"steps_per_collision", [](const P& p) { return num(p.steps_per_collision); }},
+        {"status", [](const P& p) { return status_name(p.outcome); }},
+        {"measure", [&](const P&) { return measure; }},
+        {"error", [](const P& p) { return num(p.error); }},
+        {"max_position", [](const P& p) { return num(p.errors.max_position); }},
+        {"rms_position", [](const P& p) { return num(p.errors.rms_position); }},
+        {"final_position", [](const P& p) { return num(p.errors.final_position); }},
+        {"max_overlap_rel", [](const P& p) { return num(p.errors.max_overlap_rel); }},
+        {"restitution_rel", [](const P& p) { return num(p.errors.restitution_rel); }},
+        {"duration_rel", [](const P& p) { return num(p.errors.duration_rel); }},
+        {"episodes_run", [](const P& p) { return int_field(p.errors.episodes_run); }},
+        {"episodes_reference", [](const P& p) { return int_field(p.errors.episodes_reference); }},
+        {"steps", [](const P& p) { return int_field(p.steps); }},
+        {"force_evals", [](const P& p) { return int_field(p.force_evals); }},
+        {"jacobian_evals", [](const P& p) { return int_field(p.jacobian_evals); }},
+        {"cost", [](const P& p) { return num(p.cost); }},
+        {"wall_s", [](const P& p) { return num(p.wall_s); }},
+        {"on_front", [](const P& p) { return int_field(p.on_front ? 1 : 0); }},
+        {"message", [](const P& p) { return quoted(p.outcome.message); }},
+    };
+    std::string s = csv_header(cols);
+    for (const TradeoffPoint& p : r.points)
+        s += csv_row(cols, p);
     return s;
 }
 

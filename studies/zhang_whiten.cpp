@@ -78,7 +78,7 @@ void keep_series(Run& run, const Scene& scene, const Result& r, const Result& re
 }
 
 void measure(Run& run, const Example& ex, const Options& opt) {
-    try {
+    run.outcome = run_guarded([&](PointOutcome& o) {
         dem::Options eo;
         eo.method = run.method;
         eo.dt = run.dt;
@@ -113,18 +113,10 @@ void measure(Run& run, const Example& ex, const Options& opt) {
             if (!(r.trajectory.t[s] >= ex.t_multiple))
                 run.max_error_before = std::max(run.max_error_before, e[s]);
         }
-        if (!std::isfinite(run.max_error)) {
-            run.status = "non-finite";
-            run.message = "the position error is not finite";
-        }
+        if (!std::isfinite(run.max_error))
+            o.fail(PointStatus::non_finite, "the position error is not finite");
         if (run.role != "ladder") keep_series(run, ex.scene, r, ex.reference);
-    } catch (const NumericalError& e) {
-        run.status = "numerical-error";
-        run.message = e.what();
-    } catch (const InputError& e) {
-        run.status = "unsupported";
-        run.message = e.what();
-    }
+    });
 }
 
 // Timing sensitivity of the reference after the multiple contact: move the

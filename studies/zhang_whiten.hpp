@@ -9,6 +9,7 @@
 #include "common/scene.hpp"
 #include "common/score.hpp"
 #include "common/trajectory.hpp"
+#include "studies/run_point.hpp"
 
 #include <string>
 #include <vector>
@@ -31,10 +32,9 @@ struct Options {
 struct Run {
     std::string method;
     double dt = 0;
-    double table_dt = 0;       // table methods: the tables' step (their Fig. 9 uses table_dt > dt)
-    std::string role;          // "paper" (a run the paper reports), "ladder", "fig9"
-    std::string status = "ok"; // ok | numerical-error | unsupported
-    std::string message;
+    double table_dt = 0;  // table methods: the tables' step (their Fig. 9 uses table_dt > dt)
+    std::string role;     // "paper" (a run the paper reports), "ladder", "fig9"
+    PointOutcome outcome; // ok | numerical_error | non_finite | unsupported (StatusNames::plain)
     Errors errors{};
     double max_error = nan;        // max |x - x_ref| over bodies and samples, m
     double max_error_before = nan; // the same before the example's multiple contact
@@ -47,7 +47,7 @@ struct Run {
     // Error against time (one column per body), kept for the plotted runs.
     std::vector<double> t;
     std::vector<std::vector<double>> y, error; // [body][sample]: height, |x - x_ref|
-    bool failed() const { return status != "ok"; }
+    bool failed() const { return !outcome.ok(); }
 };
 
 /// The table run against the cheapest classic run reaching its accuracy.

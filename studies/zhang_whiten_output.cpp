@@ -5,6 +5,7 @@
 #include "common/output.hpp"
 #include "common/output_folder.hpp"
 #include "common/plot.hpp"
+#include "studies/csv_columns.hpp"
 #include "studies/zhang_whiten.hpp"
 
 #include <fmt/core.h>
@@ -65,8 +66,8 @@ json run_json(const Run& r) {
             {"dt", r.dt},
             {"table_dt", jnum(r.table_dt > 0 ? r.table_dt : nan)},
             {"role", r.role},
-            {"status", r.status},
-            {"message", r.message},
+            {"status", status_name(r.outcome)},
+            {"message", r.outcome.message},
             {"max_error", jnum(r.max_error)},
             {"max_error_before_multiple_contact", jnum(r.max_error_before)},
             {"error", errors_json(r.errors)},
@@ -106,20 +107,38 @@ json comparison_json(const Comparison& c) {
 }
 
 std::string runs_csv(const StudyResult& r) {
-    std::string s = "example,method,dt,table_dt,role,status,max_error,max_error_before_multiple,"
-                    "rms_position,final_position,max_overlap_rel,restitution_rel,episodes_run,"
-                    "episodes_reference,steps,force_evals,jacobian_evals,wall_s,table_build_s,"
-                    "table_stored_build_s,table_accuracy,message\n";
+    struct R {
+        const Example& ex;
+        const Run& u;
+    };
+    const CsvColumns<R> cols = {
+        {"example", [](const R& x) { return int_field(x.ex.number); }},
+        {"method", [](const R& x) { return x.u.method; }},
+        {"dt", [](const R& x) { return num(x.u.dt); }},
+        {"table_dt", [](const R& x) { return x.u.table_dt > 0 ? num(x.u.table_dt) : ""; }},
+        {"role", [](const R& x) { return x.u.role; }},
+        {"status", [](const R& x) { return status_name(x.u.outcome); }},
+        {"max_error", [](const R& x) { return num(x.u.max_error); }},
+        {"max_error_before_multiple", [](const R& x) { return num(x.u.max_error_before); }},
+        {"rms_position", [](const R& x) { return num(x.u.errors.rms_position); }},
+        {"final_position", [](const R& x) { return num(x.u.errors.final_position); }},
+        {"max_overlap_rel", [](const R& x) { return num(x.u.errors.max_overlap_rel); }},
+        {"restitution_rel", [](const R& x) { return num(x.u.errors.restitution_rel); }},
+        {"episodes_run", [](const R& x) { return int_field(x.u.errors.episodes_run); }},
+        {"episodes_reference", [](const R& x) { return int_field(x.u.errors.episodes_reference); }},
+        {"steps", [](const R& x) { return int_field(x.u.steps); }},
+        {"force_evals", [](const R& x) { return int_field(x.u.force_evals); }},
+        {"jacobian_evals", [](const R& x) { return int_field(x.u.jacobian_evals); }},
+        {"wall_s", [](const R& x) { return num(x.u.wall_s); }},
+        {"table_build_s", [](const R& x) { return num(x.u.table_build_s); }},
+        {"table_stored_build_s", [](const R& x) { return num(x.u.table_stored_build_s); }},
+        {"table_accuracy", [](const R& x) { return num(x.u.table_accuracy); }},
+        {"message", [](const R& x) { return quoted(x.u.outcome.message); }},
+    };
+    std::string s = csv_header(cols);
     for (const Example& ex : r.examples)
         for (const Run& u : ex.runs)
-            s += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
-                             ex.number, u.method, num(u.dt), u.table_dt > 0 ? num(u.table_dt) : "",
-                             u.role, u.status, num(u.max_error), num(u.max_error_before),
-                             num(u.errors.rms_position), num(u.errors.final_position),
-                             num(u.errors.max_overlap_rel), num(u.errors.restitution_rel),
-                             u.errors.episodes_run, u.errors.episodes_reference, u.steps,
-                             u.force_evals, u.jacobian_evals, num(u.wall_s), num(u.table_build_s),
-                             num(u.table_stored_build_s), num(u.table_accuracy), quoted(u.message));
+            s += csv_row(cols, R{ex, u});
     return s;
 }
 
@@ -251,7 +270,7 @@ std::string summary_text(const StudyResult& r) {
         for (const Run& u : ex.runs) {
             if (u.role == "ladder") continue;
             if (u.failed()) {
-                s += fmt::format("  {:<12} {:>9g}  {}\n", u.method, u.dt, u.status);
+                s += fmt::format("  {:<12} {:>9g}  {}\n", u.method, u.dt, status_name(u.outcome));
                 continue;
             }
             s +=
