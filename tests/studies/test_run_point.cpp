@@ -30,7 +30,8 @@ std::optional<NumericalKind> kind_of(F&& f) {
 }
 
 // A ball squeezed between two walls (as in dem/test_engine.cpp): forward
-// Euler at omega dt = 5 overflows; at omega dt = 0.05 the energy grows 1e108-fold.
+// Euler at omega dt = 5 overflows (the energy check, when not only marking,
+// refuses it first); at omega dt = 0.05 the energy grows 1e108-fold.
 Scene squeeze() {
     Scene s;
     s.name = "squeeze";
@@ -48,10 +49,12 @@ Scene squeeze() {
     return s;
 }
 
-dem::Options engine(const std::string& method, double dt) {
+dem::Options engine(const std::string& method, double dt,
+                    dem::BlowUpCheck check = dem::BlowUpCheck::error) {
     dem::Options o;
     o.method = method;
     o.dt = dt;
+    o.blow_up = check; // mark: the energy check marks, the overflow still throws
     return o;
 }
 
@@ -59,7 +62,8 @@ dem::Options engine(const std::string& method, double dt) {
 
 TEST_CASE("NumericalError: each throw site states its kind") {
     const Scene sq = squeeze();
-    CHECK(kind_of([&] { dem::run(sq, engine("fe", 0.01)); }) == NumericalKind::blow_up);
+    CHECK(kind_of([&] { dem::run(sq, engine("fe", 0.01, dem::BlowUpCheck::mark)); }) ==
+          NumericalKind::blow_up);
     CHECK(kind_of([&] { dem::run(sq, engine("fe", 1e-4)); }) == NumericalKind::energy_growth);
     CHECK(kind_of([&] { dem::run(sq, engine("verlet", 1e-4)); }) == std::nullopt);
 
@@ -106,7 +110,7 @@ TEST_CASE("run point: each failure maps to its status, kind and message") {
 
     // A real engine run: the blow-up of the squeeze.
     Result r;
-    const auto blown = studies::run_point(squeeze(), engine("fe", 0.01), r);
+    const auto blown = studies::run_point(squeeze(), engine("fe", 0.01, dem::BlowUpCheck::mark), r);
     CHECK(blown.status == PointStatus::numerical_error);
     CHECK(blown.kind == NumericalKind::blow_up);
     CHECK_THAT(blown.message, Catch::Contains("blow-up"));
