@@ -156,7 +156,9 @@ TEST_CASE("bad fill values are InputErrors naming the key") {
     }
 }
 
-TEST_CASE("the unit draw maps the top 53 bits to [0, 1)") {
+// (No square bracket in a test name: CMake would read it as a bracket and
+// merge every later test of the file into one ctest entry.)
+TEST_CASE("the unit draw maps the top 53 bits to the unit interval, 1 excluded") {
     CHECK(unit_draw(0) == 0.0);
     CHECK(unit_draw(~0ULL) == 1.0 - 0x1.0p-53);
     CHECK(unit_draw(1ULL << 63) == 0.5);
