@@ -62,17 +62,15 @@ void BlowUpMonitor::check(long n, double t, const State& s, Result& out) {
         const Episode& ep = out.episodes[episodes_checked_];
         if (std::isnan(ep.separation)) break;                 // still open: checked once it ends
         if (!(ep.onset > 0 && ep.impact_speed > 0)) continue; // open at t = 0: no impact
-        const Contact& c = scene_.contacts[static_cast<std::size_t>(ep.contact)];
-        const double allowed = ep.impact_speed + (c.b_is_wall ? g * ep.duration() : 0.0);
+        const double allowed = ep.impact_speed + (ep.pair.wall ? g * ep.duration() : 0.0);
         if (!(ep.rebound_speed <= 2 * allowed)) {
             fail(
                 fmt::format("{}: blow-up: contact {}-{} rebounds at {:.4g} m/s from an impact at "
                             "{:.4g} m/s (restitution {:.4g}; its law is passive, so at most {:.4g} "
                             "m/s with gravity's work) at t = {:.9g} s (step {}, dt = {:g} s); the "
                             "step is too large for the contact (try a smaller --dt)",
-                            method_, scene_.bodies[static_cast<std::size_t>(c.a)].id,
-                            scene_.id_b(c), ep.rebound_speed, ep.impact_speed, ep.restitution,
-                            allowed, ep.separation, n, dt_),
+                            method_, scene_.id_a(ep.pair), scene_.id_b(ep.pair), ep.rebound_speed,
+                            ep.impact_speed, ep.restitution, allowed, ep.separation, n, dt_),
                 out);
             return;
         }

@@ -3,6 +3,7 @@
 #include "common/closed_forms.hpp"
 #include "common/errors.hpp"
 #include "common/geometry.hpp"
+#include "common/pair_values.hpp"
 #include "dem/engine.hpp"
 #include "reference/table_cache.hpp"
 #include "studies/stability.hpp"
@@ -47,7 +48,6 @@ Scene collision_scene(const Collision& c) {
     k.a = 0;
     k.law_name = c.law_name;
     k.law = c.law;
-    k.m_eff = effective_mass(c);
     if (c.mass_ratio == 0) {
         a.x = Vec3(0, c.radius + c.speed * t_i, 0);
         Wall w;
@@ -55,7 +55,6 @@ Scene collision_scene(const Collision& c) {
         s.walls.push_back(w);
         k.b = 0;
         k.b_is_wall = true;
-        k.r_eff = c.radius;
         s.bodies = {a};
     } else {
         a.x = Vec3(0, 2 * c.radius + c.speed * t_i, 0);
@@ -64,9 +63,11 @@ Scene collision_scene(const Collision& c) {
         b.radius = c.radius;
         b.mass = std::isinf(c.mass_ratio) ? infinite_mass : c.mass_ratio * c.m;
         k.b = 1;
-        k.r_eff = effective_radius(c.radius, c.radius);
         s.bodies = {a, b};
     }
+    const PairValues pv = pair_values(s, k.key());
+    k.m_eff = pv.m_eff;
+    k.r_eff = pv.r_eff;
     s.contacts = {k};
     return s;
 }
