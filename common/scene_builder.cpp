@@ -60,9 +60,8 @@ SceneBuilder& SceneBuilder::wall(std::string id, const Vec3& point, const Vec3& 
     return *this;
 }
 
-SceneBuilder& SceneBuilder::contact(std::string a, std::string b, const Law& law,
-                                    std::string law_name) {
-    contacts_.push_back({std::move(a), std::move(b), std::move(law_name), law, {}, {}});
+SceneBuilder& SceneBuilder::contact(std::string a, std::string b, const Law& law) {
+    contacts_.push_back({std::move(a), std::move(b), law, {}, {}});
     return *this;
 }
 
@@ -83,7 +82,6 @@ Scene SceneBuilder::build() const {
         scene_detail::ContactDecl c;
         c.context = fmt::format("[[contact]] {}-{}", p.a, p.b);
         c.pair = std::pair{p.a, p.b};
-        c.law_name = p.law_name;
         c.law = p.law;
         c.target_restitution = p.restitution;
         c.calibration_speed = p.speed;

@@ -28,8 +28,8 @@ public:
     SceneBuilder& wall(std::string id, const Vec3& point, const Vec3& normal = Vec3::UnitY(),
                        double half_width = std::numeric_limits<double>::infinity());
     /// A declared pair of two ids (body and body, or body and wall) with its
-    /// law; `law_name` is the registry name it is known by (may be empty).
-    SceneBuilder& contact(std::string a, std::string b, const Law& law, std::string law_name = {});
+    /// law (it names itself: law_name(law)).
+    SceneBuilder& contact(std::string a, std::string b, const Law& law);
     /// The last contact's target restitution at an impact speed (calibrated
     /// by the reference solver).
     SceneBuilder& target(double restitution, std::optional<double> speed = {});
@@ -39,7 +39,7 @@ public:
 
 private:
     struct Pending {
-        std::string a, b, law_name;
+        std::string a, b;
         Law law;
         std::optional<double> restitution, speed;
     };

@@ -6,7 +6,9 @@
 // elastic energy plus the work gravity has done since (the drop in
 // gravitational potential); and a contact's rebound speed at most its impact
 // speed plus what gravity adds during the contact (|g| x duration; nothing
-// for two bodies, which fall together). A run past twice either bound (a
+// for two bodies, which fall together), as long as neither body touches
+// anything else (in a stack or a chain one contact feeds another, so there
+// only the energy bound holds). A run past twice either bound (a
 // generous margin: explicit schemes such as fe legitimately gain energy at
 // coarse steps, and docs/stability.md measures how much) is a numerical
 // failure, not a result.
@@ -19,7 +21,9 @@
 #include "dem/engine.hpp"
 #include "dem/system.hpp"
 
+#include <cstdint>
 #include <string>
+#include <unordered_set>
 #include <vector>
 
 namespace demlab::dem {
@@ -47,6 +51,8 @@ private:
     std::string method_;
     double dt_;
     BlowUpCheck mode_;
+    std::unordered_set<std::uint64_t> isolated_; // pairs (PairKey::id) whose bodies take part
+                                                 // in no other contact
     std::size_t episodes_checked_ = 0;
     bool failed_ = false;
 };

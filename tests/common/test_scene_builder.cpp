@@ -59,8 +59,8 @@ Scene built() {
         .body("A", 4.0, 0.1, Vec3(0, 1, 0), Vec3(0, -1, 0))
         .body("B", 40.0, 0.5, Vec3(0, 2, 0))
         .wall("floor", Vec3::Zero(), Vec3::UnitY())
-        .contact("B", "A", law, "linear")
-        .contact("floor", "A", law, "linear")
+        .contact("B", "A", law)
+        .contact("floor", "A", law)
         .build();
 }
 } // namespace
@@ -74,7 +74,7 @@ TEST_CASE("A built scene resolves its contacts as the reader does", "[scene-buil
         CHECK((x.a == y.a && x.b == y.b && x.b_is_wall == y.b_is_wall)); // orientation too
         CHECK(x.m_eff == y.m_eff); // derived in one place: bitwise equal
         CHECK(x.r_eff == y.r_eff);
-        CHECK(x.law_name == y.law_name);
+        CHECK(law_name(x.law) == law_name(y.law));
     }
     CHECK(a.pair_name(a.contacts[0].key()) == "B-A");
     CHECK(a.pair_name(a.contacts[1].key()) == "A-floor"); // body first against a wall
