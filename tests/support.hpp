@@ -1,5 +1,8 @@
 // Helpers shared by the tests: paths and running the demlab executable.
 #pragma once
+#include "common/errors.hpp"
+#include "common/scene.hpp"
+
 #include <array>
 #include <cstdio>
 #include <fstream>
@@ -38,6 +41,16 @@ inline CommandResult run_demlab(const std::string& args) {
     int st = pclose(p);
     r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
     return r;
+}
+
+/// The InputError message parse_scene gives for `text`, or "" when it is accepted.
+inline std::string message_of(const std::string& text, const std::string& source = "mem.toml") {
+    try {
+        parse_scene(text, source);
+    } catch (const InputError& e) {
+        return e.what();
+    }
+    return "";
 }
 
 } // namespace demlab::test

@@ -24,14 +24,7 @@ std::string file_text(const std::string& path) {
     s << in.rdbuf();
     return s.str();
 }
-std::string message_of(const std::string& text, const std::string& source = "mem.toml") {
-    try {
-        parse_scene(text, source);
-    } catch (const InputError& e) {
-        return e.what();
-    }
-    return "";
-}
+using demlab::test::message_of;
 const std::string header = R"(
 [scene]
 dimension = 2

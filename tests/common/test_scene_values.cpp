@@ -5,6 +5,7 @@
 // invalid files are in tests/data/invalid/ (tests/cli/test_scene_cli.cpp).
 #include "common/errors.hpp"
 #include "common/scene.hpp"
+#include "support.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -18,14 +19,7 @@
 using namespace demlab;
 
 namespace {
-std::string message_of(const std::string& text, const std::string& source = "mem.toml") {
-    try {
-        parse_scene(text, source);
-    } catch (const InputError& e) {
-        return e.what();
-    }
-    return "";
-}
+using demlab::test::message_of;
 
 // A 2-D scene of a ball above a floor; `scene` and `body` are extra lines
 // for those tables (radius = 0.1 unless `body` gives one), `normal` the
