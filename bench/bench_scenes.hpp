@@ -1,6 +1,7 @@
 // Scenes shared by the benchmarks.
 #pragma once
 #include "common/laws.hpp"
+#include "common/pair_values.hpp"
 #include "common/scene.hpp"
 
 #include <string>
@@ -39,8 +40,9 @@ inline Scene resting_balls(const Law& law, int balls, double end_time) {
         c.b = 0;
         c.b_is_wall = true;
         c.law = law;
-        c.m_eff = 1;
-        c.r_eff = 1;
+        const PairValues pv = pair_values(s, c.key());
+        c.m_eff = pv.m_eff;
+        c.r_eff = pv.r_eff;
         s.contacts.push_back(c);
     }
     return s;

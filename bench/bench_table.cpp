@@ -94,8 +94,8 @@ struct Pair {
     double classic_dt;
 };
 
-double error_of(const Scene& scene, const Result& run, const Result& ref) {
-    const double t_multi = studies::zw::first_multiple_contact(scene, ref);
+double error_of(const Result& run, const Result& ref) {
+    const double t_multi = studies::zw::first_multiple_contact(ref);
     const std::vector<double> e = studies::zw::error_series(run, ref);
     double m = 0;
     for (std::size_t s = 0; s < e.size(); ++s)
@@ -128,8 +128,8 @@ void BM_equal_accuracy(benchmark::State& state, const Pair& p) {
     state.counters["ratio"] = t_classic / t_table;
     state.counters["table_s"] = t_table / static_cast<double>(state.iterations());
     state.counters["classic_s"] = t_classic / static_cast<double>(state.iterations());
-    state.counters["err_table"] = error_of(scene, rt, ref);
-    state.counters["err_classic"] = error_of(scene, rc, ref);
+    state.counters["err_table"] = error_of(rt, ref);
+    state.counters["err_classic"] = error_of(rc, ref);
 }
 
 // Pairs of about equal error found by `demlab study zhang-whiten` (runs.csv).

@@ -81,9 +81,8 @@ std::string trajectory_csv(const Trajectory& t) {
 std::string events_csv(const Scene& scene, const std::vector<Event>& events) {
     std::string s = "t,kind,a,b\n";
     for (const auto& e : events) {
-        const Contact& c = scene.contacts.at(static_cast<std::size_t>(e.contact));
-        s += fmt::format("{},{},{},{}\n", e.t, to_string(e.kind), scene.bodies[c.a].id,
-                         scene.id_b(c));
+        s += fmt::format("{},{},{},{}\n", e.t, to_string(e.kind), scene.id_a(e.pair),
+                         scene.id_b(e.pair));
     }
     return s;
 }
@@ -102,10 +101,9 @@ nlohmann::json summary_json(const Scene& scene, const Result& r) {
                   {"end_time", scene.end_time}, {"sample_interval", scene.sample_dt}};
     auto& contacts = j["contacts"] = nlohmann::json::array();
     for (const auto& e : r.episodes) {
-        const Contact& c = scene.contacts.at(static_cast<std::size_t>(e.contact));
-        // the Result codec's episode keys, named by the pair instead of the index
+        // the Result codec's episode keys, the pair named by its ids
         nlohmann::json ej = result_json::episode_fields(e);
-        ej["pair"] = {scene.bodies[c.a].id, scene.id_b(c)};
+        ej["pair"] = {scene.id_a(e.pair), scene.id_b(e.pair)};
         ej["duration"] = num(e.duration());
         contacts.push_back(std::move(ej));
     }

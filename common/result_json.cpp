@@ -52,6 +52,27 @@ const json& array_at(const json& j, const std::string& key, const std::string& f
     return v;
 }
 
+// A pair as {"a": i, "b": j, "wall": bool} (body indices of the scene).
+json pair_json(const PairKey& k) {
+    return {{"a", k.a}, {"b", k.b}, {"wall", k.wall}};
+}
+
+PairKey read_pair(const json& j, const std::string& file, const std::string& where) {
+    const json& p = at(j, "pair", file, where);
+    const std::string w = where + "pair.";
+    PairKey k;
+    const long a = whole_at(p, "a", file, w), b = whole_at(p, "b", file, w);
+    if (a < 0 || b < 0 || a > std::numeric_limits<int>::max() ||
+        b > std::numeric_limits<int>::max())
+        fail(file, w + (a < 0 || a > std::numeric_limits<int>::max() ? "a" : "b"),
+             "expected an index >= 0");
+    k.a = static_cast<int>(a), k.b = static_cast<int>(b);
+    const json& wall = at(p, "wall", file, w);
+    if (!wall.is_boolean()) fail(file, w + "wall", wall.dump() + " is not true or false");
+    k.wall = wall.get<bool>();
+    return k;
+}
+
 json vecs(const std::vector<Vec3>& v) {
     json a = json::array();
     for (const Vec3& p : v)
@@ -111,12 +132,13 @@ json encode(const Result& r) {
     json eps = json::array();
     for (const Episode& e : r.episodes) {
         json ej = episode_fields(e);
-        ej["contact"] = e.contact;
+        ej["pair"] = pair_json(e.pair);
         eps.push_back(std::move(ej));
     }
     json evs = json::array();
     for (const Event& e : r.events)
-        evs.push_back({{"t", number(e.t)}, {"kind", to_string(e.kind)}, {"contact", e.contact}});
+        evs.push_back(
+            {{"t", number(e.t)}, {"kind", to_string(e.kind)}, {"pair", pair_json(e.pair)}});
     return {{"trajectory",
              {{"dimension", t.dimension},
               {"ids", t.ids},
@@ -180,7 +202,7 @@ Result decode(const json& j, const std::string& file) {
     for (std::size_t i = 0; i < eps.size(); ++i) {
         const std::string where = fmt::format("episodes[{}].", i);
         Episode e;
-        e.contact = static_cast<int>(whole_at(eps[i], "contact", file, where));
+        e.pair = read_pair(eps[i], file, where);
         read_episode_fields(eps[i], e, file, where);
         r.episodes.push_back(e);
     }
@@ -190,7 +212,7 @@ Result decode(const json& j, const std::string& file) {
         Event e;
         e.t = number_at(evs[i], "t", file, where);
         e.kind = event_kind(at(evs[i], "kind", file, where), file, where + "kind");
-        e.contact = static_cast<int>(whole_at(evs[i], "contact", file, where));
+        e.pair = read_pair(evs[i], file, where);
         r.events.push_back(e);
     }
     r.cost = read_cost(at(j, "cost", file, ""), file, "cost.");

@@ -18,7 +18,8 @@ nlohmann::json number(double x);
 
 /// An episode's quantities by name ("onset", "separation", "max_overlap",
 /// "t_max_overlap", "impact_speed", "rebound_speed", "restitution"), without
-/// its contact.
+/// its pair (encode writes it as "pair": {"a", "b", "wall"}, summary.json as
+/// the two ids).
 nlohmann::json episode_fields(const Episode& e);
 /// "wall_s", "steps", "force_evals", "rhs_evals", "jacobian_evals".
 nlohmann::json cost_fields(const Cost& c);
@@ -34,7 +35,7 @@ Result decode(const nlohmann::json& j, const std::string& file);
 /// where + key; null: NaN).
 double number_at(const nlohmann::json& j, const std::string& key, const std::string& file,
                  const std::string& where);
-/// Fills the quantities of `e` from episode_fields' keys (not its contact).
+/// Fills the quantities of `e` from episode_fields' keys (not its pair).
 void read_episode_fields(const nlohmann::json& j, Episode& e, const std::string& file,
                          const std::string& where);
 Cost read_cost(const nlohmann::json& j, const std::string& file, const std::string& where);

@@ -2,6 +2,7 @@
 // SI units throughout: m, kg, s, N. 2-D scenes keep z = 0.
 #pragma once
 #include "common/laws.hpp"
+#include "common/pair_key.hpp"
 #include "common/vec.hpp"
 
 #include <limits>
@@ -45,6 +46,7 @@ struct Contact {
     std::optional<double> calibration_speed{}; // impact speed the target refers to
     double m_eff = 0;                          // effective mass of the pair, kg
     double r_eff = 0;                          // effective radius of the pair, m
+    PairKey key() const { return {a, b, b_is_wall}; }
 };
 
 struct Scene {
@@ -59,9 +61,16 @@ struct Scene {
     std::vector<Wall> walls;
     std::vector<Contact> contacts;
 
-    const std::string& id_b(const Contact& c) const {
-        return c.b_is_wall ? walls[c.b].id : bodies[c.b].id;
+    const std::string& id_b(const Contact& c) const { return id_b(c.key()); }
+    const std::string& id_a(const PairKey& k) const {
+        return bodies[static_cast<std::size_t>(k.a)].id;
     }
+    const std::string& id_b(const PairKey& k) const {
+        return k.wall ? walls[static_cast<std::size_t>(k.b)].id
+                      : bodies[static_cast<std::size_t>(k.b)].id;
+    }
+    /// "A-B", how messages and golden figures name a pair.
+    std::string pair_name(const PairKey& k) const { return id_a(k) + "-" + id_b(k); }
 };
 
 /// Reads and validates a scene file; throws InputError naming file, line,

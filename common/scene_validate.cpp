@@ -2,7 +2,7 @@
 // rules resolved into Scene::contacts (with effective mass and radius), and
 // the initial configuration (no overlap without a declared contact).
 #include "common/errors.hpp"
-#include "common/geometry.hpp"
+#include "common/pair_values.hpp"
 #include "common/scene_detail.hpp"
 
 #include <fmt/core.h>
@@ -138,8 +138,9 @@ struct Resolver {
         out.target_restitution = c.target_restitution;
         out.calibration_speed = c.calibration_speed;
         const Body& A = s.bodies[a];
-        out.m_eff = wall ? A.mass : effective_mass(A.mass, s.bodies[b].mass);
-        out.r_eff = wall ? A.radius : effective_radius(A.radius, s.bodies[b].radius);
+        const PairValues pv = pair_values(s, out.key());
+        out.m_eff = pv.m_eff;
+        out.r_eff = pv.r_eff;
         if (!wall) {
             check_effective(c, "mass", "kg", out.m_eff, A, s.bodies[b], A.mass, s.bodies[b].mass);
             check_effective(c, "radius", "m", out.r_eff, A, s.bodies[b], A.radius,

@@ -68,15 +68,15 @@ Errors score(const Result& run, const Result& reference) {
 
     // Episodes: per contact, the k-th episode of the run against the k-th of
     // the reference.
-    std::map<int, std::vector<const Episode*>> by_run, by_ref;
+    std::map<PairKey, std::vector<const Episode*>> by_run, by_ref;
     for (const auto& ep : run.episodes)
-        by_run[ep.contact].push_back(&ep);
+        by_run[ep.pair].push_back(&ep);
     for (const auto& ep : reference.episodes)
-        by_ref[ep.contact].push_back(&ep);
+        by_ref[ep.pair].push_back(&ep);
     e.episodes_run = static_cast<int>(run.episodes.size());
     e.episodes_reference = static_cast<int>(reference.episodes.size());
-    for (const auto& [contact, refs] : by_ref) {
-        auto found = by_run.find(contact);
+    for (const auto& [pair, refs] : by_ref) {
+        auto found = by_run.find(pair);
         if (found == by_run.end()) continue;
         const auto& runs = found->second;
         for (std::size_t k = 0; k < std::min(refs.size(), runs.size()); ++k) {

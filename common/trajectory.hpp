@@ -2,6 +2,7 @@
 // events and cost. The reference solver and the engine both fill it, so
 // scoring one against the other is a plain function (score.hpp).
 #pragma once
+#include "common/pair_key.hpp"
 #include "common/vec.hpp"
 
 #include <limits>
@@ -39,14 +40,14 @@ const char* to_string(EventKind k);
 struct Event {
     double t;
     EventKind kind;
-    int contact; // index into Scene::contacts
+    PairKey pair; // the pair's bodies (common/pair_key.hpp)
 };
 
 /// One contact episode of one pair, from onset to separation. Speeds are
 /// normal relative speeds (positive); restitution = rebound / impact.
 /// A contact still open at the end of the run has separation = NaN.
 struct Episode {
-    int contact = -1; // index into Scene::contacts
+    PairKey pair{}; // the pair's bodies (common/pair_key.hpp)
     double onset = nan;
     double separation = nan;
     double max_overlap = nan;

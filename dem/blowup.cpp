@@ -56,8 +56,9 @@ BlowUpMonitor::BlowUpMonitor(const Scene& scene, const std::vector<int>& scene_i
         if (!c.b_is_wall) ++per_body[static_cast<std::size_t>(c.b)];
     }
     for (const Contact& c : scene.contacts)
-        isolated_.push_back(per_body[static_cast<std::size_t>(c.a)] == 1 &&
-                            (c.b_is_wall || per_body[static_cast<std::size_t>(c.b)] == 1));
+        if (per_body[static_cast<std::size_t>(c.a)] == 1 &&
+            (c.b_is_wall || per_body[static_cast<std::size_t>(c.b)] == 1))
+            isolated_.insert(c.key().id());
 }
 
 void BlowUpMonitor::fail(std::string what, Result& out) {
@@ -75,18 +76,16 @@ void BlowUpMonitor::check(long n, double t, const State& s, Result& out) {
         if (!(ep.onset > 0 && ep.impact_speed > 0)) continue; // open at t = 0: no impact
         // A pair sharing a body with another contact can be fed by it (a
         // stack, a chain of balls): only the energy balance below applies.
-        if (!isolated_[static_cast<std::size_t>(ep.contact)]) continue;
-        const Contact& c = scene_.contacts[static_cast<std::size_t>(ep.contact)];
-        const double allowed = ep.impact_speed + (c.b_is_wall ? g * ep.duration() : 0.0);
+        if (!isolated_.count(ep.pair.id())) continue;
+        const double allowed = ep.impact_speed + (ep.pair.wall ? g * ep.duration() : 0.0);
         if (!(ep.rebound_speed <= 2 * allowed)) {
             fail(
                 fmt::format("{}: blow-up: contact {}-{} rebounds at {:.4g} m/s from an impact at "
                             "{:.4g} m/s (restitution {:.4g}; its law is passive, so at most {:.4g} "
                             "m/s with gravity's work) at t = {:.9g} s (step {}, dt = {:g} s); the "
                             "step is too large for the contact (try a smaller --dt)",
-                            method_, scene_.bodies[static_cast<std::size_t>(c.a)].id,
-                            scene_.id_b(c), ep.rebound_speed, ep.impact_speed, ep.restitution,
-                            allowed, ep.separation, n, dt_),
+                            method_, scene_.id_a(ep.pair), scene_.id_b(ep.pair), ep.rebound_speed,
+                            ep.impact_speed, ep.restitution, allowed, ep.separation, n, dt_),
                 out);
             return;
         }

@@ -21,7 +21,9 @@
 #include "dem/engine.hpp"
 #include "dem/system.hpp"
 
+#include <cstdint>
 #include <string>
+#include <unordered_set>
 #include <vector>
 
 namespace demlab::dem {
@@ -49,7 +51,8 @@ private:
     std::string method_;
     double dt_;
     BlowUpCheck mode_;
-    std::vector<bool> isolated_; // per contact: its bodies take part in no other contact
+    std::unordered_set<std::uint64_t> isolated_; // pairs (PairKey::id) whose bodies take part
+                                                 // in no other contact
     std::size_t episodes_checked_ = 0;
     bool failed_ = false;
 };

@@ -100,7 +100,7 @@ Result drive(const Sys& sys, St& stepper, State& s, const RunSetup& rs) {
     detail::Progress progress(rs.opt->progress, rs.method);
     constexpr long every = (1L << 14) - 1; // cold checks every 2^14 steps
 
-    EpisodeTracker tracker(sys.contacts, dt, &out);
+    EpisodeTracker tracker(sys.keys, dt, &out);
     tracker.begin_step();
     sys.track(s.x.data(), s.v.data(), 0.0, tracker);
     while (next < st.size() && st[next] <= eps)
@@ -146,7 +146,7 @@ Result drive(const Sys& sys, St& stepper, State& s, const RunSetup& rs) {
     monitor.check(nsteps, static_cast<double>(nsteps) * dt, s, out);
     out.cost.steps = nsteps;
     out.cost.rhs_evals = sys.rhs_evals;
-    out.cost.force_evals = sys.rhs_evals * sys.contacts;
+    out.cost.force_evals = sys.rhs_evals * static_cast<long>(sys.keys.size());
     out.cost.jacobian_evals = sys.jacobian_evals;
     out.cost.wall_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();

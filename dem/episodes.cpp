@@ -38,8 +38,8 @@ double hermite_root(double y0, double m0, double y1, double m1) {
     return 0.5 * (lo + hi);
 }
 
-EpisodeTracker::EpisodeTracker(int contacts, double dt, Result* out)
-    : tracks_(static_cast<std::size_t>(contacts)), dt_(dt), out_(out) {}
+EpisodeTracker::EpisodeTracker(std::span<const PairKey> pairs, double dt, Result* out)
+    : set_(pairs), dt_(dt), out_(out) {}
 
 namespace {
 
@@ -71,10 +71,11 @@ bool free_root(double x0, double r, double a, double lo, double hi, bool first, 
 
 } // namespace
 
-void EpisodeTracker::open(Track& tr, int contact, double t, PairObservation k, double force) {
+void EpisodeTracker::open(Track& tr, const PairKey& pair, double t, PairObservation k,
+                          double force) {
     changed_ = true;
     Episode ep;
-    ep.contact = contact;
+    ep.pair = pair;
     if (!tr.seen) {
         ep.onset = t;
         ep.impact_speed = k.rate;
@@ -102,7 +103,7 @@ void EpisodeTracker::open(Track& tr, int contact, double t, PairObservation k, d
     tr.best = -std::numeric_limits<double>::infinity();
     tr.best_t = tr.prev_of_best = tr.next = nan;
     tr.pending = false;
-    out_->events.push_back({ep.onset, EventKind::onset, contact});
+    out_->events.push_back({ep.onset, EventKind::onset, pair});
     out_->episodes.push_back(ep);
 }
 
@@ -120,7 +121,7 @@ void EpisodeTracker::set_max(Track& tr, Episode& ep) {
             ep.t_max_overlap = tr.best_t + s * dt_;
         }
     }
-    out_->events.push_back({ep.t_max_overlap, EventKind::max_overlap, ep.contact});
+    out_->events.push_back({ep.t_max_overlap, EventKind::max_overlap, ep.pair});
 }
 
 void EpisodeTracker::end_episode(Track& tr, double t_sep, double rate) {
@@ -130,7 +131,7 @@ void EpisodeTracker::end_episode(Track& tr, double t_sep, double rate) {
     // A contact present at t = 0 at rest has no impact (speed 0): its
     // restitution is undefined (NaN), not the +-inf of rebound / 0.
     ep.restitution = ep.impact_speed > 0 ? ep.rebound_speed / ep.impact_speed : nan;
-    out_->events.push_back({ep.separation, EventKind::separation, ep.contact});
+    out_->events.push_back({ep.separation, EventKind::separation, ep.pair});
     tr.episode = -1;
     tr.closing = false;
 }
@@ -166,7 +167,8 @@ void EpisodeTracker::complete_close(Track& tr, const PairObservation* next, bool
 }
 
 void EpisodeTracker::finish() {
-    for (Track& tr : tracks_) {
+    for (int slot = 0; slot < set_.size(); ++slot) {
+        Track& tr = set_.state<Track>(slot);
         if (tr.closing) complete_close(tr, nullptr, false);
         if (tr.episode >= 0) {
             tr.pending = false;

@@ -26,32 +26,35 @@
 //   step value itself when the three are not concave or a neighbour is
 //   missing (episode open at the start or at the end of the run).
 #pragma once
+#include "common/contact_set.hpp"
 #include "common/trajectory.hpp"
 #include "dem/system.hpp"
 
 #include <limits>
+#include <span>
 #include <vector>
 
 namespace demlab::dem {
 
 class EpisodeTracker {
 public:
-    EpisodeTracker(int contacts, double dt, Result* out);
+    /// One track per pair, slot i = pairs[i] (the system's keys).
+    EpisodeTracker(std::span<const PairKey> pairs, double dt, Result* out);
 
     /// Before observing the pairs at a new step.
     void begin_step() { changed_ = false; }
-    bool active(int contact) const { return tracks_[static_cast<std::size_t>(contact)].active; }
+    bool active(int slot) const { return set_.state<Track>(slot).active; }
     /// Did any pair start or end at the step just observed?
     bool changed() const { return changed_; }
 
-    void observe(int contact, double t, PairObservation k, double force, bool active) {
-        Track& tr = tracks_[static_cast<std::size_t>(contact)];
+    void observe(int slot, double t, PairObservation k, double force, bool active) {
+        Track& tr = set_.state<Track>(slot);
         if (tr.closing) complete_close(tr, &k, active);
         if (tr.pending) {
             tr.next = k.overlap;
             tr.pending = false;
         }
-        if (active && !tr.active) open(tr, contact, t, k, force);
+        if (active && !tr.active) open(tr, set_.key(slot), t, k, force);
         if (active && k.overlap > tr.best) {
             tr.best = k.overlap;
             tr.best_t = t;
@@ -92,13 +95,13 @@ private:
         double close_t = nan, close_overlap = nan, close_rate = nan;
         double fallback_t = nan, fallback_rate = nan; // Hermite, if no free root
     };
-    void open(Track& tr, int contact, double t, PairObservation k, double force);
+    void open(Track& tr, const PairKey& pair, double t, PairObservation k, double force);
     void close(Track& tr, double t, PairObservation k, double force);
     void complete_close(Track& tr, const PairObservation* next, bool next_active);
     void end_episode(Track& tr, double t_sep, double rate);
     void set_max(Track& tr, Episode& ep);
 
-    std::vector<Track> tracks_;
+    ContactSet<Track> set_; // the pairs, one track each
     double dt_;
     Result* out_;
     bool changed_ = false;

@@ -96,11 +96,12 @@ Trajectory read_trajectory(const fs::path& file, const Scene& scene) {
     return tr;
 }
 
-int contact_index(const Scene& scene, const std::string& a, const std::string& b) {
+// The declared contact between the bodies (or body and wall) with these ids.
+int contact_of(const Scene& scene, const std::string& a, const std::string& b) {
     for (std::size_t i = 0; i < scene.contacts.size(); ++i) {
-        const Contact& c = scene.contacts[i];
-        const std::string& ia = scene.bodies[static_cast<std::size_t>(c.a)].id;
-        const std::string& ib = scene.id_b(c);
+        const PairKey k = scene.contacts[i].key();
+        const std::string& ia = scene.id_a(k);
+        const std::string& ib = scene.id_b(k);
         if ((ia == a && ib == b) || (ia == b && ib == a)) return static_cast<int>(i);
     }
     return -1;
@@ -142,12 +143,12 @@ Result read_result(const std::string& dir, const Scene& scene) {
             throw InputError(
                 fmt::format("{}: key '{}pair': expected [a, b] ({})", sfile, where, e.what()));
         }
-        const int idx = pair.size() == 2 ? contact_index(scene, pair[0], pair[1]) : -1;
+        const int idx = pair.size() == 2 ? contact_of(scene, pair[0], pair[1]) : -1;
         if (idx < 0)
             throw InputError(fmt::format("{}: contact pair {} is not a contact of {}", sfile,
                                          c.at("pair").dump(), scene.source));
         Episode e;
-        e.contact = idx;
+        e.pair = scene.contacts[static_cast<std::size_t>(idx)].key();
         result_json::read_episode_fields(c, e, sfile, where); // the Result codec's keys
         r.episodes.push_back(e);
     }

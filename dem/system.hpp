@@ -4,6 +4,7 @@
 // exactly that combination. No neighbour search (the scene names its
 // pairs), no virtual call and no branch for absent physics per contact.
 #pragma once
+#include "common/contact_set.hpp"
 #include "common/geometry.hpp"
 #include "common/laws.hpp"
 #include "common/scene.hpp"
@@ -100,8 +101,8 @@ template <class L, EndRule E, class G>
 struct PairList {
     struct Item {
         L law;
-        double m;    // effective mass
-        int contact; // index into Scene::contacts
+        double m; // effective mass
+        int slot; // the pair's slot in the contact set (keys[slot])
         G g;
     };
     std::vector<Item> items;
@@ -150,11 +151,11 @@ struct PairList {
             const bool touching = k.overlap > 0 && k.in_range;
             const PairObservation o{k.overlap, k.rate, k.in_range};
             if constexpr (E == EndRule::force) {
-                const bool need = touching || tracker.active(p.contact);
+                const bool need = touching || tracker.active(p.slot);
                 const double F = need ? p.law.force(k.overlap, k.rate, p.m) : 0.0;
-                tracker.observe(p.contact, t, o, F, touching && F > 0);
+                tracker.observe(p.slot, t, o, F, touching && F > 0);
             } else {
-                tracker.observe(p.contact, t, o, nan, touching);
+                tracker.observe(p.slot, t, o, nan, touching);
             }
         }
     }
@@ -215,7 +216,7 @@ struct System {
     Vec3 gravity = Vec3::Zero();
     std::vector<int> scene_index; // internal body index -> Scene::bodies index
     std::vector<std::string> ids; // internal order
-    int contacts = 0;             // declared pairs
+    std::vector<PairKey> keys;    // the contact set's pairs: slot -> pair (declared order)
     std::tuple<LawPairs<Ls>...> pairs;
     mutable long rhs_evals = 0;
     mutable long jacobian_evals = 0;

@@ -43,7 +43,7 @@ System<Ls...> build_system(const Scene& scene, State& state) {
         // Fixed bodies are immovable (the scene reader rejects a velocity).
         state.v[static_cast<std::size_t>(k)] = b.fixed() ? Vec3::Zero() : b.v;
     }
-    sys.contacts = static_cast<int>(scene.contacts.size());
+    sys.keys = declared_pairs(scene); // slot ci = Scene::contacts[ci]
     for (std::size_t ci = 0; ci < scene.contacts.size(); ++ci) {
         const Contact& c = scene.contacts[ci];
         const Body& A = scene.bodies.at(static_cast<std::size_t>(c.a));
@@ -56,7 +56,7 @@ System<Ls...> build_system(const Scene& scene, State& state) {
                     throw std::logic_error("dem::build_system: law type not in the kernel");
                 } else {
                     auto& lp = std::get<LawPairs<L>>(sys.pairs);
-                    const int contact = static_cast<int>(ci);
+                    const int slot = static_cast<int>(ci);
                     const bool force_end = law.end == EndRule::force;
                     if (c.b_is_wall) {
                         const Wall& w = scene.walls.at(static_cast<std::size_t>(c.b));
@@ -66,9 +66,9 @@ System<Ls...> build_system(const Scene& scene, State& state) {
                         WallGeometry g{a,       A.radius, detail::inverse_mass(A),
                                        w.point, w.normal, hw2};
                         if (force_end)
-                            lp.wall_force.items.push_back({law, c.m_eff, contact, g});
+                            lp.wall_force.items.push_back({law, c.m_eff, slot, g});
                         else
-                            lp.wall_overlap.items.push_back({law, c.m_eff, contact, g});
+                            lp.wall_overlap.items.push_back({law, c.m_eff, slot, g});
                     } else {
                         const Body& B = scene.bodies.at(static_cast<std::size_t>(c.b));
                         SphereGeometry g{a,
@@ -78,9 +78,9 @@ System<Ls...> build_system(const Scene& scene, State& state) {
                                          detail::inverse_mass(A),
                                          detail::inverse_mass(B)};
                         if (force_end)
-                            lp.sphere_force.items.push_back({law, c.m_eff, contact, g});
+                            lp.sphere_force.items.push_back({law, c.m_eff, slot, g});
                         else
-                            lp.sphere_overlap.items.push_back({law, c.m_eff, contact, g});
+                            lp.sphere_overlap.items.push_back({law, c.m_eff, slot, g});
                     }
                 }
             },

@@ -52,7 +52,7 @@ public:
                 const PairKin k = p.g.kin(s.x.data(), s.v.data());
                 if (!k.in_range) continue;
                 const TableStep r =
-                    lookups_[static_cast<std::size_t>(p.contact)]->step(k.overlap, k.rate, dt);
+                    lookups_[static_cast<std::size_t>(p.slot)]->step(k.overlap, k.rate, dt);
                 if (r.status == TableStep::ok) {
                     p.g.apply(dV_.data(), -p.m * r.inc.dv, k.n);
                     p.g.apply(dX_.data(), -p.m * r.inc.dx, k.n);

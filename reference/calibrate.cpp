@@ -12,6 +12,7 @@
 #include "common/closed_forms.hpp"
 #include "common/errors.hpp"
 #include "common/law_registry.hpp"
+#include "common/pair_values.hpp"
 #include "reference/run.hpp"
 
 #include <fmt/core.h>
@@ -105,8 +106,9 @@ SingleContact single_contact(const Law& law, double m, double v, const Options& 
     Contact c;
     c.b_is_wall = true;
     c.law = law;
-    c.m_eff = m;
-    c.r_eff = R;
+    const PairValues pv = pair_values(s, c.key());
+    c.m_eff = pv.m_eff;
+    c.r_eff = pv.r_eff;
     s.contacts.push_back(c);
     Hooks hooks;
     hooks.stop_at_first_separation = true;

@@ -358,7 +358,7 @@ std::string Model::in_contact() const {
     for (const Pair& p : pairs) {
         if (p.mode != Mode::contact) continue;
         if (!s.empty()) s += ", ";
-        s += scene_.bodies[p.a].id + "-" + scene_.id_b(scene_.contacts[p.contact]);
+        s += scene_.pair_name(p.key());
     }
     return s;
 }

@@ -55,11 +55,12 @@ struct Part {
 };
 
 struct Pair {
-    int contact = 0; // index into Scene::contacts
+    int contact = 0; // index into Scene::contacts (its law)
     int a = 0, b = 0;
     bool wall = false;
-    double R = 0;           // ra + rb, or ra against a wall
-    double m = 0;           // effective mass
+    PairKey key() const { return {a, b, wall}; } // how results name the pair
+    double R = 0;                                // ra + rb, or ra against a wall
+    double m = 0;                                // effective mass
     double force_scale = 0; // R / elastic(R): brings F to a length in the engagement
     EndRule end = EndRule::overlap;
     bool finite = false; // a wall with a finite half_width

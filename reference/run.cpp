@@ -105,7 +105,7 @@ Integrator& Run::integrator(bool bdf) {
 }
 
 void Run::event(double t, EventKind kind, int pair) {
-    res_.events.push_back({t, kind, model_.pairs[pair].contact});
+    res_.events.push_back({t, kind, model_.pairs[pair].key()});
     if (static_cast<long>(res_.events.size()) > opt_.max_events)
         sun::fail(NumericalKind::event_limit,
                   fmt::format("more than {} contact events (chattering?)", opt_.max_events),
@@ -123,8 +123,7 @@ void Run::set_tolerances() {
 }
 
 std::string Run::name(int i) const {
-    const Contact& c = scene_.contacts[model_.pairs[i].contact];
-    return scene_.bodies[c.a].id + "-" + scene_.id_b(c);
+    return scene_.pair_name(model_.pairs[i].key());
 }
 
 // A quantity the solver cannot deliver to the stated accuracy: an error
@@ -144,7 +143,7 @@ void Run::begin(int i, double t) {
     Pair& p = model_.pairs[i];
     const Kin k = model_.kinematics(i, y_.data());
     Episode e;
-    e.contact = p.contact;
+    e.pair = p.key();
     e.onset = t;
     e.impact_speed = k.v;
     p.episode = static_cast<int>(res_.episodes.size());

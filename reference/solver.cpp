@@ -77,7 +77,7 @@ ErrorEstimate estimate_error(const Scene& scene, const Options& opt, const Resul
     for (std::size_t k = 0; k < ne; ++k) {
         const Episode& p = result.episodes[k];
         const Episode& q = r.episodes[k];
-        if (p.contact != q.contact) e.episodes_match = false;
+        if (!(p.pair == q.pair)) e.episodes_match = false;
         keep_max(e.onset, p.onset, q.onset);
         keep_max(e.separation, p.separation, q.separation);
         keep_max(e.duration, p.duration(), q.duration(), std::abs(p.separation));

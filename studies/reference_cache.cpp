@@ -20,7 +20,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using Json = nlohmann::json;
-constexpr int cache_format = 2;
+constexpr int cache_format = 3;
 
 Json to_json(const CachedReference& d, const std::string& key) {
     Json cal = Json::array();

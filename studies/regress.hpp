@@ -48,7 +48,7 @@ struct Figure {
     double value = 0; // NaN when not measurable (written as null)
     double reference_error = 0;
     Band band{};
-    int contact = -1; // per-episode figures only
+    int contact = -1; // per-episode figures only: the pair's entry in Golden::contacts
     int episode = -1;
     double onset = 0; // reference onset time of the episode, s (for people)
 };

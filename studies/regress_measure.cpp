@@ -1,5 +1,6 @@
 // Regression cases: the reference (calibrated, with its own error
 // estimate), the engine run, and the figures scored from both.
+#include "common/contact_set.hpp"
 #include "common/errors.hpp"
 #include "common/law_registry.hpp"
 #include "common/score.hpp"
@@ -23,32 +24,28 @@ double rel(double a, double b) {
     return std::abs(a - b) / std::abs(b);
 }
 
-std::string pair_name(const Scene& s, int contact) {
-    const Contact& c = s.contacts.at(static_cast<std::size_t>(contact));
-    return s.bodies.at(static_cast<std::size_t>(c.a)).id + "-" + s.id_b(c);
-}
-
 // Per-episode figures of `a` against `b` (the more accurate one), one set
 // per episode of b: the k-th episode of a contact against the k-th of the
 // same contact, as common/score.cpp matches them.
 std::vector<Figure> episode_figures(const Scene& s, const Result& a, const Result& b) {
-    std::map<int, std::vector<const Episode*>> by_a;
+    std::map<PairKey, std::vector<const Episode*>> by_a;
     for (const Episode& e : a.episodes)
-        by_a[e.contact].push_back(&e);
-    std::map<int, int> seen;
+        by_a[e.pair].push_back(&e);
+    std::map<PairKey, int> seen;
     std::vector<Figure> out;
     for (const Episode& r : b.episodes) {
-        const int k = seen[r.contact]++;
-        const auto& list = by_a[r.contact];
+        const int k = seen[r.pair]++;
+        const auto& list = by_a[r.pair];
         const Episode* m =
             k < static_cast<int>(list.size()) ? list[static_cast<std::size_t>(k)] : nullptr;
-        const std::string base = fmt::format("{}#{}.", pair_name(s, r.contact), k);
+        const std::string base = fmt::format("{}#{}.", s.pair_name(r.pair), k);
+        const int record = contact_index(s, r.pair); // contact_records(s) has the same order
         auto add = [&](const char* what, double value) {
             Figure f;
             f.name = base + what;
             f.unit = "1";
             f.value = std::isfinite(value) ? value : nan;
-            f.contact = r.contact;
+            f.contact = record;
             f.episode = k;
             f.onset = r.onset;
             out.push_back(std::move(f));

@@ -3,6 +3,7 @@
 #include "common/closed_forms.hpp"
 #include "common/errors.hpp"
 #include "common/geometry.hpp"
+#include "common/pair_values.hpp"
 #include "dem/engine.hpp"
 #include "reference/table_cache.hpp"
 #include "studies/stability.hpp"
@@ -46,7 +47,6 @@ Scene collision_scene(const Collision& c) {
     Contact k;
     k.a = 0;
     k.law = c.law;
-    k.m_eff = effective_mass(c);
     if (c.mass_ratio == 0) {
         a.x = Vec3(0, c.radius + c.speed * t_i, 0);
         Wall w;
@@ -54,7 +54,6 @@ Scene collision_scene(const Collision& c) {
         s.walls.push_back(w);
         k.b = 0;
         k.b_is_wall = true;
-        k.r_eff = c.radius;
         s.bodies = {a};
     } else {
         a.x = Vec3(0, 2 * c.radius + c.speed * t_i, 0);
@@ -63,9 +62,11 @@ Scene collision_scene(const Collision& c) {
         b.radius = c.radius;
         b.mass = std::isinf(c.mass_ratio) ? infinite_mass : c.mass_ratio * c.m;
         k.b = 1;
-        k.r_eff = effective_radius(c.radius, c.radius);
         s.bodies = {a, b};
     }
+    const PairValues pv = pair_values(s, k.key());
+    k.m_eff = pv.m_eff;
+    k.r_eff = pv.r_eff;
     s.contacts = {k};
     return s;
 }

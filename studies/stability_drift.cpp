@@ -2,6 +2,7 @@
 // over many contacts, per method and for the reference solver.
 #include "common/closed_forms.hpp"
 #include "common/errors.hpp"
+#include "common/pair_values.hpp"
 #include "reference/solver.hpp"
 #include "studies/stability.hpp"
 #include "studies/sweep.hpp"
@@ -60,8 +61,9 @@ Scene bouncing_ball(long contacts) {
     Contact c;
     c.law = law;
     c.b_is_wall = true;
-    c.m_eff = m;
-    c.r_eff = r;
+    const PairValues pv = pair_values(s, c.key());
+    c.m_eff = pv.m_eff;
+    c.r_eff = pv.r_eff;
     s.contacts = {c};
     return s;
 }

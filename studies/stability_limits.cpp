@@ -1,6 +1,7 @@
 // Largest stable step per method: a ladder scan over a = t_c/dt and a
 // bisection at the lowest stable rung (studies/stability.hpp).
 #include "common/errors.hpp"
+#include "common/pair_values.hpp"
 #include "dem/engine.hpp"
 #include "studies/stability.hpp"
 
@@ -39,8 +40,9 @@ Scene oscillator_scene(const Oscillator& o) {
     Contact c;
     c.law = Linear{k_osc, 2 * o.zeta * std::sqrt(m * k_osc), EndRule::overlap};
     c.b_is_wall = true;
-    c.m_eff = m;
-    c.r_eff = r;
+    const PairValues pv = pair_values(s, c.key());
+    c.m_eff = pv.m_eff;
+    c.r_eff = pv.r_eff;
     s.contacts = {c};
     return s;
 }

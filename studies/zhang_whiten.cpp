@@ -249,16 +249,15 @@ std::vector<Run> plan_runs(int example, bool classic) {
     return runs;
 }
 
-double first_multiple_contact(const Scene& scene, const Result& ref) {
+double first_multiple_contact(const Result& ref) {
     double first = nan;
     const auto& eps = ref.episodes;
     auto bodies_of = [&](const Episode& e) {
-        const Contact& c = scene.contacts.at(static_cast<std::size_t>(e.contact));
-        return std::pair<int, int>{c.a, c.b_is_wall ? -1 : c.b};
+        return std::pair<int, int>{e.pair.a, e.pair.wall ? -1 : e.pair.b};
     };
     for (std::size_t i = 0; i < eps.size(); ++i)
         for (std::size_t j = i + 1; j < eps.size(); ++j) {
-            if (eps[i].contact == eps[j].contact) continue;
+            if (eps[i].pair == eps[j].pair) continue;
             const auto [a1, b1] = bodies_of(eps[i]);
             const auto [a2, b2] = bodies_of(eps[j]);
             const bool share = a1 == a2 || a1 == b2 || (b1 >= 0 && (b1 == a2 || b1 == b2));
@@ -300,7 +299,7 @@ StudyResult run_study(const Options& opt) {
         const double t0 = now();
         ex.reference = reference::solve(ex.scene, reference::Options{});
         ex.reference_wall_s = now() - t0;
-        ex.t_multiple = first_multiple_contact(ex.scene, ex.reference);
+        ex.t_multiple = first_multiple_contact(ex.reference);
         sensitivity(ex);
         ex.runs = plan_runs(n, opt.classic);
         std::size_t k = 0;

@@ -98,7 +98,7 @@ struct StudyResult {
 std::vector<Run> plan_runs(int example, bool classic);
 
 /// The first time one body has two contacts open at once (NaN: never).
-double first_multiple_contact(const Scene& scene, const Result& ref);
+double first_multiple_contact(const Result& ref);
 
 /// Max over bodies of |x - x_ref| per sample of `run` (reference interpolated).
 std::vector<double> error_series(const Result& run, const Result& ref);

@@ -51,9 +51,9 @@ TEST_CASE("output: write_result writes three files, NaN as null, no temp left") 
     r.trajectory.ids = {"A", "B"};
     r.trajectory.push(0, {Vec3::Zero(), Vec3::Zero()}, {Vec3::Zero(), Vec3::Zero()});
     Episode e;
-    e.contact = 0, e.onset = 0.5, e.max_overlap = 1e-3; // still open: separation NaN
+    e.pair = s.contacts[0].key(), e.onset = 0.5, e.max_overlap = 1e-3; // still open: separation NaN
     r.episodes = {e};
-    r.events = {{0.5, EventKind::onset, 0}};
+    r.events = {{0.5, EventKind::onset, e.pair}};
     fs::path dir = fs::temp_directory_path() / "demlab-test-output";
     fs::remove_all(dir);
     write_result(dir.string(), s, r, summary_json(s, r));

@@ -48,17 +48,17 @@ Result full_result() {
                {Vec3(any_double(), any_double(), demlab::nan),
                 Vec3(hard[s + 2], any_double(), 1e300)});
     Episode open;
-    open.contact = 1;
+    open.pair = {2, 0, true};
     open.onset = 0.125 + 1e-17;
     open.max_overlap = any_double();
     open.t_max_overlap = 1.0 / 7;
     open.impact_speed = 3.0;
-    Episode closed{0, 0.1, 0.2000000000000001, 1e-9 / 3, 0.15, 2.5, 1.25, inf};
+    Episode closed{{1, 0, false}, 0.1, 0.2000000000000001, 1e-9 / 3, 0.15, 2.5, 1.25, inf};
     r.episodes = {closed, open};
-    r.events = {{0.1, EventKind::onset, 0},
-                {0.15, EventKind::max_overlap, 0},
-                {0.2000000000000001, EventKind::separation, 0},
-                {0.125 + 1e-17, EventKind::onset, 1}};
+    r.events = {{0.1, EventKind::onset, closed.pair},
+                {0.15, EventKind::max_overlap, closed.pair},
+                {0.2000000000000001, EventKind::separation, closed.pair},
+                {0.125 + 1e-17, EventKind::onset, open.pair}};
     r.cost = {.wall_s = 0.0123456789012345678,
               .steps = 123456789012L,
               .force_evals = 2345678901234L,
@@ -86,7 +86,7 @@ void require_equal(const Result& a, const Result& b) {
     for (std::size_t i = 0; i < a.episodes.size(); ++i) {
         const Episode &e = a.episodes[i], &f = b.episodes[i];
         INFO("episode " << i);
-        CHECK(e.contact == f.contact);
+        CHECK((e.pair.a == f.pair.a && e.pair.b == f.pair.b && e.pair.wall == f.pair.wall));
         CHECK(same(e.onset, f.onset));
         CHECK(same(e.separation, f.separation));
         CHECK(same(e.max_overlap, f.max_overlap));
@@ -99,7 +99,8 @@ void require_equal(const Result& a, const Result& b) {
     for (std::size_t i = 0; i < a.events.size(); ++i) {
         CHECK(same(a.events[i].t, b.events[i].t));
         CHECK(a.events[i].kind == b.events[i].kind);
-        CHECK(a.events[i].contact == b.events[i].contact);
+        const PairKey &p = a.events[i].pair, &q = b.events[i].pair;
+        CHECK((p.a == q.a && p.b == q.b && p.wall == q.wall));
     }
     CHECK(same(a.cost.wall_s, b.cost.wall_s));
     CHECK(a.cost.steps == b.cost.steps);
@@ -145,7 +146,10 @@ TEST_CASE("result_json: a missing or garbled entry is an InputError naming the f
         {"/cost/steps", false, "cost.steps"},
         {"/episodes/1/restitution", true, "episodes[1].restitution"},
         {"/episodes/0/onset", false, "episodes[0].onset"},
-        {"/episodes/0/contact", false, "episodes[0].contact"},
+        {"/episodes/0/pair", true, "episodes[0].pair"},
+        {"/episodes/0/pair/a", false, "episodes[0].pair.a"},
+        {"/episodes/1/pair/wall", false, "episodes[1].pair.wall"},
+        {"/events/0/pair/b", true, "events[0].pair.b"},
         {"/events/2/kind", false, "events[2].kind"},
         {"/events/3/t", true, "events[3].t"},
         {"/trajectory/t", true, "trajectory.t"},

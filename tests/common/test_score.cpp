@@ -59,7 +59,8 @@ TEST_CASE("score: episodes are matched per contact in order") {
         sampled([](double) { return 0.0; }, [](double) { return 0.0; }, 1, 1);
     auto ep = [](int c, double on, double off, double xmax, double e) {
         Episode x;
-        x.contact = c, x.onset = on, x.separation = off, x.max_overlap = xmax, x.restitution = e;
+        x.pair = {0, c + 1, false}, x.onset = on, x.separation = off, x.max_overlap = xmax,
+        x.restitution = e;
         return x;
     };
     ref.episodes = {ep(0, 1, 2, 1e-3, 0.8), ep(1, 1.5, 2.5, 2e-3, 0.5), ep(0, 3, 4, 1e-3, 0.8)};

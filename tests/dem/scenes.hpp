@@ -1,7 +1,7 @@
 // Scenes built in code for the engine tests, with their exact solutions.
 #pragma once
 #include "common/closed_forms.hpp"
-#include "common/geometry.hpp"
+#include "common/pair_values.hpp"
 #include "common/scene.hpp"
 
 #include <cmath>
@@ -34,8 +34,9 @@ inline Contact wall_contact(const Scene& s, int body, int wall, Law law) {
     c.b = wall;
     c.b_is_wall = true;
     c.law = law;
-    c.m_eff = s.bodies[static_cast<std::size_t>(body)].mass;
-    c.r_eff = s.bodies[static_cast<std::size_t>(body)].radius;
+    const PairValues pv = pair_values(s, c.key());
+    c.m_eff = pv.m_eff;
+    c.r_eff = pv.r_eff;
     return c;
 }
 
@@ -44,10 +45,9 @@ inline Contact body_contact(const Scene& s, int a, int b, Law law) {
     c.a = a;
     c.b = b;
     c.law = law;
-    const Body& A = s.bodies[static_cast<std::size_t>(a)];
-    const Body& B = s.bodies[static_cast<std::size_t>(b)];
-    c.m_eff = effective_mass(A.mass, B.mass);
-    c.r_eff = effective_radius(A.radius, B.radius);
+    const PairValues pv = pair_values(s, c.key());
+    c.m_eff = pv.m_eff;
+    c.r_eff = pv.r_eff;
     return c;
 }
 

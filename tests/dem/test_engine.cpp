@@ -132,7 +132,7 @@ TEST_CASE("a wall's half_width limits where it touches") {
     const Result r = dem::run(s, opt);
     REQUIRE(!r.episodes.empty());
     for (const auto& e : r.episodes)
-        CHECK(e.contact == 1);
+        CHECK(e.pair == PairKey{1, 0, true}); // B on the floor, never A
     const auto last = r.trajectory.samples() - 1;
     CHECK(r.trajectory.pos(last, 0).y() == Approx(3.0 - 0.5 * 9.8 * 4.0).epsilon(1e-9));
 }

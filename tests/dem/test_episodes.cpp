@@ -20,7 +20,7 @@ TEST_CASE("elastic Hertz impact: episode against the closed forms") {
     const Result r = dem::run(scene, opt);
     REQUIRE(r.episodes.size() == 1);
     const Episode& e = r.episodes[0];
-    CHECK(e.contact == 0);
+    CHECK(e.pair == scene.contacts[0].key());
     CHECK(e.onset == Approx(d.t_impact()).epsilon(1e-9));
     CHECK(e.duration() == Approx(d.t_c()).epsilon(1e-6));
     CHECK(e.max_overlap == Approx(d.x_max()).epsilon(1e-7));

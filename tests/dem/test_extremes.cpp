@@ -200,7 +200,7 @@ TEST_CASE("extremes: a body of mass ratio 1e20 behaves as the wall") {
     const Law law = PowerLaw{d.k, 1.5, EndRule::overlap};
     Scene heavy = d.scene(law, d.t_impact() + 1.5 * d.t_c());
     heavy.bodies[1].mass = 1e20 * d.mp();
-    heavy.contacts[0].m_eff = effective_mass(d.mp(), heavy.bodies[1].mass);
+    heavy.contacts[0].m_eff = pair_values(heavy, heavy.contacts[0].key()).m_eff;
     const Scene fixed = d.scene(law, heavy.end_time);
     for (const char* m : {"verlet", "rk4", "bd2", "gear"}) {
         const Result a = run(heavy, m, d.t_c() / 50), b = run(fixed, m, d.t_c() / 50);

@@ -1,6 +1,6 @@
 // Scenes built in code for the reference-solver tests (no files needed).
 #pragma once
-#include "common/geometry.hpp"
+#include "common/pair_values.hpp"
 #include "common/scene.hpp"
 
 #include <numbers>
@@ -38,8 +38,9 @@ inline Scene ball_on_wall(const Law& law, double m, double r, double v, double g
     c.b = 0;
     c.b_is_wall = true;
     c.law = law;
-    c.m_eff = m;
-    c.r_eff = r;
+    const PairValues pv = pair_values(s, c.key());
+    c.m_eff = pv.m_eff;
+    c.r_eff = pv.r_eff;
     s.contacts.push_back(c);
     return s;
 }
@@ -69,8 +70,9 @@ inline Scene two_spheres(const Law& law, double m, double rp, double rq, double 
     c.a = 0;
     c.b = 1;
     c.law = law;
-    c.m_eff = effective_mass(p.mass, q.mass);
-    c.r_eff = effective_radius(p.radius, q.radius);
+    const PairValues pv = pair_values(s, c.key());
+    c.m_eff = pv.m_eff;
+    c.r_eff = pv.r_eff;
     s.contacts.push_back(c);
     return s;
 }

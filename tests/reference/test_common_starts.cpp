@@ -31,16 +31,16 @@ Scene scene(const std::string& name) {
 void check_events(const Result& r) {
     for (std::size_t i = 1; i < r.events.size(); ++i)
         CHECK(r.events[i - 1].t <= r.events[i].t);
-    std::map<int, EventKind> last;
+    std::map<PairKey, EventKind> last;
     for (const Event& e : r.events) {
-        const auto it = last.find(e.contact);
+        const auto it = last.find(e.pair);
         const EventKind expected = it == last.end()                       ? EventKind::onset
                                    : it->second == EventKind::onset       ? EventKind::max_overlap
                                    : it->second == EventKind::max_overlap ? EventKind::separation
                                                                           : EventKind::onset;
-        CAPTURE(e.t, e.contact, to_string(e.kind));
+        CAPTURE(e.t, e.pair.a, e.pair.b, to_string(e.kind));
         CHECK(e.kind == expected);
-        last[e.contact] = e.kind;
+        last[e.pair] = e.kind;
     }
     for (const Episode& e : r.episodes) {
         CHECK(e.onset <= e.t_max_overlap);
@@ -48,25 +48,24 @@ void check_events(const Result& r) {
     }
 }
 
-std::vector<Episode> of_contact(const Result& r, int c) {
+std::vector<Episode> of_contact(const Result& r, const PairKey& c) {
     std::vector<Episode> v;
     for (const Episode& e : r.episodes)
-        if (e.contact == c) v.push_back(e);
+        if (e.pair == c) v.push_back(e);
     return v;
 }
 
-int contact_index(const Scene& s, const std::string& a, const std::string& b) {
-    for (std::size_t i = 0; i < s.contacts.size(); ++i)
-        if (s.bodies[s.contacts[i].a].id == a && s.id_b(s.contacts[i]) == b)
-            return static_cast<int>(i);
+PairKey contact_index(const Scene& s, const std::string& a, const std::string& b) {
+    for (const Contact& c : s.contacts)
+        if (s.id_a(c.key()) == a && s.id_b(c.key()) == b) return c.key();
     FAIL("no contact " << a << "-" << b);
-    return -1;
+    return {};
 }
 
 // Episodes of two contacts that the scene's symmetry makes equal: equal
 // counts, and times and overlaps equal to the solver's accuracy (the
 // columns see bitwise equal forces, so in fact equal to rounding).
-void check_same(const Result& r, int c1, int c2, double tc) {
+void check_same(const Result& r, const PairKey& c1, const PairKey& c2, double tc) {
     const auto a = of_contact(r, c1), b = of_contact(r, c2);
     REQUIRE(a.size() == b.size());
     for (std::size_t i = 0; i < a.size(); ++i) {
@@ -107,14 +106,14 @@ TEST_CASE("common starts: a 3x3 lattice released from rest above a floor") {
     const double tc = 1e-3; // order of the Hertz contacts here (k 1e6, m 0.01, ~1 m/s)
     for (const char* row : {"0", "1"}) {
         const std::string up = row == std::string("0") ? "1" : "2";
-        const int c0 = contact_index(s, std::string("b0") + row + "0", "b0" + up + "0");
+        const PairKey c0 = contact_index(s, std::string("b0") + row + "0", "b0" + up + "0");
         for (const char* col : {"1", "2"})
             check_same(r, c0,
                        contact_index(s, std::string("b") + col + row + "0",
                                      std::string("b") + col + up + "0"),
                        tc);
     }
-    const int f0 = contact_index(s, "b000", "floor");
+    const PairKey f0 = contact_index(s, "b000", "floor");
     REQUIRE_FALSE(of_contact(r, f0).empty());
     check_same(r, f0, contact_index(s, "b100", "floor"), tc);
     check_same(r, f0, contact_index(s, "b200", "floor"), tc);
@@ -133,7 +132,7 @@ TEST_CASE("common starts: a 2x2x2 lattice released from rest above a floor") {
     const Scene s = scene("lattice_2x2x2");
     const Result r = reference::solve(s, reference::Options{});
     check_events(r);
-    const int f0 = contact_index(s, "b000", "floor");
+    const PairKey f0 = contact_index(s, "b000", "floor");
     for (const char* b : {"b100", "b001", "b101"})
         check_same(r, f0, contact_index(s, b, "floor"), 1e-3);
     const Result e = verlet(s, 1e-6);
@@ -145,9 +144,9 @@ TEST_CASE("common starts: two bodies in lockstep with a contact declared between
     const Scene s = scene("lockstep_pair");
     const Result r = reference::solve(s, reference::Options{});
     check_events(r);
-    const int ab = contact_index(s, "A", "B");
+    const PairKey ab = contact_index(s, "A", "B");
     CHECK(of_contact(r, ab).empty()); // they never touch
-    const int a = contact_index(s, "A", "floor"), b = contact_index(s, "B", "floor");
+    const PairKey a = contact_index(s, "A", "floor"), b = contact_index(s, "B", "floor");
     REQUIRE(of_contact(r, a).size() == 1);
     check_same(r, a, b, 1e-3);
     const Result e = verlet(s, 1e-6);
@@ -166,7 +165,7 @@ TEST_CASE("common starts: a resting stack released exactly touching") {
     const Result r = reference::solve(s, reference::Options{}, &rep);
     check_events(r);
     CHECK(rep.diagnostics.guarded_boundaries >= 1);
-    const int up = contact_index(s, "low", "high");
+    const PairKey up = contact_index(s, "low", "high");
     const auto eps_up = of_contact(r, up);
     REQUIRE_FALSE(eps_up.empty());
     // The overlap grows like t^3.5 at first (below 1e-16 m for ~1e-5 s):

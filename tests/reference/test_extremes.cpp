@@ -226,7 +226,7 @@ TEST_CASE("reference at extremes: mass ratio 1e20 is the wall (and the immovable
     for (double ratio : {1e20, infinite_mass}) {
         Scene s = test::two_spheres(law, m, r, r, v, gap, gap / v + 1.5 * tc, tc / 4);
         s.bodies[1].mass = ratio * m;
-        s.contacts[0].m_eff = effective_mass(m, s.bodies[1].mass);
+        s.contacts[0].m_eff = pair_values(s, s.contacts[0].key()).m_eff;
         const Result res = reference::solve(s, reference::Options{});
         REQUIRE(res.episodes.size() == 1);
         const Episode& e = res.episodes[0];

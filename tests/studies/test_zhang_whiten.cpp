@@ -93,7 +93,7 @@ TEST_CASE("Zhang-Whiten example 2: the table method at dt 0.001 stays in +-0.04 
           "[zhang-whiten]") {
     const Scene s = example(2);
     const Result ref = reference::solve(s, reference::Options{});
-    const double t_multi = zw::first_multiple_contact(s, ref);
+    const double t_multi = zw::first_multiple_contact(ref);
     REQUIRE(std::isfinite(t_multi));
     CHECK(t_multi > 6.0); // "near the end" of the 8 s run: measured 6.435 s
     const Result r = table_run(s, "table", 0.001, 1e-3);
@@ -104,17 +104,10 @@ TEST_CASE("Zhang-Whiten example 2: the table method at dt 0.001 stays in +-0.04 
 }
 
 TEST_CASE("first_multiple_contact finds two open contacts sharing a body", "[zhang-whiten]") {
-    Scene s;
-    s.bodies.resize(3);
-    s.walls.resize(1);
-    Contact ab, bw, cw;
-    ab.a = 0, ab.b = 1;
-    bw.a = 1, bw.b = 0, bw.b_is_wall = true;
-    cw.a = 2, cw.b = 0, cw.b_is_wall = true;
-    s.contacts = {ab, bw, cw};
-    auto ep = [](int c, double on, double off) {
+    const PairKey pairs[] = {{0, 1, false}, {1, 0, true}, {2, 0, true}}; // A-B, B-wall, C-wall
+    auto ep = [&](int c, double on, double off) {
         Episode e;
-        e.contact = c;
+        e.pair = pairs[c];
         e.onset = on;
         e.separation = off;
         return e;
@@ -122,14 +115,14 @@ TEST_CASE("first_multiple_contact finds two open contacts sharing a body", "[zha
     Result r;
     // B on the wall [1, 2]; A-B [3, 4]: apart. C on the wall [1.5, 5]: shares no body with B.
     r.episodes = {ep(1, 1, 2), ep(0, 3, 4), ep(2, 1.5, 5)};
-    CHECK(std::isnan(zw::first_multiple_contact(s, r)));
+    CHECK(std::isnan(zw::first_multiple_contact(r)));
     // B on the wall again [3.5, 6] while A-B is open (3 .. 4): first at 3.5.
     r.episodes.push_back(ep(1, 3.5, 6));
-    CHECK(zw::first_multiple_contact(s, r) == 3.5);
+    CHECK(zw::first_multiple_contact(r) == 3.5);
     // An episode still open at the end (separation NaN) counts as open.
     r.episodes.push_back(ep(0, 2.5, demlab::nan));
     r.episodes.push_back(ep(1, 2.75, 2.8));
-    CHECK(zw::first_multiple_contact(s, r) == 2.75);
+    CHECK(zw::first_multiple_contact(r) == 2.75);
 }
 
 TEST_CASE("The study plans the paper's runs on both examples", "[zhang-whiten]") {

@@ -1,0 +1,94 @@
+// Scenes built in code, resolved as the reader resolves a file
+// (scene_builder.hpp, scene_detail.hpp).
+#include "common/scene_builder.hpp"
+
+#include "common/errors.hpp"
+#include "common/scene_detail.hpp"
+
+#include <fmt/core.h>
+
+#include <utility>
+
+namespace demlab {
+
+SceneBuilder::SceneBuilder(std::string name, int dimension) {
+    scene_.source = fmt::format("{} (built in code)", name);
+    scene_.name = std::move(name);
+    scene_.dimension = dimension;
+}
+
+SceneBuilder& SceneBuilder::source(std::string text) {
+    scene_.source = std::move(text);
+    return *this;
+}
+
+SceneBuilder& SceneBuilder::end_time(double t) {
+    scene_.end_time = t;
+    return *this;
+}
+
+SceneBuilder& SceneBuilder::sample_dt(double dt) {
+    scene_.sample_dt = dt;
+    return *this;
+}
+
+SceneBuilder& SceneBuilder::gravity(const Vec3& g) {
+    scene_.gravity = g;
+    return *this;
+}
+
+SceneBuilder& SceneBuilder::body(std::string id, double mass, double radius, const Vec3& x,
+                                 const Vec3& v) {
+    Body b;
+    b.id = std::move(id);
+    b.mass = mass;
+    b.radius = radius;
+    b.x = x;
+    b.v = v;
+    scene_.bodies.push_back(std::move(b));
+    return *this;
+}
+
+SceneBuilder& SceneBuilder::wall(std::string id, const Vec3& point, const Vec3& normal,
+                                 double half_width) {
+    Wall w;
+    w.id = std::move(id);
+    w.point = point;
+    w.normal = normal;
+    w.half_width = half_width;
+    scene_.walls.push_back(std::move(w));
+    return *this;
+}
+
+SceneBuilder& SceneBuilder::contact(std::string a, std::string b, const Law& law) {
+    contacts_.push_back({std::move(a), std::move(b), law, {}, {}});
+    return *this;
+}
+
+SceneBuilder& SceneBuilder::target(double restitution, std::optional<double> speed) {
+    if (contacts_.empty())
+        throw InputError(fmt::format("{}: target restitution before any contact", scene_.source));
+    contacts_.back().restitution = restitution;
+    contacts_.back().speed = speed;
+    return *this;
+}
+
+Scene SceneBuilder::build() const {
+    scene_detail::Draft d;
+    d.scene = scene_;
+    d.body_line.assign(scene_.bodies.size(), 0);
+    d.wall_line.assign(scene_.walls.size(), 0);
+    for (const Pending& p : contacts_) {
+        scene_detail::ContactDecl c;
+        c.context = fmt::format("[[contact]] {}-{}", p.a, p.b);
+        c.pair = std::pair{p.a, p.b};
+        c.law = p.law;
+        c.target_restitution = p.restitution;
+        c.calibration_speed = p.speed;
+        d.contacts.push_back(std::move(c));
+    }
+    scene_detail::resolve(d);
+    return std::move(d.scene);
+}
+
+} // namespace demlab

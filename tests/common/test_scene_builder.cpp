@@ -1,0 +1,102 @@
+// Scenes built in code (common/scene_builder.hpp) go through the reader's
+// resolution: the same contacts, keys and derived values as the same scene
+// written as a file, and the same refusals.
+#include "common/errors.hpp"
+#include "common/scene.hpp"
+#include "common/scene_builder.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <string>
+
+using namespace demlab;
+
+namespace {
+const char* file = R"(
+[scene]
+dimension = 2
+end_time = 1.0
+sample_interval = 0.01
+gravity = [0.0, -9.8]
+
+[[body]]
+id = "A"
+mass = 4.0
+radius = 0.1
+position = [0.0, 1.0]
+velocity = [0.0, -1.0]
+
+[[body]]
+id = "B"
+mass = 40.0
+radius = 0.5
+position = [0.0, 2.0]
+
+[[wall]]
+id = "floor"
+point = [0.0, 0.0]
+normal = [0.0, 1.0]
+
+[[contact]]
+pair = ["B", "A"]
+law = "linear"
+k = 1000.0
+c = 2.0
+
+[[contact]]
+pair = ["floor", "A"]
+law = "linear"
+k = 1000.0
+c = 2.0
+)";
+
+Scene built() {
+    const Law law = Linear{1000.0, 2.0, EndRule::overlap};
+    return SceneBuilder("mem", 2)
+        .end_time(1.0)
+        .sample_dt(0.01)
+        .gravity(Vec3(0, -9.8, 0))
+        .body("A", 4.0, 0.1, Vec3(0, 1, 0), Vec3(0, -1, 0))
+        .body("B", 40.0, 0.5, Vec3(0, 2, 0))
+        .wall("floor", Vec3::Zero(), Vec3::UnitY())
+        .contact("B", "A", law)
+        .contact("floor", "A", law)
+        .build();
+}
+} // namespace
+
+TEST_CASE("A built scene resolves its contacts as the reader does", "[scene-builder]") {
+    const Scene a = built(), b = parse_scene(file, "mem.toml");
+    REQUIRE(a.contacts.size() == b.contacts.size());
+    for (std::size_t i = 0; i < a.contacts.size(); ++i) {
+        const Contact &x = a.contacts[i], &y = b.contacts[i];
+        CAPTURE(i);
+        CHECK((x.a == y.a && x.b == y.b && x.b_is_wall == y.b_is_wall)); // orientation too
+        CHECK(x.m_eff == y.m_eff); // derived in one place: bitwise equal
+        CHECK(x.r_eff == y.r_eff);
+        CHECK(law_name(x.law) == law_name(y.law));
+    }
+    CHECK(a.pair_name(a.contacts[0].key()) == "B-A");
+    CHECK(a.pair_name(a.contacts[1].key()) == "A-floor"); // body first against a wall
+    CHECK(a.contacts[0].m_eff == Approx(4.0 * 40.0 / 44.0));
+    CHECK(a.contacts[1].m_eff == 4.0);
+    CHECK(a.source == "mem (built in code)");
+}
+
+TEST_CASE("A built scene is refused where the file would be", "[scene-builder]") {
+    const Law law = Linear{1000.0, 0.0, EndRule::overlap};
+    auto base = [] {
+        return SceneBuilder("bad", 2)
+            .end_time(1)
+            .sample_dt(0.1)
+            .body("A", 1, 0.1, Vec3(0, 1, 0))
+            .body("B", 1, 0.1, Vec3(0, 1.15, 0)); // overlaps A by 0.05
+    };
+    CHECK_THROWS_WITH(base().build(), Catch::Contains("bad (built in code)") &&
+                                          Catch::Contains("overlaps body \"A\""));
+    CHECK_NOTHROW(base().contact("A", "B", law).build());
+    CHECK_THROWS_WITH(base().contact("A", "B", law).contact("B", "A", law).build(),
+                      Catch::Contains("declared twice"));
+    CHECK_THROWS_WITH(base().contact("A", "C", law).build(), Catch::Contains("unknown id \"C\""));
+    CHECK_THROWS_AS(base().target(0.5), InputError); // no contact yet
+}
