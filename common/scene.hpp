@@ -5,6 +5,7 @@
 #include "common/pair_key.hpp"
 #include "common/vec.hpp"
 
+#include <array>
 #include <limits>
 #include <optional>
 #include <string>
@@ -21,6 +22,7 @@ struct Body {
     double radius = 0; // m
     Vec3 x = Vec3::Zero();
     Vec3 v = Vec3::Zero();
+    int group = -1; // index into Scene::groups; -1: none ([[body]] without a group)
     bool fixed() const { return mass == infinite_mass; }
 };
 
@@ -49,6 +51,38 @@ struct Contact {
     PairKey key() const { return {a, b, b_is_wall}; }
 };
 
+/// The domain of a many-body scene (`[scene] box`, `periodic`): an
+/// axis-aligned box; on a periodic axis a body leaving one face enters at
+/// the other and pairs interact through the nearest image. A non-periodic
+/// axis needs walls to hold the bodies in: a body leaving it is a numerical
+/// failure.
+struct Box {
+    Vec3 min = Vec3::Zero();
+    Vec3 max = Vec3::Zero();
+    std::array<bool, 3> periodic{false, false, false};
+    bool any_periodic() const { return periodic[0] || periodic[1] || periodic[2]; }
+};
+
+/// A contact rule resolved by detection rather than expanded into pairs
+/// (scenes with `[[fill]]` blocks): every pair of bodies of the given groups
+/// that comes within range, or every body near one wall, with one law.
+struct ContactRule {
+    enum class Kind { body_pairs, bodies_with_wall };
+    Kind kind = Kind::body_pairs;
+    int group_a = -1; // Scene::groups index of one side; -1: any body
+    int group_b = -1; // of the other side (body_pairs only); -1: any body
+    int wall = -1;    // Scene::walls index (bodies_with_wall)
+    Law law;
+    std::optional<double> target_restitution{};
+    std::optional<double> calibration_speed{};
+    std::string where; // how messages name it: "FILE:LINE: [[contact]] rule \"...\""
+    /// True when the rule covers bodies of groups ga and gb (either way round).
+    bool covers(int ga, int gb) const {
+        const auto in = [](int want, int g) { return want < 0 || want == g; };
+        return (in(group_a, ga) && in(group_b, gb)) || (in(group_a, gb) && in(group_b, ga));
+    }
+};
+
 struct Scene {
     std::string name;   // from [scene] name, or the file stem
     std::string source; // file path as given (for messages)
@@ -60,6 +94,13 @@ struct Scene {
     std::vector<Body> bodies;
     std::vector<Wall> walls;
     std::vector<Contact> contacts;
+    // Many bodies (design.md, "Many bodies"). A scene with `[[fill]]` blocks
+    // has `detected` set: its contacts are all rules that stay rules (a
+    // neighbour search finds the pairs) and `contacts` is empty.
+    std::optional<Box> box;
+    std::vector<std::string> groups; // group names, referenced by Body::group
+    std::vector<ContactRule> rules;  // detected rules (only when `detected`)
+    bool detected = false;
 
     const std::string& id_b(const Contact& c) const { return id_b(c.key()); }
     const std::string& id_a(const PairKey& k) const {
