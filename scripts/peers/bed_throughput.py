@@ -1,0 +1,279 @@
+#!/usr/bin/env python3
+"""Many-body throughput of LIGGGHTS (and demlab when it runs the scene) on a settled bed.
+
+The scene (scripts/peers/bed_scene.py, docs/peers.md "Settled bed
+throughput"): N spheres of radius 1 mm on demlab's lattice fill, about 10
+layers deep in a box periodic in x and y, on a floor, damped Hertz
+(restitution 0.9, frictionless), dt = t_c/50 of a sphere pair at 1 m/s.
+
+Per N: one LIGGGHTS run settles the lattice for --settle seconds (not timed;
+it ends with write_data), then --repeat runs restart from that state and run
+--steps steps each (timed). From LIGGGHTS' own output it reads the loop time
+(particle-steps/s = N steps / loop time), the share of the `Neigh` row, the
+neighbour-list builds and `Memory usage per processor`; the peak RSS of each
+run comes from wait4(). Medians over the repeats. With --mpi K the timed
+phase also runs under `mpirun -np K`. With --demlab PATH it writes the same
+bed as a demlab scene ([[fill]] lattice, the same bodies bit for bit) and
+runs `demlab run SCENE --method verlet --dt DT --threads 1 --trajectory
+none` for the whole settle + timed span, reading cost.particle_steps_per_s
+from summary.json; when demlab refuses the scene, that is recorded and the
+run carries on.
+
+Writes OUT/liggghts_bed.csv and OUT/liggghts_bed.md (default OUT:
+out/peers-bed), and per N the bodies (bodies.csv at t = 0, settled.csv after
+settling), the LIGGGHTS inputs and outputs and the demlab scene. Standard
+library only. Exit 2 when LIGGGHTS is missing or a flag is bad.
+
+    scripts/peers/bed_throughput.py [--sizes 1000,10000] [--steps 5000] [--settle 0.05]
+        [--repeat 3] [--mpi 0] [--demlab PATH] [--liggghts PATH] [-o OUT]
+"""
+
+import argparse
+import csv
+import json
+import os
+import re
+import shutil
+import statistics
+import subprocess
+import sys
+
+sys.dont_write_bytecode = True  # no __pycache__ in the source tree
+import bed_scene as bs  # noqa: E402
+
+ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
+
+
+def die(msg):
+    print("bed_throughput: " + msg, file=sys.stderr)
+    sys.exit(2)
+
+
+def run(cmd, cwd, log):
+    """Run cmd with OMP_NUM_THREADS=1, stdout+stderr to cwd/log: (returncode, output, peak RSS MB)."""
+    env = dict(os.environ, OMP_NUM_THREADS="1")
+    with open(os.path.join(cwd, log), "w") as f:
+        p = subprocess.Popen(cmd, cwd=cwd, stdout=f, stderr=subprocess.STDOUT, env=env)
+        _, status, ru = os.wait4(p.pid, 0)
+    p.returncode = os.waitstatus_to_exitcode(status)
+    with open(os.path.join(cwd, log)) as f:
+        out = f.read()
+    return p.returncode, out, ru.ru_maxrss / 1024.0  # Linux: kB
+
+
+def liggghts(cmd, cwd, log):
+    rc, out, rss = run(cmd, cwd, log)
+    if rc != 0 or "ERROR" in out:
+        sys.exit("bed_throughput: LIGGGHTS failed (%d), see %s" % (rc, os.path.join(cwd, log)))
+    return out, rss
+
+
+def last_run(out):
+    """Figures of the last `run` in a LIGGGHTS output."""
+    loops = re.findall(r"Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) "
+                       r"atoms", out)
+    if not loops:
+        sys.exit("bed_throughput: no 'Loop time' line in the LIGGGHTS output")
+    loop, procs, steps, atoms = loops[-1]
+    tail = out[out.rfind("Loop time of"):]
+
+    def share(row):
+        m = re.search(r"^%s\s+time \(%%\) = [0-9.eE+-]+ \(([0-9.eE+-]+)\)" % row, tail, re.M)
+        return float(m.group(1)) if m else float("nan")
+
+    mem = re.findall(r"Memory usage per processor = ([0-9.eE+-]+) Mbytes", out)
+    builds = re.search(r"Neighbor list builds = (\d+)", tail)
+    dangerous = re.search(r"Dangerous builds = (\d+)", tail)
+    return {"loop_s": float(loop), "procs": int(procs), "steps": int(steps),
+            "atoms": int(atoms), "neigh_pct": share("Neigh"), "pair_pct": share("Pair"),
+            "comm_pct": share("Comm"), "other_pct": share("Other"),
+            "memory_mb": float(mem[-1]) if mem else float("nan"),
+            "builds": int(builds.group(1)) if builds else -1,
+            "dangerous": int(dangerous.group(1)) if dangerous else -1}
+
+
+def read_data_bodies(path):
+    """(x, y, z, vx, vy, vz) by atom id from a LIGGGHTS write_data file (atom_style granular)."""
+    pos, vel, sec = {}, {}, None
+    with open(path) as f:
+        for line in f:
+            w = line.split()
+            if len(w) == 1 and w[0] in ("Atoms", "Velocities"):
+                sec = w[0]
+            elif len(w) >= 7 and sec == "Atoms":
+                pos[int(w[0])] = tuple(float(v) for v in w[4:7])
+            elif len(w) >= 7 and sec == "Velocities":
+                vel[int(w[0])] = tuple(float(v) for v in w[1:4])
+    return [pos[i] + vel[i] for i in sorted(pos)]
+
+
+def settle_and_time(exe, d, lay, dt, settle_steps, steps, repeat, mpi):
+    n = len(lay["bodies"])
+    with open(os.path.join(d, "data.bed"), "w") as f:
+        f.write(bs.liggghts_data(lay))
+    bs.write_bodies_csv(os.path.join(d, "bodies.csv"), lay)
+    settle = bs.liggghts_script(dt, ["# settling, not timed", "run %d" % settle_steps,
+                                     "write_data settled.data"])
+    with open(os.path.join(d, "in.settle"), "w") as f:
+        f.write(settle)
+    out, _ = liggghts([exe, "-in", "in.settle", "-log", "none"], d, "settle.out")
+    s = last_run(out)
+    bs.write_bodies_csv(os.path.join(d, "settled.csv"),
+                        dict(lay, bodies=read_data_bodies(os.path.join(d, "settled.data"))))
+    timed = bs.liggghts_script(dt, ["run %d" % steps], data="settled.data")
+    with open(os.path.join(d, "in.timed"), "w") as f:
+        f.write(timed)
+    rows = []
+    for procs in [1] + ([mpi] if mpi > 1 else []):
+        runs = []
+        for k in range(repeat):
+            cmd = [exe, "-in", "in.timed", "-log", "none"]
+            if procs > 1:
+                cmd = ["mpirun", "--allow-run-as-root", "--oversubscribe", "-np", str(procs)] + cmd
+            load = os.getloadavg()
+            out, rss = liggghts(cmd, d, "timed-np%d-%d.out" % (procs, k))
+            r = last_run(out)
+            if r["atoms"] != n or r["procs"] != procs or r["steps"] != steps:
+                sys.exit("bed_throughput: %s: LIGGGHTS ran %d atoms on %d procs for %d steps"
+                         % (d, r["atoms"], r["procs"], r["steps"]))
+            r["rss_mb"], r["load1"] = rss, load[0]
+            runs.append(r)
+        med = lambda key: statistics.median(r[key] for r in runs)  # noqa: E731
+        loop = med("loop_s")
+        rows.append({
+            "code": "liggghts", "bodies": n, "procs": procs, "steps": steps, "dt": dt,
+            "repeats": repeat, "loop_s": loop, "particle_steps_per_s": n * steps / loop,
+            "particle_steps_per_s_per_core": n * steps / loop / procs,
+            "ns_per_particle_step": 1e9 * loop / (n * steps), "neigh_pct": med("neigh_pct"),
+            "pair_pct": med("pair_pct"), "other_pct": med("other_pct"),
+            "neighbour_builds": med("builds"), "dangerous_builds": max(r["dangerous"] for r in runs),
+            "memory_mb_per_proc": med("memory_mb"),
+            "memory_bytes_per_body": 1e6 * med("memory_mb") * procs / n,
+            "load1_min": min(r["load1"] for r in runs), "load1_max": max(r["load1"] for r in runs),
+            "settle_steps": settle_steps, "settle_loop_s": s["loop_s"],
+            "settle_particle_steps_per_s": n * settle_steps / s["loop_s"],
+            "settle_neigh_pct": s["neigh_pct"], "status": "ok"})
+        if procs == 1:  # wait4 sees mpirun, not its ranks
+            rows[-1]["peak_rss_mb"] = med("rss_mb")
+    return rows
+
+
+def demlab_side(exe, d, lay, dt, total_steps, repeat):
+    """demlab on the same bed (settle + timed span); a refusal is recorded, not fatal."""
+    scene = os.path.join(d, "settled_bed.toml")
+    with open(scene, "w") as f:
+        f.write(bs.demlab_scene(lay, dt, total_steps))
+    row = {"code": "demlab-verlet", "bodies": len(lay["bodies"]), "procs": 1,
+           "steps": total_steps, "dt": dt, "repeats": 0}
+    psps = []
+    for k in range(repeat):
+        cmd = [exe, "run", scene, "--method", "verlet", "--dt", repr(dt), "--threads", "1",
+               "--trajectory", "none", "-o", os.path.join(d, "demlab")]
+        rc, out, rss = run(cmd, d, "demlab-%d.out" % k)
+        if rc != 0:
+            msg = " / ".join(x.strip() for x in out.strip().splitlines()[:2])
+            row["status"] = "refused (exit %d): %s" % (rc, msg[:300].replace("|", "/"))
+            return row
+        with open(os.path.join(d, "demlab", "summary.json")) as f:
+            cost = json.load(f).get("cost", {})
+        if "particle_steps_per_s" not in cost:
+            row["status"] = "ran, but summary.json cost has no particle_steps_per_s"
+            return row
+        psps.append(cost["particle_steps_per_s"])
+        row["peak_rss_mb"] = rss
+    row.update({"repeats": repeat, "particle_steps_per_s": statistics.median(psps),
+                "particle_steps_per_s_per_core": statistics.median(psps),
+                "status": "ok"})
+    return row
+
+
+def write_outputs(out, cmd, rows, lays, dt):
+    keys = []
+    for r in rows:
+        keys += [k for k in r if k not in keys]
+    with open(os.path.join(out, "liggghts_bed.csv"), "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=keys, restval="")
+        w.writeheader()
+        w.writerows(rows)
+    f = lambda r, k, fmt: (fmt % r[k]) if k in r else "-"  # noqa: E731
+    L = ["# Settled bed throughput", "", "Command: `%s`" % cmd, "",
+         "dt = %.10g s (t_c/%d of a sphere pair at %g m/s); load average (1 min) at the "
+         "start of each timed run in the table." % (dt, bs.STEPS_PER_COLLISION, bs.IMPACT_SPEED),
+         "", "| N | layout | code | procs | steps | particle-steps/s | per core | "
+         "ns per particle-step | Neigh % | Pair % | builds | MB/proc (LIGGGHTS) | "
+         "bytes per body | peak RSS (MB) | load | settle: particle-steps/s | status |",
+         "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        lay = lays[r["bodies"]]
+        L.append("| %d | %dx%dx%d | %s | %d | %d | %s | %s | %s | %s | %s | %s | %s | %s | %s | "
+                 "%s | %s | %s |" % (
+                     r["bodies"], lay["n"], lay["n"], lay["layers"], r["code"], r["procs"],
+                     r["steps"], f(r, "particle_steps_per_s", "%.4g"),
+                     f(r, "particle_steps_per_s_per_core", "%.4g"),
+                     f(r, "ns_per_particle_step", "%.4g"), f(r, "neigh_pct", "%.3g"),
+                     f(r, "pair_pct", "%.3g"), f(r, "neighbour_builds", "%d"),
+                     f(r, "memory_mb_per_proc", "%.4g"), f(r, "memory_bytes_per_body", "%.4g"),
+                     f(r, "peak_rss_mb", "%.4g"),
+                     ("%.2f-%.2f" % (r["load1_min"], r["load1_max"])) if "load1_min" in r
+                     else "-", f(r, "settle_particle_steps_per_s", "%.4g"), r["status"]))
+    serial = sorted((r for r in rows if r["code"] == "liggghts" and r["procs"] == 1),
+                    key=lambda r: r["bodies"])
+    for a, b in zip(serial, serial[1:]):
+        L += ["", "Peak RSS growth from N = %d to %d: %.4g bytes per body." % (
+            a["bodies"], b["bodies"],
+            1e6 * (b["peak_rss_mb"] - a["peak_rss_mb"]) / (b["bodies"] - a["bodies"]))]
+    with open(os.path.join(out, "liggghts_bed.md"), "w") as fh:
+        fh.write("\n".join(L) + "\n")
+    return "\n".join(L)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--sizes", default="1000,10000", help="sphere counts, comma-separated")
+    ap.add_argument("--depth", type=float, default=10, help="layers of the bed (about)")
+    ap.add_argument("--settle", type=float, default=0.05, help="settling time, s (not timed)")
+    ap.add_argument("--steps", type=int, default=5000, help="steps of each timed run")
+    ap.add_argument("--repeat", type=int, default=3, help="timed runs per size (median)")
+    ap.add_argument("--mpi", type=int, default=0,
+                    help="also time `mpirun -np K` (0: no MPI run)")
+    ap.add_argument("--seed", type=int, default=1, help="the fill's seed (velocities)")
+    ap.add_argument("--spread", type=float, default=0.1,
+                    help="initial velocity components uniform in +-SPREAD m/s")
+    ap.add_argument("--demlab", default=None, help="also run this demlab on the same bed")
+    ap.add_argument("--liggghts", default="liggghts")
+    ap.add_argument("-o", "--output", default=os.path.join(ROOT, "out", "peers-bed"))
+    a = ap.parse_args()
+    exe = shutil.which(a.liggghts)
+    if exe is None:
+        die("LIGGGHTS ('%s') is not installed or not on PATH: the peer is optional; install it "
+            "with `apt-get install liggghts` (Debian 12) or pass --liggghts PATH" % a.liggghts)
+    try:
+        sizes = [int(x) for x in a.sizes.split(",")]
+    except ValueError:
+        die("--sizes: expected comma-separated integers, got '%s'" % a.sizes)
+    if any(n < 1 for n in sizes):
+        die("--sizes: every size must be >= 1, got '%s'" % a.sizes)
+    if a.steps < 1 or a.repeat < 1 or not a.settle >= 0 or not a.depth >= 1:
+        die("--steps and --repeat must be >= 1, --settle >= 0 s, --depth >= 1")
+    if a.mpi < 0 or (a.mpi > 1 and shutil.which("mpirun") is None):
+        die("--mpi %d: expected 0 or a process count with `mpirun` on PATH" % a.mpi)
+    if not 0 <= a.spread < 1e3 or a.seed < 0:
+        die("--spread: expected a speed in [0, 1e3) m/s; --seed: expected an integer >= 0")
+    if a.demlab is not None and not (os.path.isfile(a.demlab) and os.access(a.demlab, os.X_OK)):
+        die("--demlab: '%s' is not an executable" % a.demlab)
+    dt = bs.time_step()
+    settle_steps = round(a.settle / dt)
+    rows, lays = [], {}
+    for n in sizes:
+        d = os.path.join(a.output, "n%d" % n)
+        os.makedirs(d, exist_ok=True)
+        lay = lays[n] = bs.layout(n, a.depth, a.seed, a.spread)
+        rows += settle_and_time(exe, d, lay, dt, settle_steps, a.steps, a.repeat, a.mpi)
+        if a.demlab is not None:
+            rows.append(demlab_side(a.demlab, d, lay, dt, settle_steps + a.steps, a.repeat))
+    cmd = "scripts/peers/bed_throughput.py " + " ".join(sys.argv[1:])
+    print(write_outputs(a.output, cmd.strip(), rows, lays, dt))
+
+
+if __name__ == "__main__":
+    main()
