@@ -50,7 +50,10 @@ def die(msg):
 
 
 def run(cmd, cwd, log):
-    """Run cmd with OMP_NUM_THREADS=1, stdout+stderr to cwd/log: (returncode, output, peak RSS MB)."""
+    """Run cmd with OMP_NUM_THREADS=1, stdout+stderr to cwd/log.
+
+    Returns (returncode, output, peak RSS in MB, CPU seconds user + system) of the process.
+    """
     env = dict(os.environ, OMP_NUM_THREADS="1")
     with open(os.path.join(cwd, log), "w") as f:
         p = subprocess.Popen(cmd, cwd=cwd, stdout=f, stderr=subprocess.STDOUT, env=env)
@@ -58,14 +61,14 @@ def run(cmd, cwd, log):
     p.returncode = os.waitstatus_to_exitcode(status)
     with open(os.path.join(cwd, log)) as f:
         out = f.read()
-    return p.returncode, out, ru.ru_maxrss / 1024.0  # Linux: kB
+    return p.returncode, out, ru.ru_maxrss / 1024.0, ru.ru_utime + ru.ru_stime  # maxrss: kB
 
 
 def liggghts(cmd, cwd, log):
-    rc, out, rss = run(cmd, cwd, log)
+    rc, out, rss, cpu = run(cmd, cwd, log)
     if rc != 0 or "ERROR" in out:
         sys.exit("bed_throughput: LIGGGHTS failed (%d), see %s" % (rc, os.path.join(cwd, log)))
-    return out, rss
+    return out, rss, cpu
 
 
 def last_run(out):
@@ -84,12 +87,14 @@ def last_run(out):
     mem = re.findall(r"Memory usage per processor = ([0-9.eE+-]+) Mbytes", out)
     builds = re.search(r"Neighbor list builds = (\d+)", tail)
     dangerous = re.search(r"Dangerous builds = (\d+)", tail)
+    neighs = re.search(r"Ave neighs/atom = ([0-9.eE+-]+)", tail)
     return {"loop_s": float(loop), "procs": int(procs), "steps": int(steps),
             "atoms": int(atoms), "neigh_pct": share("Neigh"), "pair_pct": share("Pair"),
             "comm_pct": share("Comm"), "other_pct": share("Other"),
             "memory_mb": float(mem[-1]) if mem else float("nan"),
             "builds": int(builds.group(1)) if builds else -1,
-            "dangerous": int(dangerous.group(1)) if dangerous else -1}
+            "dangerous": int(dangerous.group(1)) if dangerous else -1,
+            "neighs_per_atom": float(neighs.group(1)) if neighs else float("nan")}
 
 
 def read_data_bodies(path):
@@ -116,13 +121,18 @@ def settle_and_time(exe, d, lay, dt, settle_steps, steps, repeat, mpi):
                                      "write_data settled.data"])
     with open(os.path.join(d, "in.settle"), "w") as f:
         f.write(settle)
-    out, _ = liggghts([exe, "-in", "in.settle", "-log", "none"], d, "settle.out")
+    out, _, _ = liggghts([exe, "-in", "in.settle", "-log", "none"], d, "settle.out")
     s = last_run(out)
     bs.write_bodies_csv(os.path.join(d, "settled.csv"),
                         dict(lay, bodies=read_data_bodies(os.path.join(d, "settled.data"))))
     timed = bs.liggghts_script(dt, ["run %d" % steps], data="settled.data")
     with open(os.path.join(d, "in.timed"), "w") as f:
         f.write(timed)
+    # The same process without steps (`run 0`: start-up, read_data, setup): its CPU time
+    # taken off a timed run's leaves the CPU time of the steps.
+    with open(os.path.join(d, "in.startup"), "w") as f:
+        f.write(bs.liggghts_script(dt, ["run 0"], data="settled.data"))
+    _, _, cpu0 = liggghts([exe, "-in", "in.startup", "-log", "none"], d, "startup.out")
     rows = []
     for procs in [1] + ([mpi] if mpi > 1 else []):
         runs = []
@@ -131,12 +141,12 @@ def settle_and_time(exe, d, lay, dt, settle_steps, steps, repeat, mpi):
             if procs > 1:
                 cmd = ["mpirun", "--allow-run-as-root", "--oversubscribe", "-np", str(procs)] + cmd
             load = os.getloadavg()
-            out, rss = liggghts(cmd, d, "timed-np%d-%d.out" % (procs, k))
+            out, rss, cpu = liggghts(cmd, d, "timed-np%d-%d.out" % (procs, k))
             r = last_run(out)
             if r["atoms"] != n or r["procs"] != procs or r["steps"] != steps:
                 sys.exit("bed_throughput: %s: LIGGGHTS ran %d atoms on %d procs for %d steps"
                          % (d, r["atoms"], r["procs"], r["steps"]))
-            r["rss_mb"], r["load1"] = rss, load[0]
+            r["rss_mb"], r["cpu_s"], r["load1"] = rss, cpu, load[0]
             runs.append(r)
         med = lambda key: statistics.median(r[key] for r in runs)  # noqa: E731
         loop = med("loop_s")
@@ -146,15 +156,24 @@ def settle_and_time(exe, d, lay, dt, settle_steps, steps, repeat, mpi):
             "particle_steps_per_s_per_core": n * steps / loop / procs,
             "ns_per_particle_step": 1e9 * loop / (n * steps), "neigh_pct": med("neigh_pct"),
             "pair_pct": med("pair_pct"), "other_pct": med("other_pct"),
+            "comm_pct": med("comm_pct"), "neighs_per_atom": med("neighs_per_atom"),
             "neighbour_builds": med("builds"), "dangerous_builds": max(r["dangerous"] for r in runs),
             "memory_mb_per_proc": med("memory_mb"),
             "memory_bytes_per_body": 1e6 * med("memory_mb") * procs / n,
             "load1_min": min(r["load1"] for r in runs), "load1_max": max(r["load1"] for r in runs),
             "settle_steps": settle_steps, "settle_loop_s": s["loop_s"],
             "settle_particle_steps_per_s": n * settle_steps / s["loop_s"],
-            "settle_neigh_pct": s["neigh_pct"], "status": "ok"})
+            "settle_neigh_pct": s["neigh_pct"],
+            # the span demlab runs (from the lattice through settling and the timed steps)
+            "span_particle_steps_per_s": n * (settle_steps + steps) / (s["loop_s"] + loop),
+            "status": "ok"})
         if procs == 1:  # wait4 sees mpirun, not its ranks
-            rows[-1]["peak_rss_mb"] = med("rss_mb")
+            # CPU time of the steps: less sensitive than the loop's wall time to
+            # other jobs on a shared machine.
+            rows[-1].update({"peak_rss_mb": med("rss_mb"), "process_cpu_s": med("cpu_s"),
+                             "startup_cpu_s": cpu0,
+                             "cpu_ns_per_particle_step": 1e9 * (med("cpu_s") - cpu0) /
+                             (n * steps)})
     return rows
 
 
@@ -169,7 +188,7 @@ def demlab_side(exe, d, lay, dt, total_steps, repeat):
     for k in range(repeat):
         cmd = [exe, "run", scene, "--method", "verlet", "--dt", repr(dt), "--threads", "1",
                "--trajectory", "none", "-o", os.path.join(d, "demlab")]
-        rc, out, rss = run(cmd, d, "demlab-%d.out" % k)
+        rc, out, rss, _ = run(cmd, d, "demlab-%d.out" % k)
         if rc != 0:
             msg = " / ".join(x.strip() for x in out.strip().splitlines()[:2])
             row["status"] = "refused (exit %d): %s" % (rc, msg[:300].replace("|", "/"))
@@ -200,18 +219,21 @@ def write_outputs(out, cmd, rows, lays, dt):
          "dt = %.10g s (t_c/%d of a sphere pair at %g m/s); load average (1 min) at the "
          "start of each timed run in the table." % (dt, bs.STEPS_PER_COLLISION, bs.IMPACT_SPEED),
          "", "| N | layout | code | procs | steps | particle-steps/s | per core | "
-         "ns per particle-step | Neigh % | Pair % | builds | MB/proc (LIGGGHTS) | "
-         "bytes per body | peak RSS (MB) | load | settle: particle-steps/s | status |",
-         "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+         "ns per particle-step | CPU ns per particle-step | Neigh % | Pair % | "
+         "Comm % | builds | neighbours per atom | MB/proc (LIGGGHTS) | bytes per body | "
+         "peak RSS (MB) | load | settle: particle-steps/s | status |",
+         "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         lay = lays[r["bodies"]]
         L.append("| %d | %dx%dx%d | %s | %d | %d | %s | %s | %s | %s | %s | %s | %s | %s | %s | "
-                 "%s | %s | %s |" % (
+                 "%s | %s | %s | %s | %s | %s |" % (
                      r["bodies"], lay["n"], lay["n"], lay["layers"], r["code"], r["procs"],
                      r["steps"], f(r, "particle_steps_per_s", "%.4g"),
                      f(r, "particle_steps_per_s_per_core", "%.4g"),
-                     f(r, "ns_per_particle_step", "%.4g"), f(r, "neigh_pct", "%.3g"),
-                     f(r, "pair_pct", "%.3g"), f(r, "neighbour_builds", "%d"),
+                     f(r, "ns_per_particle_step", "%.4g"),
+                     f(r, "cpu_ns_per_particle_step", "%.4g"), f(r, "neigh_pct", "%.3g"),
+                     f(r, "pair_pct", "%.3g"), f(r, "comm_pct", "%.3g"),
+                     f(r, "neighbour_builds", "%d"), f(r, "neighs_per_atom", "%.4g"),
                      f(r, "memory_mb_per_proc", "%.4g"), f(r, "memory_bytes_per_body", "%.4g"),
                      f(r, "peak_rss_mb", "%.4g"),
                      ("%.2f-%.2f" % (r["load1_min"], r["load1_max"])) if "load1_min" in r
