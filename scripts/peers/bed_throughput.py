@@ -139,7 +139,10 @@ def settle_and_time(exe, d, lay, dt, settle_steps, steps, repeat, mpi):
         for k in range(repeat):
             cmd = [exe, "-in", "in.timed", "-log", "none"]
             if procs > 1:
-                cmd = ["mpirun", "--allow-run-as-root", "--oversubscribe", "-np", str(procs)] + cmd
+                # Unbound ranks that yield while they wait: on a machine shared with other
+                # jobs, ranks pinned to a core and spinning in MPI ran 3x slower still.
+                cmd = ["mpirun", "--allow-run-as-root", "--oversubscribe", "--bind-to", "none",
+                       "--mca", "mpi_yield_when_idle", "1", "-np", str(procs)] + cmd
             load = os.getloadavg()
             out, rss, cpu = liggghts(cmd, d, "timed-np%d-%d.out" % (procs, k))
             r = last_run(out)
