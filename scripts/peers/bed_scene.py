@@ -61,6 +61,15 @@ class MT19937_64:
         return y
 
 
+def check_generator():
+    """The C++ standard's check of mt19937_64: the 10000th draw of the default seed 5489."""
+    g = MT19937_64(5489)
+    for _ in range(9999):
+        g()
+    if g() != 9981545732273789042:
+        raise SystemExit("bed_scene: MT19937_64 is not std::mt19937_64")
+
+
 def unit_draw(bits):
     """common/fill.hpp unit_draw: [0, 1) from the top 53 bits."""
     return float(bits >> 11) * 2.0**-53
@@ -117,6 +126,7 @@ def layout(n_bodies, depth, seed, spread):
     if sites != [n, n, layers]:
         raise SystemExit("bed_scene: the lattice rule gave %r sites, expected %r"
                          % (sites, [n, n, layers]))
+    check_generator()
     rng = MT19937_64(seed)
     vel = [[spread * (2 * unit_draw(rng()) - 1) for _ in range(3)] for _ in range(n_bodies)]
     bodies = []

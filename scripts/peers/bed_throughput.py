@@ -153,22 +153,24 @@ def settle_and_time(exe, d, lay, dt, settle_steps, steps, repeat, mpi):
             runs.append(r)
         med = lambda key: statistics.median(r[key] for r in runs)  # noqa: E731
         loop = med("loop_s")
+        rate = lambda work, t: work / t if t > 0 else float("nan")  # noqa: E731
         rows.append({
             "code": "liggghts", "bodies": n, "procs": procs, "steps": steps, "dt": dt,
-            "repeats": repeat, "loop_s": loop, "particle_steps_per_s": n * steps / loop,
-            "particle_steps_per_s_per_core": n * steps / loop / procs,
+            "repeats": repeat, "loop_s": loop, "particle_steps_per_s": rate(n * steps, loop),
+            "particle_steps_per_s_per_core": rate(n * steps, loop * procs),
             "ns_per_particle_step": 1e9 * loop / (n * steps), "neigh_pct": med("neigh_pct"),
             "pair_pct": med("pair_pct"), "other_pct": med("other_pct"),
             "comm_pct": med("comm_pct"), "neighs_per_atom": med("neighs_per_atom"),
-            "neighbour_builds": med("builds"), "dangerous_builds": max(r["dangerous"] for r in runs),
+            "neighbour_builds": med("builds"),
+            "dangerous_builds": max(r["dangerous"] for r in runs),
             "memory_mb_per_proc": med("memory_mb"),
             "memory_bytes_per_body": 1e6 * med("memory_mb") * procs / n,
             "load1_min": min(r["load1"] for r in runs), "load1_max": max(r["load1"] for r in runs),
             "settle_steps": settle_steps, "settle_loop_s": s["loop_s"],
-            "settle_particle_steps_per_s": n * settle_steps / s["loop_s"],
+            "settle_particle_steps_per_s": rate(n * settle_steps, s["loop_s"]),
             "settle_neigh_pct": s["neigh_pct"],
             # the span demlab runs (from the lattice through settling and the timed steps)
-            "span_particle_steps_per_s": n * (settle_steps + steps) / (s["loop_s"] + loop),
+            "span_particle_steps_per_s": rate(n * (settle_steps + steps), s["loop_s"] + loop),
             "status": "ok"})
         if procs == 1:  # wait4 sees mpirun, not its ranks
             # CPU time of the steps: less sensitive than the loop's wall time to
@@ -205,6 +207,7 @@ def demlab_side(exe, d, lay, dt, total_steps, repeat):
         row["peak_rss_mb"] = rss
     row.update({"repeats": repeat, "particle_steps_per_s": statistics.median(psps),
                 "particle_steps_per_s_per_core": statistics.median(psps),
+                "ns_per_particle_step": 1e9 / statistics.median(psps),
                 "status": "ok"})
     return row
 
