@@ -9,12 +9,15 @@
 // never does).
 #include "cli/budget_flags.hpp"
 #include "cli/commands.hpp"
+#include "cli/option_checks.hpp"
+#include "cli/run_many.hpp"
 #include "common/errors.hpp"
 #include "common/law_registry.hpp"
 #include "common/output.hpp"
 #include "common/output_folder.hpp"
 #include "common/scene.hpp"
 #include "common/score.hpp"
+#include "common/vtk.hpp"
 #include "dem/engine.hpp"
 #include "dem/read_result.hpp"
 #include "reference/solver.hpp"
@@ -41,7 +44,26 @@ struct Args {
     int newton_max_iter = dem::Options{}.newton_max_iter;
     bool sample_given = false;
     BudgetFlags budget;
+    // many bodies (cli/run_many.hpp)
+    int threads = 1;
+    double skin = 0;
+    bool vtk = false;
+    std::string trajectory = "auto";
 };
+
+// A declared-pairs scene's samples as VTK frames (the many-body run writes
+// its own while it runs).
+void write_vtk(const std::string& dir, const Scene& scene, const Result& r) {
+    VtkSeries vtk(dir);
+    const Trajectory& tr = r.trajectory;
+    std::vector<double> radius;
+    for (const Body& b : scene.bodies)
+        radius.push_back(b.radius);
+    const std::size_t n = tr.bodies();
+    for (std::size_t s = 0; s < tr.samples(); ++s)
+        vtk.write({tr.t[s], std::span<const Vec3>(tr.x).subspan(s * n, n),
+                   std::span<const Vec3>(tr.v).subspan(s * n, n), radius});
+}
 
 dem::Options options(const Args& a, const Scene& scene) {
     if (!dem::find_scheme(a.method))
@@ -143,6 +165,26 @@ Scene calibrated(const Scene& scene, const nlohmann::json* ref_summary, nlohmann
 
 void run(const Args& a) {
     const Scene scene0 = read_scene(a.scene);
+    if (scene0.detected) {
+        if (!a.reference.empty())
+            throw InputError("--reference: scoring a many-body scene against a reference is not "
+                             "available yet (issue 18); run it without --reference");
+        if (!a.tables.empty())
+            throw InputError("--table: the table methods do not run many-body scenes yet");
+        if (a.budget.steps() <= 0) throw InputError("--max-steps: expected at least 1");
+        ManyArgs m{a.method,  a.dir, a.dt,         a.sample,         a.skin,
+                   a.threads, a.vtk, a.trajectory, a.budget.steps(), a.budget.memory_bytes()};
+        if (!(std::isfinite(a.sample) && (a.sample > 0 || (a.sample == 0 && !a.sample_given))))
+            throw InputError(fmt::format("--sample: expected an interval > 0 s (leave it out for "
+                                         "the scene's), got {}",
+                                         a.sample));
+        run_many_scene(m, scene0);
+        return;
+    }
+    if (a.threads != 1)
+        throw InputError(fmt::format("--threads {}: only a many-body scene ([[fill]]) runs on "
+                                     "several threads; {} declares its pairs",
+                                     a.threads, a.scene));
     const dem::Options opt = options(a, scene0);
     nlohmann::json ref_summary;
     Result reference;
@@ -202,7 +244,8 @@ void run(const Args& a) {
                                e.max_position, e.max_overlap_rel, e.episodes_matched,
                                e.episodes_reference);
     }
-    write_result(dir, scene, r, summary);
+    write_result(dir, scene, r, summary, a.trajectory != "none");
+    if (a.vtk) write_vtk(dir, scene, r);
     fmt::print("{} with {} (dt = {:g} s): {} contact episodes, {} steps, {} force evaluations, "
                "{:.3g} s{} -> {}\n",
                scene.name, a.method, opt.dt, r.episodes.size(), r.cost.steps, r.cost.force_evals,
@@ -247,6 +290,20 @@ void add_run_command(CLI::App& app) {
         ->capture_default_str();
     cmd->add_option("--newton-max-iter", args->newton_max_iter,
                     "implicit schemes: Newton iteration cap")
+        ->capture_default_str();
+    cmd->add_option("--threads", args->threads,
+                    "many-body scenes: threads of the force loop and the update (the result is "
+                    "the same bit for bit whatever the number)")
+        ->check(in_range(1, 1024))
+        ->capture_default_str();
+    cmd->add_option("--skin", args->skin,
+                    "many-body scenes: Verlet list skin, m (default 0.2 x the smallest radius)")
+        ->check(in_range(0, 1e300));
+    cmd->add_flag("--vtk", args->vtk,
+                  "also write particles.pvd and particles/<sample>.vtp (VTK XML for ParaView)");
+    cmd->add_option("--trajectory", args->trajectory,
+                    "trajectory.csv: auto (up to 64 bodies), csv (always), none")
+        ->check(CLI::IsMember({"auto", "csv", "none"}))
         ->capture_default_str();
     cmd->callback([args, sample] {
         args->sample_given = sample->count() > 0;

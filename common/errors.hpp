@@ -26,6 +26,7 @@ enum class NumericalKind {
     non_finite_state,   // the reference solver's state became non-finite (reference)
     table_build,        // a normalised curve needs too many samples (reference/table_curve)
     calibration,        // no damping reaches the asked restitution (reference/calibrate, danby)
+    left_domain,        // a body left a closed axis of the scene's box (dem/granular)
     missing_contact,    // the reference found no (ended) contact where a study needs one
     golden_band,        // study values outside their golden band (cli/cmd_study)
 };
@@ -57,6 +58,8 @@ constexpr const char* to_string(NumericalKind k) {
         return "table_build";
     case NumericalKind::calibration:
         return "calibration";
+    case NumericalKind::left_domain:
+        return "left_domain";
     case NumericalKind::missing_contact:
         return "missing_contact";
     case NumericalKind::golden_band:

@@ -120,11 +120,11 @@ nlohmann::json errors_json(const Errors& e) {
 }
 
 void write_result(const std::string& dir, const Scene& scene, const Result& r,
-                  const nlohmann::json& summary) {
+                  const nlohmann::json& summary, bool trajectory) {
     // Staged and swapped in whole (output_folder.hpp): the folder is always
     // one run's, and a failure half-way leaves the old one as it was.
     StagedFolder stage(dir);
-    write_file_atomic(stage.path("trajectory.csv"), trajectory_csv(r.trajectory));
+    if (trajectory) write_file_atomic(stage.path("trajectory.csv"), trajectory_csv(r.trajectory));
     write_file_atomic(stage.path("events.csv"), events_csv(scene, r.events));
     write_file_atomic(stage.path("summary.json"), summary.dump(2) + "\n");
     stage.commit();

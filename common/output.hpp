@@ -21,9 +21,10 @@ std::string events_csv(const Scene& scene, const std::vector<Event>& events);
 nlohmann::json summary_json(const Scene& scene, const Result& r);
 nlohmann::json errors_json(const Errors& e);
 
-/// Writes the three files into a fresh folder that then replaces dir as a
-/// whole (StagedFolder): dir is always one run's.
+/// Writes the three files (without trajectory.csv when `trajectory` is
+/// false) into a fresh folder that then replaces dir as a whole
+/// (StagedFolder): dir is always one run's.
 void write_result(const std::string& dir, const Scene& scene, const Result& r,
-                  const nlohmann::json& summary);
+                  const nlohmann::json& summary, bool trajectory = true);
 
 } // namespace demlab

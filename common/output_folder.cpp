@@ -21,14 +21,27 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// The files write_result puts in a result folder, and the temporary names
-// of write_file_atomic: an existing folder holding only these may be replaced.
+// The files a run or reference puts in a result folder (the many-body run's
+// too), and the temporary names of write_file_atomic: an existing folder
+// holding only these may be replaced.
 bool result_entry(const std::string& name) {
-    static const std::array<const char*, 3> files = {"trajectory.csv", "events.csv",
-                                                     "summary.json"};
+    static const std::array<const char*, 6> files = {"trajectory.csv", "events.csv",
+                                                     "summary.json",   "energy.csv",
+                                                     "particles.pvd",  "checkpoint.bin"};
     for (const char* f : files)
         if (name == f) return true;
     return name.find(".tmp.") != std::string::npos;
+}
+
+// particles/: the VTK frames of a run (.vtp files and their temporaries only).
+bool vtk_folder(const fs::path& p) {
+    std::error_code ec;
+    if (p.filename() != "particles" || !fs::is_directory(p, ec)) return false;
+    for (const auto& e : fs::directory_iterator(p, ec)) {
+        const std::string name = e.path().filename().string();
+        if (e.path().extension() != ".vtp" && name.find(".tmp.") == std::string::npos) return false;
+    }
+    return !ec;
 }
 
 // The first ancestor of p that exists and is not a folder (empty if none):
@@ -71,7 +84,7 @@ void check_replaceable(const std::string& dir) {
         throw InputError(fmt::format("{}: exists and is not a folder", dir));
     for (const auto& e : fs::directory_iterator(dir, ec)) {
         const std::string name = e.path().filename().string();
-        if (!result_entry(name))
+        if (!result_entry(name) && !vtk_folder(e.path()))
             throw InputError(fmt::format(
                 "{}: the folder holds '{}', which is not part of a demlab result; a result "
                 "folder is replaced as a whole, so give a new or empty folder",

@@ -36,13 +36,9 @@
 
 namespace demlab::dem {
 
-/// The domain: an axis-aligned box, each axis periodic or not. On a
-/// periodic axis the box's length is the period.
-struct Box {
-    Vec3 min = Vec3::Zero();
-    Vec3 max = Vec3::Zero();
-    std::array<bool, 3> periodic{false, false, false};
-};
+/// The domain (common/scene.hpp): an axis-aligned box, each axis periodic
+/// or not. On a periodic axis the box's length is the period.
+using Box = demlab::Box;
 
 /// Spheres (discs in 2-D) as structure of arrays. z may be empty in 2-D.
 struct SpheresView {

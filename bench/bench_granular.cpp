@@ -1,0 +1,150 @@
+// Throughput of the many-body engine (docs/many-body.md, "The engine").
+//
+// The bed: N spheres, r = 1 mm, density 2500 kg/m^3, on a simple cubic
+// lattice (common/fill, spacing 2 r (1 + 5e-7)) ten layers deep in a box
+// periodic in x and y, on a floor, under gravity, with velocities uniform in
+// +-0.1 m/s per component; tsuji contacts (Y = 5e7 Pa, nu = 0.3, e = 0.9,
+// docs/peers.md), dt = 1e-6 s (about t_c / 50 at 1 m/s), skin 0.1 mm.
+// Each benchmark first runs the bed for 2 ms (not timed) so that the
+// lattice has collapsed into contacts, then times `steps` steps from there.
+//
+// BM_bed/N/threads: counters particle_steps_per_s, ns_per_particle_step,
+//   bytes_per_body (engine and neighbour search), contacts_per_body
+//   (touching pairs per body at the end), rebuild share (neighbour_s /
+//   wall_s).
+// BM_bed_no_walls/N: the same bed without the floor rule (bodies fall
+//   freely: the engine pays nothing for walls it does not have).
+#include "common/fill.hpp"
+#include "dem/granular.hpp"
+
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+using namespace demlab;
+
+namespace {
+
+constexpr double R = 1e-3, rho = 2500, Y = 5e7, nu = 0.3, e_rest = 0.9;
+
+double tsuji_a() {
+    const double l = std::log(e_rest);
+    return -std::sqrt(5.0) * l / std::sqrt(l * l + std::numbers::pi * std::numbers::pi);
+}
+double hertz_k(double r_eff) {
+    const double e_star = Y / (2 * (1 - nu * nu));
+    return 4.0 / 3.0 * e_star * std::sqrt(r_eff);
+}
+
+Scene bed(long long n, bool floor) {
+    const int layers = 10;
+    const long long per_layer = (n + layers - 1) / layers;
+    const int side = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(per_layer))));
+    const double a = 2 * R * (1 + 0.5e-6);
+    const double lx = side * a;
+    FillSpec f;
+    f.prefix = "p";
+    f.count = n;
+    f.region_min = Vec3::Zero();
+    f.region_max = Vec3(lx, lx, (layers + 1) * a);
+    f.arrangement = Arrangement::lattice;
+    f.radius_min = f.radius_max = R;
+    f.density = rho;
+    f.velocity_spread = 0.1;
+    f.seed = 3;
+    Scene s;
+    s.name = "bench-bed";
+    s.source = "bench bed (built in code)";
+    s.bodies = fill_bodies(f);
+    s.gravity = Vec3(0, 0, -9.81);
+    s.box = Box{Vec3::Zero(), Vec3(lx, lx, (layers + 3) * a), {true, true, false}};
+    s.detected = true;
+    ContactRule pairs;
+    pairs.law = Tsuji{.k = hertz_k(R / 2), .a = tsuji_a()};
+    pairs.where = "bench";
+    s.rules.push_back(pairs);
+    Wall w;
+    w.id = "floor";
+    w.point = Vec3::Zero();
+    w.normal = Vec3::UnitZ();
+    s.walls.push_back(w);
+    if (floor) {
+        ContactRule wall = pairs;
+        wall.kind = ContactRule::Kind::bodies_with_wall;
+        wall.wall = 0;
+        wall.law = Tsuji{.k = hertz_k(R), .a = tsuji_a()};
+        s.rules.push_back(wall);
+    }
+    return s;
+}
+
+// The bed after `settle` seconds: a new scene starting from that state.
+Scene settled(long long n, bool floor, double settle, int threads) {
+    Scene s = bed(n, floor);
+    s.end_time = settle;
+    s.sample_dt = settle;
+    dem::ManyOptions o;
+    o.dt = 1e-6;
+    o.skin = 1e-4;
+    o.threads = threads;
+    dem::run_many(s, o, [&](const dem::ManySample& m) {
+        if (m.step == 0) return;
+        for (std::size_t k = 0; k < m.id.size(); ++k) {
+            Body& b = s.bodies[static_cast<std::size_t>(m.id[k])];
+            b.x = Vec3(m.x[k], m.y[k], m.z[k]);
+            b.v = Vec3(m.vx[k], m.vy[k], m.vz[k]);
+        }
+    });
+    return s;
+}
+
+void run_bed(benchmark::State& state, bool floor) {
+    const long long n = state.range(0);
+    const int threads = static_cast<int>(state.range(1));
+    const long steps = n >= 100000 ? 200 : 1000;
+    Scene s = settled(n, floor, floor ? 2e-3 : 0, threads);
+    s.end_time = static_cast<double>(steps) * 1e-6;
+    s.sample_dt = s.end_time;
+    dem::ManyOptions o;
+    o.dt = 1e-6;
+    o.skin = 1e-4;
+    o.threads = threads;
+    dem::ManyResult r;
+    long contacts = 0;
+    for (auto _ : state) {
+        r = dem::run_many(s, o, [&](const dem::ManySample& m) { contacts = m.energy.contacts; });
+        state.SetIterationTime(r.result.cost.wall_s);
+    }
+    const double ps = static_cast<double>(n) * static_cast<double>(steps);
+    state.counters["particle_steps_per_s"] = r.particle_steps_per_s;
+    state.counters["ns_per_particle_step"] = 1e9 * r.result.cost.wall_s / ps;
+    state.counters["bytes_per_body"] = static_cast<double>(r.bytes) / static_cast<double>(n);
+    state.counters["contacts_per_body"] = static_cast<double>(contacts) / static_cast<double>(n);
+    state.counters["neighbour_share"] = r.neighbour_s / r.result.cost.wall_s;
+    state.counters["rebuilds"] = static_cast<double>(r.rebuilds);
+}
+
+void BM_bed(benchmark::State& state) {
+    run_bed(state, true);
+}
+void BM_bed_no_walls(benchmark::State& state) {
+    run_bed(state, false);
+}
+
+} // namespace
+
+BENCHMARK(BM_bed)
+    ->ArgsProduct({{1000, 10000, 100000}, {1}})
+    ->Args({10000, 2})
+    ->Args({100000, 2})
+    ->UseManualTime()
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3);
+BENCHMARK(BM_bed_no_walls)
+    ->Args({10000, 1})
+    ->UseManualTime()
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3);
+BENCHMARK_MAIN();

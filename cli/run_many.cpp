@@ -1,0 +1,176 @@
+// `demlab run` on a many-body scene ([[fill]] blocks, contacts by
+// detection): dem::run_many, with the outputs that scale (design.md, "Many
+// bodies"): summary.json with "bodies", the cost's throughput keys and
+// "contact_statistics"; energy.csv; trajectory.csv up to 64 bodies or with
+// --trajectory csv; --vtk frames. Everything is written into a staged folder
+// that replaces DIR only once the run has finished.
+#include "cli/run_many.hpp"
+
+#include "common/errors.hpp"
+#include "common/law_registry.hpp"
+#include "common/output.hpp"
+#include "common/output_folder.hpp"
+#include "common/result_json.hpp"
+#include "common/scene_builder.hpp"
+#include "common/vtk.hpp"
+#include "dem/granular.hpp"
+#include "reference/solver.hpp"
+
+#include <fmt/core.h>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <sstream>
+
+namespace demlab::cli {
+namespace {
+
+nlohmann::json num(double x) {
+    return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json();
+}
+
+nlohmann::json spread_json(const dem::Spread& s) {
+    return {{"min", num(s.min)}, {"median", num(s.median)}, {"max", num(s.max)}};
+}
+
+// A rule's target restitution, calibrated once on a unit pair: for the law
+// tsuji the restitution depends on the damping alone (not on the pair's mass,
+// stiffness or impact speed), which is why the reader allows a target on
+// detected rules for it only.
+Scene calibrated_rules(const Scene& scene, nlohmann::json& record) {
+    record = nlohmann::json::array();
+    Scene s = scene;
+    for (ContactRule& rule : s.rules) {
+        if (!rule.target_restitution) continue;
+        const double e = *rule.target_restitution;
+        const double speed = rule.calibration_speed.value_or(1.0);
+        Scene pair = SceneBuilder("rule-calibration")
+                         .end_time(1.0)
+                         .sample_dt(1.0)
+                         .body("a", 1.0, 1.0, Vec3(0, 2.5, 0), Vec3(0, -speed / 2, 0))
+                         .body("b", 1.0, 1.0, Vec3(0, 0, 0), Vec3(0, speed / 2, 0))
+                         .contact("a", "b", rule.law)
+                         .target(e, speed)
+                         .build();
+        std::vector<reference::Calibration> cals;
+        const Scene done = reference::calibrate(pair, reference::Options{}, &cals);
+        rule.law = done.contacts.front().law;
+        rule.target_restitution.reset();
+        for (const auto& c : cals)
+            record.push_back({{"rule", rule.where},
+                              {"value", c.damping},
+                              {"target_restitution", c.target_restitution},
+                              {"achieved_restitution", c.achieved_restitution},
+                              {"impact_speed", c.impact_speed},
+                              {"source", "calibrated by the reference solver on one pair"}});
+    }
+    return s;
+}
+
+// Episode events (onset, maximum overlap, separation) in time order.
+std::vector<Event> events_of(const std::vector<Episode>& eps) {
+    std::vector<Event> ev;
+    for (const Episode& e : eps) {
+        ev.push_back({e.onset, EventKind::onset, e.pair});
+        ev.push_back({e.t_max_overlap, EventKind::max_overlap, e.pair});
+        if (std::isfinite(e.separation))
+            ev.push_back({e.separation, EventKind::separation, e.pair});
+    }
+    std::stable_sort(ev.begin(), ev.end(),
+                     [](const Event& a, const Event& b) { return a.t < b.t; });
+    return ev;
+}
+
+} // namespace
+
+void run_many_scene(const ManyArgs& a, const Scene& scene0) {
+    const bool small = scene0.bodies.size() <= 64;
+    const bool want_csv = a.trajectory == "csv" || (a.trajectory == "auto" && small);
+    dem::ManyOptions opt;
+    opt.method = a.method;
+    opt.dt = a.dt;
+    opt.sample_dt = a.sample;
+    opt.threads = a.threads;
+    opt.skin = a.skin;
+    opt.max_steps = a.max_steps;
+    opt.max_memory = a.max_memory;
+    opt.keep_trajectory = want_csv;
+    opt.keep_episodes = small;
+    opt.progress = true;
+    if (const std::string why = dem::many_body_refusal(a.method); !why.empty())
+        throw InputError(why);
+    nlohmann::json calibration;
+    const Scene scene = calibrated_rules(scene0, calibration);
+    const std::string dir = a.dir.empty() ? "out/" + scene.name + "-run-" + a.method : a.dir;
+    check_output_folder(dir, "-o");
+
+    StagedFolder stage(dir);
+    std::unique_ptr<VtkSeries> vtk;
+    if (a.vtk) vtk = std::make_unique<VtkSeries>(stage.path(""));
+    const bool gravity = !scene.gravity.isZero(), contacts = !scene.rules.empty();
+    std::ostringstream energy;
+    energy.precision(17);
+    energy << "t,kinetic" << (gravity ? ",gravity" : "") << (contacts ? ",elastic" : "")
+           << ",dissipated" << (contacts ? ",contacts" : "") << "\n";
+    std::vector<Vec3> xs, vs;
+    std::vector<double> rs;
+    const auto sink = [&](const dem::ManySample& s) {
+        const auto& e = s.energy;
+        energy << s.t << ',' << e.kinetic;
+        if (gravity) energy << ',' << e.gravity;
+        if (contacts) energy << ',' << e.elastic;
+        energy << ',' << e.dissipated;
+        if (contacts) energy << ',' << e.contacts;
+        energy << '\n';
+        if (!vtk) return;
+        const std::size_t n = s.id.size();
+        xs.resize(n), vs.resize(n), rs.resize(n);
+        for (std::size_t k = 0; k < n; ++k) { // scene order
+            const auto i = static_cast<std::size_t>(s.id[k]);
+            xs[i] = Vec3(s.x[k], s.y[k], s.z[k]);
+            vs[i] = Vec3(s.vx[k], s.vy[k], s.vz[k]);
+            rs[i] = s.radius[k];
+        }
+        vtk->write({s.t, xs, vs, rs});
+    };
+    dem::ManyResult m = dem::run_many(scene, opt, sink);
+    Result& r = m.result;
+    r.events = events_of(r.episodes);
+
+    nlohmann::json summary = summary_json(scene, r);
+    if (!small) summary.erase("contacts");
+    summary["command"] = "run";
+    summary["bodies"] = scene.bodies.size();
+    summary["scheme"] = {{"method", a.method},
+                         {"dt", a.dt},
+                         {"sample_interval", a.sample > 0 ? a.sample : scene.sample_dt},
+                         {"samples_at", "the step nearest each sample time"}};
+    summary["calibration"] = calibration;
+    auto& cost = summary["cost"];
+    cost["particle_steps_per_s"] = m.particle_steps_per_s;
+    cost["neighbour_rebuilds"] = m.rebuilds;
+    cost["neighbour_s"] = m.neighbour_s;
+    cost["threads"] = m.threads;
+    cost["bytes_per_body"] =
+        scene.bodies.empty() ? 0.0 : static_cast<double>(m.bytes) / scene.bodies.size();
+    const auto& st = m.statistics;
+    summary["contact_statistics"] = {{"count", st.episodes},
+                                     {"open_at_end", st.open},
+                                     {"impact_speed", spread_json(st.impact_speed)},
+                                     {"restitution", spread_json(st.restitution)},
+                                     {"max_overlap", spread_json(st.max_overlap)}};
+    if (want_csv) write_file_atomic(stage.path("trajectory.csv"), trajectory_csv(r.trajectory));
+    if (small) write_file_atomic(stage.path("events.csv"), events_csv(scene, r.events));
+    write_file_atomic(stage.path("energy.csv"), energy.str());
+    write_file_atomic(stage.path("summary.json"), summary.dump(2) + "\n");
+    stage.commit();
+    fmt::print("{} with {} (dt = {:g} s): {} bodies, {} steps, {} completed contact episodes, "
+               "{:.3g} particle-steps/s on {} thread{}, {} neighbour rebuilds, {:.3g} s -> {}\n",
+               scene.name, a.method, a.dt, scene.bodies.size(), r.cost.steps, st.episodes,
+               m.particle_steps_per_s, m.threads, m.threads == 1 ? "" : "s", m.rebuilds,
+               r.cost.wall_s, dir);
+}
+
+} // namespace demlab::cli

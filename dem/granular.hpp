@@ -1,0 +1,88 @@
+// The many-body engine: scenes whose contacts are found by detection
+// (Scene::detected, `[[fill]]` blocks). Bodies are structure of arrays, the
+// pairs come from the Verlet list of dem/neighbour.hpp (rebuilt when some
+// body has moved half the skin), and the per-pair state lives in one
+// contact-set layer aligned with the list (granular_pairs.hpp), carried
+// across rebuilds by key. The force loop is written once per law type and
+// end rule (granular_forces.hpp); the scheme is a kick-drift-kick splitting
+// (`verlet`, `se`), the same coefficients as the few-body engine's.
+//
+// Threads: the result is the same bit for bit whatever the thread count.
+// Each body sums its contact forces in one fixed order (the pairs in which
+// it is the second body, by first body; then those in which it is the
+// first, by second body; then its walls, by wall), whether the forces are
+// scattered by one thread or computed per pair and gathered per body by many.
+#pragma once
+#include "common/budget.hpp"
+#include "common/scene.hpp"
+#include "common/trajectory.hpp"
+
+#include <cstdint>
+#include <functional>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace demlab::dem {
+
+struct ManyOptions {
+    std::string method = "verlet"; // a splitting scheme: verlet or se
+    double dt = 0;                 // s
+    double sample_dt = 0;          // 0: the scene's sample interval
+    int threads = 1;
+    double skin = 0; // m; 0: 0.2 x the smallest radius
+    std::int64_t max_steps = default_max_steps;
+    double max_memory = 0;        // bytes; 0: half the machine's
+    bool keep_trajectory = false; // samples into ManyResult::result (checked against memory)
+    bool keep_episodes = false;   // every episode into ManyResult::result
+    bool progress = false;        // a progress line on stderr when it is a terminal
+};
+
+/// Energies at a sample (J). dissipated = E(0) - E(t): the work of the
+/// dashpots plus whatever energy the scheme gains or loses.
+struct Energies {
+    double kinetic = 0, gravity = 0, elastic = 0, dissipated = 0;
+    long contacts = 0; // pairs (and body-wall pairs) in contact
+};
+
+/// One sample's state, bodies in the engine's order: id[k] is the scene
+/// index of the body stored at k.
+struct ManySample {
+    long step = 0;
+    double t = 0;
+    std::span<const double> x, y, z, vx, vy, vz, radius;
+    std::span<const std::int32_t> id;
+    Energies energy;
+};
+using SampleSink = std::function<void(const ManySample&)>;
+
+/// Min, median and max of one episode quantity.
+struct Spread {
+    double min = nan, median = nan, max = nan;
+};
+struct ContactStatistics {
+    long episodes = 0; // completed (separated) episodes
+    long open = 0;     // still in contact at the end
+    Spread impact_speed, restitution, max_overlap;
+};
+
+struct ManyResult {
+    Result result; // cost; episodes and trajectory when asked for
+    ContactStatistics statistics;
+    long rebuilds = 0;
+    double neighbour_s = 0; // wall time in list builds
+    int threads = 1;
+    std::size_t bytes = 0; // heap bytes of the engine's state at the end
+    double particle_steps_per_s = 0;
+};
+
+/// Why the scheme cannot serve a many-body scene, or empty.
+std::string many_body_refusal(const std::string& method);
+
+/// Runs a detected scene. Throws InputError before starting for a bad
+/// option or a scheme it cannot serve; NumericalError (the time and bodies
+/// named) when a body leaves a closed box, a state turns non-finite or the
+/// energy grows past what the scene can supply.
+ManyResult run_many(const Scene& scene, const ManyOptions& opt, const SampleSink& sink = {});
+
+} // namespace demlab::dem

@@ -1,0 +1,178 @@
+// The many-body force loop, written once: the force of one body pair or
+// body-wall pair from the structure-of-arrays state, with the pair's episode
+// track updated on the way, compiled per law type, end rule and (for body
+// pairs) periodicity, so that no pair pays a branch for a feature its scene
+// lacks. granular_system.hpp runs these over the contact set, scattered by
+// one thread or computed per pair and gathered per body by many.
+#pragma once
+#include "common/laws.hpp"
+#include "dem/granular_pairs.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+namespace demlab::dem {
+
+/// Bodies as structure of arrays: free bodies at [0, nfree), fixed ones
+/// after them. p* is the velocity the forces see (the splitting's
+/// predicted end-of-step velocity).
+struct Bodies {
+    int n = 0, nfree = 0;
+    std::vector<double> x, y, z, vx, vy, vz, ax, ay, az, px, py, pz;
+    std::vector<double> r, inv_m, m;
+    std::vector<std::int32_t> id; // scene index of the body stored here
+    std::vector<int> group;
+    void resize(int count) {
+        n = count;
+        for (auto* a : {&x, &y, &z, &vx, &vy, &vz, &ax, &ay, &az, &px, &py, &pz, &r, &inv_m, &m})
+            a->assign(static_cast<std::size_t>(count), 0.0);
+        id.assign(static_cast<std::size_t>(count), 0);
+        group.assign(static_cast<std::size_t>(count), -1);
+    }
+};
+
+/// Plane walls as arrays (Scene::walls order); hw2 = half_width^2 (inf:
+/// unbounded).
+struct Walls {
+    std::vector<double> px, py, pz, nx, ny, nz, hw2;
+};
+
+/// A completed episode as the loop reports it (internal body indices).
+struct Ended {
+    std::int32_t a = 0, b = 0;
+    bool wall = false;
+    double onset = 0, separation = 0, impact = 0, rebound = 0, best = 0, t_best = 0;
+};
+
+/// What every pair evaluation of one step reads.
+struct EvalContext {
+    const Bodies* b;
+    const double *vx, *vy, *vz; // the velocities the forces see
+    double t, dt;
+    double lx = 0, ly = 0, lz = 0; // box lengths (periodic images)
+};
+
+namespace granular_detail {
+// Time at which the overlap crossed zero between the last evaluation (t -
+// dt, overlap prev) and now (overlap now), by linear interpolation.
+inline double crossing(double t, double dt, double prev, double now) {
+    if (!(std::isfinite(prev)) || prev == now) return t;
+    return t - dt * now / (now - prev);
+}
+} // namespace granular_detail
+
+/// Body pair c: true when touching, with the force on body i in f (body j
+/// takes -f). Updates the pair's track; a completed episode goes to `ended`.
+template <class L, bool ForceEnd, bool Periodic>
+inline bool pair_force(const EvalContext& e, const Candidate& c, const L& law, PairTrack& tr,
+                       double& fx, double& fy, double& fz, std::vector<Ended>& ended) {
+    const Bodies& B = *e.b;
+    const std::size_t i = static_cast<std::size_t>(c.i), j = static_cast<std::size_t>(c.j);
+    double dx = B.x[i] - B.x[j], dy = B.y[i] - B.y[j], dz = B.z[i] - B.z[j];
+    if constexpr (Periodic) {
+        dx -= c.image[0] * e.lx;
+        dy -= c.image[1] * e.ly;
+        dz -= c.image[2] * e.lz;
+    }
+    const double d2 = dx * dx + dy * dy + dz * dz;
+    const double R = B.r[i] + B.r[j];
+    if (!(d2 < R * R)) {
+        if (tr.open()) [[unlikely]] {
+            const double dist = std::sqrt(d2), inv = 1 / dist;
+            const double rate =
+                -((e.vx[i] - e.vx[j]) * dx + (e.vy[i] - e.vy[j]) * dy + (e.vz[i] - e.vz[j]) * dz) *
+                inv;
+            const double now = R - dist, prev = R - std::sqrt(tr.last);
+            ended.push_back({c.i, c.j, false, tr.onset,
+                             granular_detail::crossing(e.t, e.dt, prev, now), tr.impact, -rate,
+                             tr.best, tr.t_best});
+            tr.onset = std::numeric_limits<double>::quiet_NaN();
+        }
+        tr.last = d2;
+        return false;
+    }
+    const double dist = std::sqrt(d2), inv = 1 / dist;
+    const double nx = dx * inv, ny = dy * inv, nz = dz * inv;
+    const double ov = R - dist;
+    const double rate =
+        -((e.vx[i] - e.vx[j]) * nx + (e.vy[i] - e.vy[j]) * ny + (e.vz[i] - e.vz[j]) * nz);
+    if (!tr.open()) [[unlikely]] {
+        tr.onset = granular_detail::crossing(e.t, e.dt, R - std::sqrt(tr.last), ov);
+        tr.impact = rate;
+        tr.best = ov;
+        tr.t_best = e.t;
+    } else if (ov > tr.best) {
+        tr.best = ov;
+        tr.t_best = e.t;
+    }
+    tr.last = d2;
+    double F = law.force(ov, rate, 1.0 / (B.inv_m[i] + B.inv_m[j]));
+    if constexpr (ForceEnd) F = std::max(F, 0.0);
+    fx = F * nx;
+    fy = F * ny;
+    fz = F * nz;
+    return true;
+}
+
+/// Body against plane wall c: true when touching, the force on the body in
+/// f. The track's `last` holds the overlap.
+template <class L, bool ForceEnd>
+inline bool wall_force(const EvalContext& e, const WallCandidate& c, const Walls& W, const L& law,
+                       PairTrack& tr, double& fx, double& fy, double& fz,
+                       std::vector<Ended>& ended) {
+    const Bodies& B = *e.b;
+    const std::size_t i = static_cast<std::size_t>(c.body), w = static_cast<std::size_t>(c.wall);
+    const double ex = B.x[i] - W.px[w], ey = B.y[i] - W.py[w], ez = B.z[i] - W.pz[w];
+    const double nx = W.nx[w], ny = W.ny[w], nz = W.nz[w];
+    const double dist = ex * nx + ey * ny + ez * nz;
+    const double ov = B.r[i] - dist;
+    const double qx = ex - dist * nx, qy = ey - dist * ny, qz = ez - dist * nz;
+    const bool in_range = qx * qx + qy * qy + qz * qz <= W.hw2[w];
+    const double rate = -(e.vx[i] * nx + e.vy[i] * ny + e.vz[i] * nz);
+    if (!(ov > 0 && in_range)) {
+        if (tr.open()) [[unlikely]] {
+            ended.push_back({c.body, c.wall, true, tr.onset,
+                             granular_detail::crossing(e.t, e.dt, tr.last, ov), tr.impact, -rate,
+                             tr.best, tr.t_best});
+            tr.onset = std::numeric_limits<double>::quiet_NaN();
+        }
+        tr.last = ov;
+        return false;
+    }
+    if (!tr.open()) [[unlikely]] {
+        tr.onset = granular_detail::crossing(e.t, e.dt, tr.last, ov);
+        tr.impact = rate;
+        tr.best = ov;
+        tr.t_best = e.t;
+    } else if (ov > tr.best) {
+        tr.best = ov;
+        tr.t_best = e.t;
+    }
+    tr.last = ov;
+    double F = law.force(ov, rate, B.m[i]);
+    if constexpr (ForceEnd) F = std::max(F, 0.0);
+    fx = F * nx;
+    fy = F * ny;
+    fz = F * nz;
+    return true;
+}
+
+/// Hertz evaluated from square roots (x^1.5 = x sqrt(x)) rather than pow:
+/// the many-body loop's form of the law.
+struct HertzFast {
+    double k = 0;
+    EndRule end = EndRule::overlap;
+    double force(double x, double, double) const { return k * spow15(x); }
+    double energy(double x) const { return 0.4 * k * x * x * std::sqrt(x); }
+};
+template <class L>
+const L& many_law(const L& l) {
+    return l;
+}
+inline HertzFast many_law(const Hertz& l) {
+    return {l.k, l.end};
+}
+
+} // namespace demlab::dem

@@ -1,0 +1,197 @@
+// Setting up a many-body run (granular_setup.hpp).
+#include "dem/granular_setup.hpp"
+
+#include "common/errors.hpp"
+#include "common/law_registry.hpp"
+
+#include <fmt/core.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <variant>
+
+namespace demlab::dem {
+
+RuleTables rule_tables(const Scene& scene) {
+    RuleTables t;
+    t.groups = static_cast<int>(scene.groups.size()) + 1;
+    const auto G = static_cast<std::size_t>(t.groups);
+    t.pair.assign(G * G, no_rule);
+    t.wall.assign(scene.walls.size() * G, no_rule);
+    const ContactRule* first = nullptr;
+    for (std::size_t r = 0; r < scene.rules.size(); ++r) {
+        const ContactRule& rule = scene.rules[r];
+        if (!first) first = &rule;
+        if (rule.law.index() != first->law.index())
+            throw InputError(fmt::format(
+                "{}: law \"{}\": a many-body scene takes one law type over all its rules "
+                "(the first, {}, is \"{}\")",
+                rule.where, law_name(rule.law), first->where, law_name(first->law)));
+        const auto end = [](const Law& l) {
+            return std::visit([](const auto& x) { return x.end; }, l);
+        };
+        if (end(rule.law) != end(first->law))
+            throw InputError(fmt::format("{}: key 'end': a many-body scene takes one end rule over "
+                                         "all its rules (the first, {}, differs)",
+                                         rule.where, first->where));
+        if (rule.target_restitution)
+            throw InputError(fmt::format("{}: key 'restitution': the damping must be calibrated "
+                                         "before the run (the command line does it)",
+                                         rule.where));
+        const auto in = [&](int want, int g) { return want < 0 || want == g; };
+        if (rule.kind == ContactRule::Kind::body_pairs) {
+            if (t.body_rules.size() >= no_rule)
+                throw InputError(fmt::format("{}: more than {} body-pair rules", rule.where,
+                                             static_cast<int>(no_rule)));
+            const auto v = static_cast<std::uint8_t>(t.body_rules.size());
+            t.body_rules.push_back(static_cast<int>(r));
+            for (int ga = -1; ga < t.groups - 1; ++ga)
+                for (int gb = -1; gb < t.groups - 1; ++gb)
+                    if (rule.covers(ga, gb))
+                        t.pair[static_cast<std::size_t>((ga + 1) * t.groups + gb + 1)] = v;
+        } else {
+            if (t.wall_rules.size() >= no_rule)
+                throw InputError(fmt::format("{}: more than {} wall rules", rule.where,
+                                             static_cast<int>(no_rule)));
+            const auto v = static_cast<std::uint8_t>(t.wall_rules.size());
+            t.wall_rules.push_back(static_cast<int>(r));
+            for (int g = -1; g < t.groups - 1; ++g)
+                if (in(rule.group_a, g))
+                    t.wall[static_cast<std::size_t>(rule.wall * t.groups + g + 1)] = v;
+        }
+    }
+    return t;
+}
+
+Bodies arrange_bodies(const Scene& scene) {
+    const int n = static_cast<int>(scene.bodies.size());
+    double rmax = 0;
+    for (const Body& b : scene.bodies)
+        rmax = std::max(rmax, b.radius);
+    // free bodies first, each part in Morton order of cells of one diameter
+    std::vector<std::int32_t> order;
+    order.reserve(static_cast<std::size_t>(n));
+    for (int pass = 0; pass < 2; ++pass) {
+        std::vector<std::int32_t> part;
+        std::vector<double> x, y, z, r;
+        for (int i = 0; i < n; ++i) {
+            const Body& b = scene.bodies[static_cast<std::size_t>(i)];
+            if (b.fixed() != (pass == 1)) continue;
+            part.push_back(i);
+            x.push_back(b.x.x());
+            y.push_back(b.x.y());
+            z.push_back(b.x.z());
+            r.push_back(b.radius);
+        }
+        if (part.empty()) continue;
+        const SpheresView view{x, y, z, r};
+        for (std::int32_t k : locality_order(view, scene.dimension, 2 * rmax))
+            order.push_back(part[static_cast<std::size_t>(k)]);
+    }
+    Bodies B;
+    B.resize(n);
+    for (int k = 0; k < n; ++k) {
+        const auto u = static_cast<std::size_t>(k);
+        const Body& b = scene.bodies[static_cast<std::size_t>(order[u])];
+        if (!b.fixed()) ++B.nfree;
+        B.id[u] = order[u];
+        B.group[u] = b.group;
+        B.x[u] = b.x.x(), B.y[u] = b.x.y(), B.z[u] = b.x.z();
+        if (!b.fixed()) B.vx[u] = b.v.x(), B.vy[u] = b.v.y(), B.vz[u] = b.v.z();
+        B.r[u] = b.radius;
+        B.m[u] = b.mass;
+        B.inv_m[u] = b.fixed() ? 0.0 : 1.0 / b.mass;
+    }
+    return B;
+}
+
+Walls wall_arrays(const Scene& scene) {
+    Walls W;
+    for (const Wall& w : scene.walls) {
+        W.px.push_back(w.point.x()), W.py.push_back(w.point.y()), W.pz.push_back(w.point.z());
+        W.nx.push_back(w.normal.x()), W.ny.push_back(w.normal.y()), W.nz.push_back(w.normal.z());
+        W.hw2.push_back(std::isinf(w.half_width) ? std::numeric_limits<double>::infinity()
+                                                 : w.half_width * w.half_width);
+    }
+    return W;
+}
+
+double skin_of(const Scene& scene, const ManyOptions& opt) {
+    if (opt.skin > 0) return opt.skin;
+    double rmin = std::numeric_limits<double>::infinity();
+    for (const Body& b : scene.bodies)
+        rmin = std::min(rmin, b.radius);
+    return 0.2 * rmin;
+}
+
+void rebuild_contacts(const Scene& scene, const RuleTables& rules, NeighbourSearch& search,
+                      const Bodies& B, double skin, ContactLayer& C, bool index) {
+    const SpheresView view{B.x, B.y, B.z, B.r};
+    const std::vector<Candidate>& all = search.build(view);
+    std::vector<Candidate> keep;
+    std::vector<std::uint8_t> rule;
+    keep.reserve(all.size());
+    const bool many_rules = rules.body_rules.size() > 1;
+    if (many_rules) rule.reserve(all.size());
+    for (const Candidate& c : all) {
+        const auto i = static_cast<std::size_t>(c.i), j = static_cast<std::size_t>(c.j);
+        if (B.inv_m[i] == 0 && B.inv_m[j] == 0) continue; // two fixed bodies
+        const std::uint8_t r = rules.of_pair(B.group[i], B.group[j]);
+        if (r == no_rule) continue;
+        keep.push_back(c);
+        if (many_rules) rule.push_back(r);
+    }
+    C.pairs.carry(keep, rule);
+
+    std::vector<WallCandidate> wk;
+    std::vector<std::uint8_t> wr;
+    if (!rules.wall_rules.empty()) {
+        const bool many_wall_rules = rules.wall_rules.size() > 1;
+        for (const WallCandidate& c : wall_candidates(view, scene.walls, skin)) {
+            const auto i = static_cast<std::size_t>(c.body);
+            if (B.inv_m[i] == 0) continue;
+            const std::uint8_t r = rules.of_wall(c.wall, B.group[i]);
+            if (r == no_rule) continue;
+            wk.push_back(c);
+            if (many_wall_rules) wr.push_back(r);
+        }
+    }
+    C.walls.carry(wk, wr);
+    if (index) index_layer(C, B.n);
+}
+
+void wrap_and_check(const Scene& scene, Bodies& B, double t) {
+    const Box* box = scene.box ? &*scene.box : nullptr;
+    std::vector<double>* pos[3] = {&B.x, &B.y, &B.z};
+    const char* axis[3] = {"x", "y", "z"};
+    for (int k = 0; k < B.nfree; ++k) {
+        const auto u = static_cast<std::size_t>(k);
+        if (!(std::isfinite(B.x[u]) && std::isfinite(B.y[u]) && std::isfinite(B.z[u]) &&
+              std::isfinite(B.vx[u]) && std::isfinite(B.vy[u]) && std::isfinite(B.vz[u])))
+            throw NumericalError(
+                NumericalKind::blow_up,
+                fmt::format("at t = {:.9g} s the state of body {} is not finite (the step is too "
+                            "large for its contacts)",
+                            t, scene.bodies[static_cast<std::size_t>(B.id[u])].id));
+        if (!box) continue;
+        for (int a = 0; a < scene.dimension; ++a) {
+            double& p = (*pos[a])[u];
+            const double lo = box->min[a], hi = box->max[a];
+            if (box->periodic[static_cast<std::size_t>(a)]) {
+                if (p < lo || p >= hi) p -= (hi - lo) * std::floor((p - lo) / (hi - lo));
+                if (p >= hi) p = lo; // rounding of the line above
+            } else if (p < lo || p > hi) {
+                throw NumericalError(
+                    NumericalKind::left_domain,
+                    fmt::format("at t = {:.9g} s body {} left the box through its {} {} face "
+                                "({} = {:.6g} m, the box spans [{:.6g}, {:.6g}] m; no wall holds "
+                                "it in)",
+                                t, scene.bodies[static_cast<std::size_t>(B.id[u])].id, axis[a],
+                                p < lo ? "min" : "max", axis[a], p, lo, hi));
+            }
+        }
+    }
+}
+
+} // namespace demlab::dem

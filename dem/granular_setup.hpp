@@ -1,0 +1,56 @@
+// Setting up a many-body run: the bodies in memory order (free first, each
+// part sorted along a Morton curve of its cells so that neighbours are near
+// in memory), the contact rules as lookup tables by group, the walls, and
+// the rebuild of the contact set from the neighbour search.
+#pragma once
+#include "common/scene.hpp"
+#include "dem/granular.hpp"
+#include "dem/granular_system.hpp"
+#include "dem/neighbour.hpp"
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace demlab::dem {
+
+inline constexpr std::uint8_t no_rule = 255;
+
+/// Which rule covers a pair of groups, and a body of a group against a
+/// wall (no_rule: none). Groups are stored shifted by one (0: no group).
+struct RuleTables {
+    int groups = 0;                          // Scene::groups.size() + 1
+    std::vector<std::uint8_t> pair, wall;    // [ga * groups + gb], [w * groups + g]
+    std::vector<int> body_rules, wall_rules; // Scene::rules indices, by table value
+    std::uint8_t of_pair(int ga, int gb) const {
+        return pair[static_cast<std::size_t>((ga + 1) * groups + gb + 1)];
+    }
+    std::uint8_t of_wall(int w, int g) const {
+        return wall[static_cast<std::size_t>(w * groups + g + 1)];
+    }
+};
+
+/// Throws InputError when a rule's law cannot run here (mixed law types or
+/// end rules, an uncalibrated target restitution).
+RuleTables rule_tables(const Scene& scene);
+
+/// Bodies in memory order, with positions wrapped into the periodic axes.
+Bodies arrange_bodies(const Scene& scene);
+
+Walls wall_arrays(const Scene& scene);
+
+/// The skin: the option's, or 0.2 x the smallest radius.
+double skin_of(const Scene& scene, const ManyOptions& opt);
+
+/// Rebuilds the contact set from the neighbour search at the bodies'
+/// positions: pairs and wall pairs a rule covers, their state carried over.
+/// `index`: also the gather's arrays (threads > 1).
+void rebuild_contacts(const Scene& scene, const RuleTables& rules, NeighbourSearch& search,
+                      const Bodies& B, double skin, ContactLayer& C, bool index);
+
+/// Wraps positions into the box on periodic axes; throws NumericalError
+/// naming the body, axis and time when a free body has left a closed axis
+/// or its state is not finite.
+void wrap_and_check(const Scene& scene, Bodies& B, double t);
+
+} // namespace demlab::dem
