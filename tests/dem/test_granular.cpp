@@ -28,8 +28,8 @@ ContactRule body_rule(const Law& law) {
 }
 
 // A gas of n spheres at random in a box, periodic on the axes asked.
-Scene gas(long long n, double side, std::array<bool, 3> periodic, const Law& law,
-          double end_time, double spread = 1.0) {
+Scene gas(long long n, double side, std::array<bool, 3> periodic, const Law& law, double end_time,
+          double spread = 1.0) {
     FillSpec f;
     f.prefix = "p";
     f.count = n;
@@ -233,8 +233,8 @@ TEST_CASE("the many-body engine refuses what it cannot serve", "[granular]") {
     o.dt = 1e-6;
     for (const char* m : {"rk4", "bd2", "gear", "table"}) {
         o.method = m;
-        CHECK_THROWS_WITH(dem::run_many(s, o), Catch::Contains("--method") &&
-                                                   Catch::Contains("verlet and se only"));
+        CHECK_THROWS_WITH(dem::run_many(s, o),
+                          Catch::Contains("--method") && Catch::Contains("verlet and se only"));
     }
     o.method = "verlet";
     o.threads = 0;
@@ -243,4 +243,96 @@ TEST_CASE("the many-body engine refuses what it cannot serve", "[granular]") {
     Scene mixed = s;
     mixed.rules.push_back(body_rule(Linear{.k = 1, .c = 0}));
     CHECK_THROWS_WITH(dem::run_many(mixed, o), Catch::Contains("one law type"));
+}
+
+// T(t) / T_Haff(t) at t = k tau / 8, k = 0..8, of a periodic gas of 1000
+// monodisperse spheres (tsuji, e = 0.9, Young's modulus Y), volume fraction
+// 0.1, no gravity. Kinetic theory of inelastic hard spheres (homogeneous
+// cooling, Maxwellian velocities, Enskog collision frequency omega = 4
+// sigma^2 n g2 sqrt(pi T/m), Carnahan-Starling g2): T(t) = T0 / (1 +
+// t/tau)^2 with 1/tau = (1 - e^2) omega0 / 6 (docs/many-body.md, "Granular
+// gas"). T = m <|v - <v>|^2> / 3.
+std::vector<double> haff_ratios(double youngs, double dt, long* episodes) {
+    const int n = 1000;
+    const double r = 1e-3, rho = 2500, phi = 0.1, e = 0.9, s = 1.0;
+    const double m = rho * 4.0 / 3 * M_PI * r * r * r;
+    const double side = std::cbrt(n * 4.0 / 3 * M_PI * r * r * r / phi);
+    const double l = std::log(e);
+    const Law law = Tsuji{.k = 4.0 / 3 * youngs / (2 * (1 - 0.09)) * std::sqrt(r / 2),
+                          .a = -std::sqrt(5.0) * l / std::sqrt(l * l + M_PI * M_PI)};
+    FillSpec f;
+    f.prefix = "g";
+    f.count = n;
+    f.region_max = Vec3::Constant(side);
+    f.arrangement = Arrangement::random;
+    f.radius_min = f.radius_max = r;
+    f.density = rho;
+    f.velocity_spread = s;
+    f.seed = 11;
+    Scene sc;
+    sc.name = "haff";
+    sc.source = "haff (built in code)";
+    sc.bodies = fill_bodies(f);
+    sc.box = Box{Vec3::Zero(), Vec3::Constant(side), {true, true, true}};
+    sc.detected = true;
+    sc.rules.push_back(body_rule(law));
+    const double g2 = (1 - phi / 2) / std::pow(1 - phi, 3);
+    const double nd = n / (side * side * side);
+    const auto temperature = [&](const dem::ManySample& smp) {
+        double mx = 0, my = 0, mz = 0;
+        for (int k = 0; k < n; ++k)
+            mx += smp.vx[k], my += smp.vy[k], mz += smp.vz[k];
+        mx /= n, my /= n, mz /= n;
+        double sum = 0;
+        for (int k = 0; k < n; ++k)
+            sum += std::pow(smp.vx[k] - mx, 2) + std::pow(smp.vy[k] - my, 2) +
+                   std::pow(smp.vz[k] - mz, 2);
+        return m * sum / (3.0 * n);
+    };
+    double T0 = 0;
+    {
+        sc.end_time = dt;
+        sc.sample_dt = dt;
+        dem::ManyOptions o0;
+        o0.dt = dt;
+        dem::run_many(sc, o0, [&](const dem::ManySample& smp) {
+            if (smp.step == 0) T0 = temperature(smp);
+        });
+    }
+    const double omega0 = 4 * 4 * r * r * nd * g2 * std::sqrt(M_PI * T0 / m);
+    const double tau = 6 / ((1 - e * e) * omega0);
+    sc.end_time = tau;
+    sc.sample_dt = tau / 8;
+    dem::ManyOptions o;
+    o.dt = dt;
+    std::vector<double> ratio;
+    const dem::ManyResult res = dem::run_many(sc, o, [&](const dem::ManySample& smp) {
+        ratio.push_back(temperature(smp) / (T0 / std::pow(1 + smp.t / tau, 2)));
+    });
+    if (episodes) *episodes = res.statistics.episodes;
+    return ratio;
+}
+
+TEST_CASE("a periodic gas of stiff spheres cools by Haff's law", "[granular]") {
+    long episodes = 0;
+    const std::vector<double> q = haff_ratios(5e9, 2e-7, &episodes); // dt about t_c / 50
+    REQUIRE(q.size() == 9);
+    for (std::size_t k = 0; k < q.size(); ++k) {
+        INFO("t / tau = " << k / 8.0 << ", T / T_Haff = " << q[k]);
+        CHECK(std::abs(q[k] - 1) < 0.03);
+    }
+    // collisions per sphere by tau: omega0 tau ln 2 = 6 ln 2 / (1 - e^2) = 21.9
+    CHECK(2.0 * episodes / 1000 == Approx(6 * std::log(2.0) / 0.19).epsilon(0.05));
+}
+
+TEST_CASE("a gas of soft spheres cools slower than Haff's law", "[granular]") {
+    // The same gas 100x softer (Y = 5e7 Pa, contact 30x longer): oblique
+    // impacts of frictionless soft spheres lose less than (1 - e^2) of their
+    // normal energy (their normal turns during the contact), so the gas
+    // cools more slowly than hard-sphere theory says (docs/many-body.md).
+    const std::vector<double> soft = haff_ratios(5e7, 2e-6, nullptr);
+    REQUIRE(soft.size() == 9);
+    CHECK(soft.back() > 1.03);
+    for (std::size_t k = 2; k < soft.size(); ++k)
+        CHECK(soft[k] >= soft[k - 2]); // the lag grows with time
 }
