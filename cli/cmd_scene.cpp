@@ -1,6 +1,7 @@
 // `demlab laws` and `demlab scene check SCENE...`: the contact-law registry
 // and a description of scene files with closed-form contact estimates.
 #include "cli/commands.hpp"
+#include "cli/scene_describe.hpp"
 #include "common/closed_forms.hpp"
 #include "common/errors.hpp"
 #include "common/impact_estimate.hpp"
@@ -118,16 +119,22 @@ void describe(const Scene& s) {
     fmt::print("  dimension {}, end time {:g} s, sample interval {:g} s (about {} samples), "
                "gravity {} m/s^2\n",
                s.dimension, s.end_time, s.sample_dt, samples, vec(s.gravity, s.dimension));
-    fmt::print("bodies ({}):\n", s.bodies.size());
-    for (const Body& b : s.bodies)
-        fmt::print("  {}: mass {}, radius {:g} m, position {} m, velocity {} m/s\n", b.id,
-                   mass(b.mass), b.radius, vec(b.x, s.dimension), vec(b.v, s.dimension));
+    describe_box(s);
+    if (s.detected || !s.groups.empty()) describe_body_summary(s);
+    const bool listed = !s.detected || s.bodies.size() <= listed_bodies_max;
+    if (listed) {
+        fmt::print("bodies ({}):\n", s.bodies.size());
+        for (const Body& b : s.bodies)
+            fmt::print("  {}: mass {}, radius {:g} m, position {} m, velocity {} m/s\n", b.id,
+                       mass(b.mass), b.radius, vec(b.x, s.dimension), vec(b.v, s.dimension));
+    }
     fmt::print("walls ({}):\n", s.walls.size());
     for (const Wall& w : s.walls)
         fmt::print("  {}: point {} m, normal {}, half-width {}\n", w.id, vec(w.point, s.dimension),
                    vec(w.normal, s.dimension),
                    std::isinf(w.half_width) ? std::string("unbounded")
                                             : fmt::format("{:g} m", w.half_width));
+    if (s.detected) return describe_rules(s);
     fmt::print("contacts ({}):\n", s.contacts.size());
     for (const Contact& c : s.contacts)
         describe_contact(s, c);

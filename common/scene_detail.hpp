@@ -33,15 +33,48 @@ struct ContactDecl {
     Law law;
     std::optional<double> target_restitution;
     std::optional<double> calibration_speed;
+    std::vector<std::string> groups; // `groups = [..]`: 0 to 2 group names
+    long groups_line = 0;
+    long restitution_line = 0;
+};
+
+/// A [[fill]] block: its bodies are Scene::bodies[first, first + count).
+struct FillDecl {
+    long line = 0;       // line of the [[fill]] header
+    std::string context; // [[fill]] prefix = "p"
+    std::size_t first = 0;
+    std::size_t count = 0;
 };
 
 /// The scene being read, with the source lines that messages point to.
 struct Draft {
     Scene scene;
-    std::vector<long> body_line; // line of each [[body]] header
+    std::vector<long> body_line; // line of each [[body]] header (of its [[fill]] for filled ones)
     std::vector<long> wall_line;
     std::vector<ContactDecl> contacts;
+    std::vector<FillDecl> fills;
+    std::vector<long> group_line; // where each Scene::groups name first appears
+    long box_line = 0;            // of `box` in [scene]
+    long periodic_line = 0;       // of `periodic`
+
+    /// How messages name the block of body i: `[[body]] "A"`, or `[[fill]] prefix = "p"`.
+    std::string body_context(std::size_t i) const;
+    /// The Scene::groups index of `name`, added (first seen on `line`) when new.
+    int group_index(const std::string& name, long line);
 };
+
+/// The groups of a [[contact]] rule as ContactRule::group_a / group_b
+/// (-1: any body); an unknown name is an error naming the known groups.
+std::pair<int, int> rule_groups(const Draft& draft, const ContactDecl& c);
+
+/// The box checks once all bodies are known (scene_box.cpp): each body
+/// inside the box, periodic axes at least two largest diameters long.
+void check_box(const Draft& draft);
+
+/// Resolves the contacts of a scene with [[fill]] blocks into Scene::rules
+/// (scene_rules.cpp) and checks the initial configuration with a cell grid
+/// (no overlap that no rule covers).
+void resolve_detected(Draft& draft);
 
 /// Checks ids, resolves pairs and rules into scene.contacts (with m_eff and
 /// r_eff), and checks the initial configuration (overlaps without contact).

@@ -7,6 +7,7 @@
 #include "common/law_registry.hpp"
 #include "common/scene.hpp"
 #include "common/scene_detail.hpp"
+#include "common/scene_table.hpp"
 #include "common/scene_values.hpp"
 
 #include <fmt/core.h>
@@ -28,153 +29,10 @@
 namespace demlab {
 namespace {
 using scene_detail::fail;
+using scene_detail::line_of;
+using scene_detail::Reader;
 using scene_detail::shown;
-using Keys = std::span<const std::string_view>;
-
-long line_of(const toml::node& n) {
-    return static_cast<long>(n.source().begin.line);
-}
-
-std::string joined(Keys keys) {
-    std::string s;
-    for (auto k : keys)
-        s += (s.empty() ? "" : ", ") + std::string(k);
-    return s;
-}
-
-// One TOML table being read, named in messages by its context, e.g.
-// `[[body]] "A"`.
-class Reader {
-public:
-    Reader(const std::string& source, const toml::table& t, std::string context)
-        : source_(source), t_(t), ctx_(std::move(context)) {}
-
-    const std::string& context() const { return ctx_; }
-    const toml::node* find(std::string_view key) const { return t_.get(key); }
-    bool has(std::string_view key) const { return find(key) != nullptr; }
-    long line() const { return line_of(t_); }
-    long line(std::string_view key) const {
-        const toml::node* n = find(key);
-        return n ? line_of(*n) : line();
-    }
-
-    [[noreturn]] void fail_at(std::string_view key, const std::string& what) const {
-        fail(source_, line(key), fmt::format("{}: key '{}': {}", ctx_, key, what));
-    }
-    [[noreturn]] void bad(std::string_view key, const std::string& expected) const {
-        fail_at(key, fmt::format("expected {}, got {}", expected, shown(*find(key))));
-    }
-    [[noreturn]] void missing(std::string_view key, const std::string& expected) const {
-        fail(source_, line(),
-             fmt::format("{}: missing required key '{}' ({})", ctx_, key, expected));
-    }
-
-    /// Every key must be one of `valid`; a typo gets the closest suggestion.
-    void allow_only(Keys valid, std::string_view where = {}) const {
-        for (auto&& [k, v] : t_) {
-            std::string_view key = k.str();
-            bool ok = false;
-            for (auto w : valid)
-                ok = ok || w == key;
-            if (ok) continue;
-            std::string guess = scene_detail::closest(key, valid);
-            std::string hint = guess.empty() ? "" : fmt::format(" (did you mean '{}'?)", guess);
-            fail(source_, static_cast<long>(k.source().begin.line),
-                 fmt::format("{}: unknown key '{}'{}; valid keys{}: {}", ctx_, key, hint, where,
-                             joined(valid)));
-        }
-    }
-
-    std::optional<double> number(std::string_view key, const std::string& expected,
-                                 bool allow_inf = false) const {
-        const toml::node* n = find(key);
-        if (!n) return std::nullopt;
-        if (!n->is_number()) bad(key, expected);
-        std::optional<double> x = scene_detail::exact_double(*n);
-        if (!x) bad(key, fmt::format("{}, {}", expected, scene_detail::exact_integer_rule));
-        if (std::isnan(*x) || (std::isinf(*x) && !(allow_inf && *x > 0))) bad(key, expected);
-        return x;
-    }
-    /// A number that must be > 0: also a normal double (>= 2.2e-308), since
-    /// a subnormal mass or radius has an infinite reciprocal.
-    void check_positive(std::string_view key, double x, const std::string& expected) const {
-        if (!(x > 0)) bad(key, expected);
-        if (x < std::numeric_limits<double>::min())
-            bad(key, fmt::format("{}, at least {} (a subnormal number is too small to compute "
-                                 "with)",
-                                 expected, std::numeric_limits<double>::min()));
-    }
-    double positive(std::string_view key, const std::string& unit, bool allow_inf = false) const {
-        std::string expected = fmt::format("a number > 0 ({}){}", unit, allow_inf ? " or inf" : "");
-        std::optional<double> x = number(key, expected, allow_inf);
-        if (!x) missing(key, expected);
-        check_positive(key, *x, expected);
-        return *x;
-    }
-    std::optional<std::string> string(std::string_view key, const std::string& expected) const {
-        const toml::node* n = find(key);
-        if (!n) return std::nullopt;
-        if (!n->is_string()) bad(key, expected);
-        return *n->value<std::string>();
-    }
-    std::optional<bool> boolean(std::string_view key) const {
-        const toml::node* n = find(key);
-        if (!n) return std::nullopt;
-        if (!n->is_boolean()) bad(key, "true or false");
-        return *n->value<bool>();
-    }
-    std::optional<Vec3> vector(std::string_view key, int dim, const std::string& unit) const {
-        const toml::node* n = find(key);
-        if (!n) return std::nullopt;
-        std::string expected =
-            fmt::format("an array of {} finite numbers ({}; dimension = {})", dim, unit, dim);
-        const toml::array* a = n->as_array();
-        if (!a || static_cast<int>(a->size()) != dim) bad(key, expected);
-        Vec3 v = Vec3::Zero();
-        for (int i = 0; i < dim; ++i) {
-            const toml::node& e = *a->get(static_cast<std::size_t>(i));
-            std::optional<double> x = scene_detail::exact_double(e);
-            if (e.is_integer() && !x)
-                fail_at(key, fmt::format("element {} is {}; expected a number {}", i + 1, shown(e),
-                                         scene_detail::exact_integer_rule));
-            if (!x || !std::isfinite(*x))
-                fail_at(key,
-                        fmt::format("element {} is {}; expected {}", i + 1, shown(e), expected));
-            v[i] = *x;
-        }
-        return v;
-    }
-    std::string id() const {
-        const std::string expected = "an id of letters, digits, '_' or '-'";
-        std::optional<std::string> s = string("id", expected);
-        if (!s) missing("id", expected);
-        if (s->empty()) bad("id", expected);
-        for (char c : *s)
-            if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-'))
-                bad("id", expected);
-        return *s;
-    }
-
-private:
-    const std::string& source_;
-    const toml::table& t_;
-    std::string ctx_;
-};
-
-// The [[name]] array of tables (may be absent).
-std::vector<const toml::table*> tables(const std::string& source, const toml::table& root,
-                                       std::string_view name) {
-    std::vector<const toml::table*> out;
-    const toml::node* n = root.get(name);
-    if (!n) return out;
-    if (!n->is_array_of_tables())
-        fail(source, line_of(*n),
-             fmt::format("key '{}': expected [[{}]] tables (an array of tables), got {}", name,
-                         name, shown(*n)));
-    for (const toml::node& e : *n->as_array())
-        out.push_back(e.as_table());
-    return out;
-}
+using scene_detail::tables;
 
 // `[[body]] "A"` when the table has a string id, `[[contact]] A-B` for a
 // pair of bodies or walls of the scene, `[[contact]] rule "..."`, or
@@ -198,16 +56,17 @@ std::string context_of(const toml::table& t, std::string_view kind, std::size_t 
     return fmt::format("[[{}]] #{}", kind, index + 1);
 }
 
-constexpr std::array<std::string_view, 4> root_keys = {"scene", "body", "wall", "contact"};
-constexpr std::array<std::string_view, 5> scene_keys = {"name", "dimension", "end_time",
-                                                        "sample_interval", "gravity"};
-constexpr std::array<std::string_view, 7> body_keys = {"id",       "mass",     "density", "radius",
-                                                       "position", "velocity", "fixed"};
+constexpr std::array<std::string_view, 5> root_keys = {"scene", "body", "fill", "wall", "contact"};
+constexpr std::array<std::string_view, 7> scene_keys = {
+    "name", "dimension", "end_time", "sample_interval", "gravity", "box", "periodic"};
+constexpr std::array<std::string_view, 8> body_keys = {"id",       "mass",     "density", "radius",
+                                                       "position", "velocity", "fixed",   "group"};
 constexpr std::array<std::string_view, 4> wall_keys = {"id", "point", "normal", "half_width"};
-constexpr std::array<std::string_view, 7> contact_keys = {
-    "pair", "rule", "wall", "law", "end", "restitution", "impact_speed"};
+constexpr std::array<std::string_view, 8> contact_keys = {
+    "pair", "rule", "wall", "groups", "law", "end", "restitution", "impact_speed"};
 
-void read_header(const std::string& source, const toml::table& root, Scene& s) {
+void read_header(const std::string& source, const toml::table& root, scene_detail::Draft& draft) {
+    Scene& s = draft.scene;
     const toml::node* n = root.get("scene");
     if (!n) fail(source, 1, "missing required table [scene] (dimension, end_time, ...)");
     if (!n->is_table())
@@ -235,6 +94,7 @@ void read_header(const std::string& source, const toml::table& root, Scene& s) {
     if (s.sample_dt > s.end_time)
         r.bad("sample_interval", fmt::format("a number <= end_time = {} s", s.end_time));
     s.gravity = r.vector("gravity", s.dimension, "m/s^2").value_or(Vec3::Zero());
+    scene_detail::read_box(source, *n->as_table(), draft);
 }
 
 void read_body(const std::string& source, const toml::table& t, std::size_t index,
@@ -274,6 +134,7 @@ void read_body(const std::string& source, const toml::table& t, std::size_t inde
     b.v = r.vector("velocity", s.dimension, "m/s").value_or(Vec3::Zero());
     if (b.fixed() && b.v != Vec3::Zero())
         r.bad("velocity", "zero velocity (or none) for an immovable body");
+    if (auto g = r.name("group")) b.group = draft.group_index(*g, r.line("group"));
     s.bodies.push_back(b);
     draft.body_line.push_back(r.line());
 }
@@ -300,6 +161,25 @@ void read_wall(const std::string& source, const toml::table& t, std::size_t inde
     if (r.has("half_width")) w.half_width = r.positive("half_width", "m");
     s.walls.push_back(w);
     draft.wall_line.push_back(r.line());
+}
+
+// `groups = ["g"]` or `["g1", "g2"]` (names resolved with the rules).
+void read_groups(const Reader& r, scene_detail::ContactDecl& c) {
+    const toml::node* n = r.find("groups");
+    if (!n) return;
+    const bool wall = c.rule == "bodies-with-wall";
+    const std::string expected =
+        wall ? "an array of one group name, e.g. [\"grains\"]"
+             : "an array of one or two group names, e.g. [\"grains\", \"beads\"]";
+    const toml::array* a = n->as_array();
+    if (!a || a->empty() || a->size() > (wall ? 1u : 2u)) r.bad("groups", expected);
+    for (std::size_t i = 0; i < a->size(); ++i) {
+        if (!(*a)[i].is_string())
+            r.fail_at("groups", fmt::format("element {} is {}; expected {}", i + 1, shown((*a)[i]),
+                                            expected));
+        c.groups.push_back(*(*a)[i].value<std::string>());
+    }
+    c.groups_line = r.line("groups");
 }
 
 void read_contact(const std::string& source, const toml::table& t, std::size_t index,
@@ -338,6 +218,9 @@ void read_contact(const std::string& source, const toml::table& t, std::size_t i
         c.pair = {*(*a)[0].value<std::string>(), *(*a)[1].value<std::string>()};
         c.pair_line = r.line("pair");
         if (r.has("wall")) r.fail_at("wall", "'wall' goes with rule = \"bodies-with-wall\" only");
+        if (r.has("groups"))
+            r.fail_at("groups", "'groups' goes with rule = \"all-body-pairs\" or "
+                                "\"bodies-with-wall\", not with 'pair'");
     } else if (auto rule = r.string("rule", "\"all-body-pairs\" or \"bodies-with-wall\"")) {
         c.rule = *rule;
         c.rule_line = r.line("rule");
@@ -351,6 +234,7 @@ void read_contact(const std::string& source, const toml::table& t, std::size_t i
         } else {
             r.bad("rule", "\"all-body-pairs\" or \"bodies-with-wall\"");
         }
+        read_groups(r, c);
     } else {
         r.missing("pair", "pair = [\"A\", \"B\"], or rule = \"all-body-pairs\" or "
                           "rule = \"bodies-with-wall\" with wall = \"ID\"");
@@ -395,6 +279,7 @@ void read_contact(const std::string& source, const toml::table& t, std::size_t i
                       fmt::format("give either '{}' (line {}) or 'restitution', not both",
                                   damping->name, r.line(damping->name)));
         c.target_restitution = e;
+        c.restitution_line = r.line("restitution");
         if (r.has("impact_speed")) c.calibration_speed = r.positive("impact_speed", "m/s");
     } else if (r.has("impact_speed")) {
         r.fail_at("impact_speed", "goes with 'restitution' only (the speed the target is for)");
@@ -418,18 +303,25 @@ Scene parse_scene(const std::string& text, const std::string& source) {
     s.source = source;
     s.hash = fnv1a_hex(text);
     Reader(source, root, "top level").allow_only(root_keys);
-    read_header(source, root, s);
+    read_header(source, root, draft);
     auto bodies = tables(source, root, "body");
-    if (bodies.empty()) fail(source, 1, "no [[body]] table: a scene needs at least one body");
+    if (bodies.empty() && !root.contains("fill"))
+        fail(source, 1, "no [[body]] or [[fill]] table: a scene needs at least one body");
     for (std::size_t i = 0; i < bodies.size(); ++i)
         read_body(source, *bodies[i], i, draft);
+    scene_detail::read_fills(source, root, draft);
+    s.detected = !draft.fills.empty();
     auto walls = tables(source, root, "wall");
     for (std::size_t i = 0; i < walls.size(); ++i)
         read_wall(source, *walls[i], i, draft);
     auto contacts = tables(source, root, "contact");
     for (std::size_t i = 0; i < contacts.size(); ++i)
         read_contact(source, *contacts[i], i, draft);
-    scene_detail::resolve(draft);
+    scene_detail::check_box(draft);
+    if (s.detected)
+        scene_detail::resolve_detected(draft);
+    else
+        scene_detail::resolve(draft);
     return std::move(draft.scene);
 }
 

@@ -49,6 +49,46 @@ std::string closest(std::string_view word, std::span<const std::string_view> can
     return best;
 }
 
+std::string Draft::body_context(std::size_t i) const {
+    for (const FillDecl& f : fills)
+        if (i >= f.first && i < f.first + f.count) return f.context;
+    return fmt::format("[[body]] \"{}\"", scene.bodies[i].id);
+}
+
+int Draft::group_index(const std::string& name, long line) {
+    auto& g = scene.groups;
+    auto it = std::find(g.begin(), g.end(), name);
+    if (it != g.end()) return static_cast<int>(it - g.begin());
+    g.push_back(name);
+    group_line.push_back(line);
+    return static_cast<int>(g.size() - 1);
+}
+
+std::pair<int, int> rule_groups(const Draft& d, const ContactDecl& c) {
+    const auto& g = d.scene.groups;
+    std::vector<int> index;
+    for (const std::string& name : c.groups) {
+        auto it = std::find(g.begin(), g.end(), name);
+        if (it == g.end()) {
+            std::vector<std::string_view> names(g.begin(), g.end());
+            std::string guess = closest(name, names);
+            std::string known;
+            for (const auto& x : g)
+                known += (known.empty() ? "" : ", ") + x;
+            fail(d.scene.source, c.groups_line,
+                 fmt::format("[[contact]] rule \"{}\": key 'groups': unknown group \"{}\"{} "
+                             "(groups of this scene, from [[body]] and [[fill]] 'group': {})",
+                             c.rule, name,
+                             guess.empty() ? "" : fmt::format("; did you mean \"{}\"?", guess),
+                             known.empty() ? "none" : known));
+        }
+        index.push_back(static_cast<int>(it - g.begin()));
+    }
+    if (index.empty()) return {-1, -1};
+    if (c.rule == "bodies-with-wall") return {index[0], -1};
+    return {index[0], index.size() > 1 ? index[1] : index[0]};
+}
+
 namespace {
 
 // A pair's identity regardless of order: (body, body) or (body, wall).
@@ -186,10 +226,13 @@ struct Resolver {
         const Scene& s = d.scene;
         const std::string ctx = fmt::format("[[contact]] rule \"{}\"", c.rule);
         std::vector<std::pair<PairKey, Contact>> made;
+        ContactRule groups; // only its group restriction
+        std::tie(groups.group_a, groups.group_b) = rule_groups(d, c);
         if (c.rule == "all-body-pairs") {
             for (std::size_t i = 0; i < s.bodies.size(); ++i)
                 for (std::size_t j = i + 1; j < s.bodies.size(); ++j)
-                    if (!(s.bodies[i].fixed() && s.bodies[j].fixed())) {
+                    if (!(s.bodies[i].fixed() && s.bodies[j].fixed()) &&
+                        groups.covers(s.bodies[i].group, s.bodies[j].group)) {
                         int a = static_cast<int>(i), b = static_cast<int>(j);
                         made.emplace_back(key_of(a, b, false), make(c, a, b, false));
                     }
@@ -200,7 +243,8 @@ struct Resolver {
                      fmt::format("{}: key 'wall': \"{}\" is a body; expected a wall id ({})", ctx,
                                  c.wall, known_ids()));
             for (std::size_t i = 0; i < s.bodies.size(); ++i)
-                if (!s.bodies[i].fixed()) {
+                if (!s.bodies[i].fixed() &&
+                    (groups.group_a < 0 || groups.group_a == s.bodies[i].group)) {
                     int a = static_cast<int>(i);
                     made.emplace_back(key_of(a, w, true), make(c, a, w, true));
                 }
