@@ -64,6 +64,10 @@ double bytes_per_filled_body(std::size_t id_length) {
     return 3 * body + sizeof(long) + 20 + id_table + 24;
 }
 
+std::string before(std::size_t bodies) {
+    return bodies ? fmt::format(" (and the {} before this block)", bodies) : std::string();
+}
+
 void read_fill(const std::string& source, const toml::table& t, std::size_t index, Draft& draft) {
     Scene& s = draft.scene;
     const int dim = s.dimension;
@@ -91,16 +95,15 @@ void read_fill(const std::string& source, const toml::table& t, std::size_t inde
     const double budget = memory_budget(0);
     if (need > budget)
         r.fail_at("count",
-                  fmt::format("{} bodies (and the {} before this block) need an estimated {} to "
-                              "read (about {:.0f} bytes per body), more than the memory budget of "
-                              "{} (half of the machine's {}); expected a smaller count",
-                              count, s.bodies.size(), gigabytes(need), per_body, gigabytes(budget),
-                              gigabytes(physical_memory_bytes())));
+                  fmt::format("{} bodies{} need an estimated {} to read (about {:.0f} bytes "
+                              "per body), more than the memory budget of {} (half of the "
+                              "machine's {}); expected a smaller count",
+                              count, before(s.bodies.size()), gigabytes(need), per_body,
+                              gigabytes(budget), gigabytes(physical_memory_bytes())));
     if (count > max_scene_bodies - static_cast<std::int64_t>(s.bodies.size()))
-        r.fail_at("count", fmt::format("{} bodies (and the {} before this block) are more than a "
-                                       "scene holds: {} in all (bodies are indexed by 32-bit "
-                                       "integers)",
-                                       count, s.bodies.size(), max_scene_bodies));
+        r.fail_at("count", fmt::format("{} bodies{} are more than a scene holds: {} in all "
+                                       "(bodies are indexed by 32-bit integers)",
+                                       count, before(s.bodies.size()), max_scene_bodies));
     f.count = count;
 
     // where

@@ -124,6 +124,65 @@ const std::vector<InvalidCase> invalid_cases = {
      {"[scene]", "key 'name'", "letters (a-z, A-Z), digits, '_', '-' or '.'",
       "not starting with '.'", "got the string \"../../escaped\""}},
     {"name_nul", 6, {"key 'name'", "got the string \"x\\u0000y\""}},
+    // many bodies: box, periodic axes, [[fill]] blocks, detected rules
+    {"box_min_not_below_max",
+     6,
+     {"[scene] box: key 'max'", "expected max > min on axis y", "min = 0 m, max = 0 m"}},
+    {"periodic_without_box", 6, {"key 'periodic'", "needs a box"}},
+    {"periodic_wrong_length", 7, {"key 'periodic'", "array of 2 booleans", "got an array of 3"}},
+    {"periodic_axis_too_short",
+     7,
+     {"key 'periodic'", "axis y is periodic with length 0.015 m", "two largest diameters",
+      "at least 0.02 m"}},
+    {"body_outside_box",
+     9,
+     {"[[body]] \"A\": key 'position'", "outside the box on axis y", "centre 0.095 m",
+      "box [0, 0.1] m ([scene] box, line 6)"}},
+    {"fill_region_outside_box",
+     11,
+     {"[[fill]] prefix = \"p\": key 'region'", "on axis y the region [0, 0.2] m",
+      "not inside the box [0, 0.1] m"}},
+    {"fill_random_too_many",
+     7,
+     {"[[fill]] prefix = \"p\"", "200 bodies wanted", "random placement fitted 61"}},
+    {"fill_lattice_too_many", 7, {"[[fill]] prefix = \"p\"", "101 bodies wanted", "fits 81"}},
+    {"fill_memory_budget",
+     9,
+     {"key 'count'", "1000000000000000 bodies need an estimated", "GB to read",
+      "more than the memory budget of", "half of the machine's"}},
+    {"fill_count_float", 9, {"key 'count'", "an integer >= 1", "got the float 10000.0"}},
+    {"fill_radius_range",
+     11,
+     {"[[fill]] prefix = \"p\" radius: key 'max'", "max >= min = 0.005 m", "got 0.004 m"}},
+    {"fill_unknown_arrangement",
+     12,
+     {"key 'arrangement'", "\"lattice\" or \"random\"", "got the string \"hexagonal\""}},
+    {"fill_missing_region", 7, {"missing required key 'region'", "or a [scene] box"}},
+    {"fill_id_collision",
+     13,
+     {"[[fill]] prefix = \"p\": key 'id'", "duplicate id \"p3\"",
+      "first used on line 7 by [[body]] \"p3\""}},
+    {"fill_overlap_uncovered",
+     14,
+     {"body \"p0\" overlaps body \"A\" ([[body]] \"A\", line 7)", "no [[contact]] rule covers"}},
+    {"detected_pair_contact",
+     20,
+     {"key 'pair'", "a scene with [[fill]] blocks takes contact rules only"}},
+    {"overlapping_pair_rules",
+     22,
+     {"key 'groups'", "covers pairs of group \"grains\" with group \"grains\"",
+      "the rule on line 16 also covers"}},
+    {"overlapping_wall_rules",
+     28,
+     {"rule \"bodies-with-wall\"", "covers group \"grains\" with wall \"floor\"",
+      "the rule on line 23 also covers"}},
+    {"detected_restitution_not_tsuji",
+     18,
+     {"key 'restitution'", "needs law \"tsuji\"", "with law \"linear\"",
+      "mass, stiffness and impact speed", "give 'c' instead"}},
+    {"unknown_group", 17, {"key 'groups'", "unknown group \"grain\"", "did you mean \"grains\"?"}},
+    {"rule_groups_three", 16, {"key 'groups'", "one or two group names", "array of 3"}},
+    {"groups_with_pair", 20, {"[[contact]] A-floor: key 'groups'", "not with 'pair'"}},
 };
 
 std::string invalid_path(const std::string& name) {
@@ -137,7 +196,8 @@ double number_after(const std::string& text, const std::string& section, const s
     return std::stod(text.substr(at + label.size(), 32));
 }
 
-const char* bundled[] = {"zhang_whiten_1", "zhang_whiten_2", "danby_elastic", "danby_damped"};
+const char* bundled[] = {"zhang_whiten_1", "zhang_whiten_2", "danby_elastic",
+                         "danby_damped",   "settled_bed",    "granular_gas"};
 
 } // namespace
 
@@ -219,6 +279,22 @@ TEST_CASE("scene check accepts all bundled scenes in one call") {
     CHECK(r.output.find("effective mass 3.63636 kg") != std::string::npos); // ZW2 A-B
     CHECK(r.output.find("steps for 10 / 50 / 200 steps per collision") != std::string::npos);
     CHECK(r.output.find("restitution target 0.8 at impact speed 4 m/s") != std::string::npos);
+}
+
+TEST_CASE("scene check sums up a detected scene instead of listing its bodies") {
+    auto r = run_demlab("scene check " + source_path("data/scenes/settled_bed.toml"));
+    CAPTURE(r.output);
+    REQUIRE(r.status == 0);
+    CHECK(r.output.find("bodies (10000; 0 immovable): radius 0.001 to 0.001 m") !=
+          std::string::npos);
+    CHECK(r.output.find("groups (1): grains (10000 bodies)") != std::string::npos);
+    CHECK(r.output.find("box: x in [0, 0.04], y in [0, 0.04], z in [0, 0.15] m; periodic axes: "
+                        "x, y") != std::string::npos);
+    CHECK(r.output.find("contact rules (2; pairs found by neighbour search)") != std::string::npos);
+    CHECK(r.output.find("any body with wall \"floor\": tsuji") != std::string::npos);
+    CHECK(r.output.find("restitution 0.9 for every pair") != std::string::npos);
+    CHECK(r.output.find("g17:") == std::string::npos); // no body listed one by one
+    CHECK(r.output.size() < 5000);
 }
 
 TEST_CASE("scene check goes on after a bad file and still exits 2") {
