@@ -311,6 +311,13 @@ Scene parse_scene(const std::string& text, const std::string& source) {
         read_body(source, *bodies[i], i, draft);
     scene_detail::read_fills(source, root, draft);
     s.detected = !draft.fills.empty();
+    // Listed pairs have no periodic images: periodic axes go with detection.
+    if (!s.detected && s.box && s.box->any_periodic())
+        fail(source, draft.periodic_line,
+             "[scene]: key 'periodic': periodic axes need a scene with [[fill]] blocks, whose "
+             "contacts are found by neighbour search through the periodic images; a scene of "
+             "[[body]] tables only lists its pairs without images (give the bodies by a [[fill]], "
+             "or no periodic axis)");
     auto walls = tables(source, root, "wall");
     for (std::size_t i = 0; i < walls.size(); ++i)
         read_wall(source, *walls[i], i, draft);

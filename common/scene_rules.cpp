@@ -35,22 +35,27 @@ struct Detected {
 
     void collect_ids() {
         ids.reserve(s.bodies.size() + s.walls.size());
-        auto add = [&](const std::string& id, int i, bool wall, long line, const std::string& ctx) {
-            auto [it, fresh] = ids.try_emplace(id, i, wall);
+        // where item k (bodies, then walls) is declared; named only in a message
+        auto line = [&](std::size_t k, bool wall) {
+            return wall ? d.wall_line[k] : d.body_line[k];
+        };
+        auto ctx = [&](std::size_t k, bool wall) {
+            return wall ? fmt::format("[[wall]] \"{}\"", s.walls[k].id) : d.body_context(k);
+        };
+        auto add = [&](const std::string& id, std::size_t i, bool wall) {
+            auto [it, fresh] = ids.try_emplace(id, static_cast<int>(i), wall);
             if (fresh) return;
             auto [j, jw] = it->second;
-            const std::size_t ju = static_cast<std::size_t>(j);
-            fail(src, line,
+            const auto ju = static_cast<std::size_t>(j);
+            fail(src, line(i, wall),
                  fmt::format("{}: key 'id': duplicate id \"{}\" (first used on line {} by {}); "
                              "ids must be unique among bodies and walls",
-                             ctx, id, jw ? d.wall_line[ju] : d.body_line[ju],
-                             jw ? fmt::format("[[wall]] \"{}\"", id) : d.body_context(ju)));
+                             ctx(i, wall), id, line(ju, jw), ctx(ju, jw)));
         };
         for (std::size_t i = 0; i < s.bodies.size(); ++i)
-            add(s.bodies[i].id, static_cast<int>(i), false, d.body_line[i], d.body_context(i));
+            add(s.bodies[i].id, i, false);
         for (std::size_t i = 0; i < s.walls.size(); ++i)
-            add(s.walls[i].id, static_cast<int>(i), true, d.wall_line[i],
-                fmt::format("[[wall]] \"{}\"", s.walls[i].id));
+            add(s.walls[i].id, i, true);
     }
 
     std::string wall_ids() const {
