@@ -31,7 +31,7 @@ double uniform(std::mt19937_64& g) {
 // n bodies in box; radii in [rmax / ratio, rmax] (log-uniform); a quarter of
 // them on or within a skin of a face, an edge or a corner, and on periodic
 // axes some up to two box lengths outside.
-Bed random_bed(std::size_t n, int dim, const Box& box, double rmax, double ratio, double skin,
+Bed random_bed(std::size_t n, int dim, const dem::Box& box, double rmax, double ratio, double skin,
                std::uint64_t seed) {
     std::mt19937_64 g(seed);
     Bed b;
@@ -59,7 +59,7 @@ Bed random_bed(std::size_t n, int dim, const Box& box, double rmax, double ratio
     return b;
 }
 
-std::vector<Candidate> brute_force(const Bed& b, int dim, const Box& box, double skin) {
+std::vector<Candidate> brute_force(const Bed& b, int dim, const dem::Box& box, double skin) {
     std::vector<Candidate> out;
     std::size_t ambiguous = 0;
     const std::size_t n = b.r.size();
@@ -96,7 +96,7 @@ std::vector<Candidate> brute_force(const Bed& b, int dim, const Box& box, double
     return out;
 }
 
-std::string describe(const Box& box, int dim, double ratio) {
+std::string describe(const dem::Box& box, int dim, double ratio) {
     return std::to_string(dim) + "-D, ratio " + std::to_string(ratio) + ", periodic " +
            std::to_string(box.periodic[0]) + std::to_string(box.periodic[1]) +
            std::to_string(box.periodic[2]);
@@ -109,7 +109,7 @@ TEST_CASE("the neighbour list equals the brute-force list on random beds") {
         for (double ratio : {1.0, 10.0})
             for (int mask = 0; mask < (1 << dim); ++mask)
                 for (std::uint64_t seed : {1u, 2u}) {
-                    Box box;
+                    dem::Box box;
                     box.min = {-0.3, 0.1, 2.0};
                     box.max = {0.9, 1.0, 2.7};
                     if (dim == 2) box.min[2] = box.max[2] = 0;
@@ -142,7 +142,7 @@ TEST_CASE("the neighbour list equals the brute-force list on random beds") {
 }
 
 TEST_CASE("without a box the bodies' bounding box is used") {
-    const Box unit{{0, 0, 0}, {1, 1, 1}, {false, false, false}};
+    const dem::Box unit{{0, 0, 0}, {1, 1, 1}, {false, false, false}};
     const Bed bed = random_bed(700, 3, unit, 0.05, 3.0, 0.02, 9);
     NeighbourSettings set;
     set.skin = 0.02;
@@ -155,7 +155,7 @@ TEST_CASE("without a box the bodies' bounding box is used") {
 }
 
 TEST_CASE("the rebuild criterion is a displacement of more than half the skin") {
-    const Box unit{{0, 0, 0}, {1, 1, 1}, {false, false, false}};
+    const dem::Box unit{{0, 0, 0}, {1, 1, 1}, {false, false, false}};
     for (int dim : {2, 3}) {
         Bed bed = random_bed(100, dim, unit, 0.01, 1.0, 0.0, 3);
         const Bed start = bed;
@@ -192,7 +192,7 @@ TEST_CASE("wall candidates are the bodies within radius plus skin of a plane") {
 
 TEST_CASE("the locality order is a permutation that brings neighbours together") {
     for (int dim : {2, 3}) {
-        const Box unit{{0, 0, 0}, {1, 1, dim == 3 ? 1.0 : 0.0}, {false, false, false}};
+        const dem::Box unit{{0, 0, 0}, {1, 1, dim == 3 ? 1.0 : 0.0}, {false, false, false}};
         const Bed bed = random_bed(4000, dim, unit, 0.01, 2.0, 0.0, 5);
         const auto order = locality_order(bed.view(), dim, 0.02);
         auto sorted = order;
@@ -232,7 +232,7 @@ TEST_CASE("bad input to the neighbour search is an InputError naming the key") {
         const char* message;
     };
     const std::vector<double> one = {0.5}, rad = {0.1}, nan = {NAN};
-    const Box box{{0, 0, 0}, {1, 1, 1}, {true, false, false}};
+    const dem::Box box{{0, 0, 0}, {1, 1, 1}, {true, false, false}};
     auto build = [](NeighbourSettings s, std::vector<double> x, std::vector<double> r) {
         NeighbourSearch search(std::move(s));
         const std::vector<double> y(x.size(), 0.5), z(x.size(), 0.5);
@@ -273,12 +273,12 @@ TEST_CASE("bad input to the neighbour search is an InputError naming the key") {
          "skin"},
         {"empty box",
          [&] {
-             NeighbourSearch s({3, 0.0, Box{{0, 0, 0}, {1, 0, 1}}});
+             NeighbourSearch s({3, 0.0, dem::Box{{0, 0, 0}, {1, 0, 1}}});
          },
          "`box`"},
         {"2-D periodic z",
          [&] {
-             NeighbourSearch s({2, 0.0, Box{{0, 0, 0}, {1, 1, 0}, {false, false, true}}});
+             NeighbourSearch s({2, 0.0, dem::Box{{0, 0, 0}, {1, 1, 0}, {false, false, true}}});
          },
          "`periodic`"},
         {"memory budget",
