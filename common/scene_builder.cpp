@@ -7,6 +7,7 @@
 
 #include <fmt/core.h>
 
+#include <cmath>
 #include <utility>
 
 namespace demlab {
@@ -73,9 +74,44 @@ SceneBuilder& SceneBuilder::target(double restitution, std::optional<double> spe
     return *this;
 }
 
+namespace {
+[[noreturn]] void refuse(const std::string& source, const std::string& what) {
+    throw InputError(fmt::format("{}: {}", source, what));
+}
+
+// The values the reader checks key by key (scene_reader.cpp), for a scene
+// that has no keys; walls' normals scaled to unit length as it does.
+void check_values(Scene& s) {
+    for (const Body& b : s.bodies) {
+        if (!(b.radius > 0 && std::isfinite(b.radius)))
+            refuse(s.source,
+                   fmt::format("body \"{}\": radius {} m; expected a number > 0", b.id, b.radius));
+        if (!(b.mass > 0))
+            refuse(s.source, fmt::format("body \"{}\": mass {} kg; expected a number > 0 or inf",
+                                         b.id, b.mass));
+        if (b.fixed() && b.v != Vec3::Zero())
+            refuse(s.source, fmt::format("body \"{}\": an immovable body moves; expected zero "
+                                         "velocity",
+                                         b.id));
+    }
+    for (Wall& w : s.walls) {
+        const double scale = w.normal.cwiseAbs().maxCoeff();
+        if (!(scale > 0 && std::isfinite(scale)))
+            refuse(s.source, fmt::format("wall \"{}\": normal ({}, {}, {}); expected a finite, "
+                                         "non-zero vector",
+                                         w.id, w.normal.x(), w.normal.y(), w.normal.z()));
+        w.normal = (w.normal / scale).normalized();
+        if (!(w.half_width > 0))
+            refuse(s.source, fmt::format("wall \"{}\": half_width {} m; expected a number > 0",
+                                         w.id, w.half_width));
+    }
+}
+} // namespace
+
 Scene SceneBuilder::build() const {
     scene_detail::Draft d;
     d.scene = scene_;
+    check_values(d.scene);
     d.body_line.assign(scene_.bodies.size(), 0);
     d.wall_line.assign(scene_.walls.size(), 0);
     for (const Pending& p : contacts_) {

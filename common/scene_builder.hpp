@@ -1,7 +1,10 @@
-// Scenes built in code (tests, benchmarks, studies) through the same
-// resolution and checks as a scene file: ids unique, pairs resolved into
-// Scene::contacts with their derived values (pair_values.hpp), no overlap at
-// t = 0 without a contact. A mistake throws InputError naming the scene.
+// Scenes built in code (tests, benchmarks, studies, the calibration's single
+// contact) through the same resolution and checks as a scene file: ids
+// unique, pairs resolved into Scene::contacts with their derived values
+// (pair_values.hpp), no overlap at t = 0 without a contact; bodies with a
+// radius and mass > 0 (an immovable one at rest), wall normals non-zero
+// (stored at unit length, as the reader does). A mistake throws InputError
+// naming the scene.
 #pragma once
 #include "common/scene.hpp"
 
@@ -22,9 +25,10 @@ public:
     SceneBuilder& end_time(double t);
     SceneBuilder& sample_dt(double dt);
     SceneBuilder& gravity(const Vec3& g);
-    /// A sphere (mass = infinite_mass: immovable).
+    /// A sphere (mass = infinite_mass: immovable, and then v must be zero).
     SceneBuilder& body(std::string id, double mass, double radius, const Vec3& x,
                        const Vec3& v = Vec3::Zero());
+    /// A plane wall; `normal` need not be unit length (build() scales it).
     SceneBuilder& wall(std::string id, const Vec3& point, const Vec3& normal = Vec3::UnitY(),
                        double half_width = std::numeric_limits<double>::infinity());
     /// A declared pair of two ids (body and body, or body and wall) with its

@@ -100,3 +100,94 @@ TEST_CASE("A built scene is refused where the file would be", "[scene-builder]")
     CHECK_THROWS_WITH(base().contact("A", "C", law).build(), Catch::Contains("unknown id \"C\""));
     CHECK_THROWS_AS(base().target(0.5), InputError); // no contact yet
 }
+
+TEST_CASE("A built fixed body, bounded wall and target restitution match the file's",
+          "[scene-builder]") {
+    const Scene file = parse_scene(R"(
+[scene]
+dimension = 2
+end_time = 1.0
+sample_interval = 0.1
+
+[[body]]
+id = "A"
+mass = 2.0
+radius = 0.1
+position = [0.0, 0.5]
+
+[[body]]
+id = "Q"
+fixed = true
+radius = 0.3
+position = [1.0, 0.5]
+
+[[wall]]
+id = "ledge"
+point = [0.0, 0.0]
+normal = [0.0, 1.0]
+half_width = 15.0
+
+[[contact]]
+pair = ["A", "Q"]
+law = "linear"
+k = 1000.0
+restitution = 0.5
+impact_speed = 2.0
+
+[[contact]]
+pair = ["ledge", "A"]
+law = "linear"
+k = 1000.0
+c = 1.0
+)",
+                                   "fixed.toml");
+    const Scene built = SceneBuilder("fixed", 2)
+                            .end_time(1.0)
+                            .sample_dt(0.1)
+                            .body("A", 2.0, 0.1, Vec3(0, 0.5, 0))
+                            .body("Q", infinite_mass, 0.3, Vec3(1, 0.5, 0))
+                            .wall("ledge", Vec3::Zero(), Vec3::UnitY(), 15.0)
+                            .contact("A", "Q", Linear{1000, 0, EndRule::overlap})
+                            .target(0.5, 2.0)
+                            .contact("ledge", "A", Linear{1000, 1, EndRule::overlap})
+                            .build();
+    REQUIRE(built.contacts.size() == 2);
+    CHECK(built.bodies[1].fixed());
+    CHECK(built.walls[0].half_width == file.walls[0].half_width);
+    for (std::size_t i = 0; i < 2; ++i) {
+        const Contact &x = built.contacts[i], &y = file.contacts[i];
+        CAPTURE(i);
+        CHECK(x.key() == y.key());
+        CHECK(x.m_eff == y.m_eff);
+        CHECK(x.r_eff == y.r_eff);
+        CHECK(x.target_restitution == y.target_restitution);
+        CHECK(x.calibration_speed == y.calibration_speed);
+    }
+    CHECK(built.contacts[0].m_eff == 2.0); // against a fixed body: the movable one's mass
+    CHECK(built.contacts[0].target_restitution == 0.5);
+    CHECK(!built.contacts[1].target_restitution);
+    CHECK(built.pair_name(built.contacts[1].key()) == "A-ledge");
+}
+
+TEST_CASE("A built scene's bodies and walls are checked as the reader checks them",
+          "[scene-builder]") {
+    const Law law = Linear{1000.0, 0.0, EndRule::overlap};
+    auto ball = [](double mass, double radius, const Vec3& v = Vec3::Zero()) {
+        return SceneBuilder("odd", 2).end_time(1).sample_dt(0.1).body("A", mass, radius,
+                                                                      Vec3(0, 1, 0), v);
+    };
+    CHECK_NOTHROW(ball(1, 0.1).build());
+    CHECK_THROWS_WITH(ball(0, 0.1).build(),
+                      Catch::Contains("odd (built in code)") && Catch::Contains("mass 0"));
+    CHECK_THROWS_WITH(ball(1, -0.1).build(), Catch::Contains("radius -0.1"));
+    CHECK_THROWS_WITH(ball(infinite_mass, 0.1, Vec3(1, 0, 0)).build(),
+                      Catch::Contains("immovable body moves"));
+    CHECK_THROWS_WITH(ball(1, 0.1).wall("w", Vec3::Zero(), Vec3::Zero()).build(),
+                      Catch::Contains("wall \"w\"") && Catch::Contains("non-zero"));
+    CHECK_THROWS_WITH(ball(1, 0.1).wall("w", Vec3::Zero(), Vec3::UnitY(), 0).build(),
+                      Catch::Contains("half_width 0"));
+    // A normal of any length is stored at unit length, tiny ones too.
+    const Scene s =
+        ball(1, 0.1).wall("w", Vec3::Zero(), Vec3(0, 1e-300, 0)).contact("A", "w", law).build();
+    CHECK(s.walls[0].normal == Vec3::UnitY());
+}
