@@ -15,10 +15,8 @@ using namespace demlab;
 namespace {
 Scene feather() {
     test::Danby d;
-    Scene s = d.elastic(2 * d.t_impact());
-    s.bodies[0].mass = 1e-300; // collision time ~1e-120 s: any step is coarse
-    s.contacts[0].m_eff = 1e-300;
-    return s;
+    d.mass = 1e-300; // collision time ~1e-120 s: any step is coarse
+    return d.elastic(2 * d.t_impact());
 }
 dem::Options opts(const std::string& method, double dt) {
     dem::Options o;

@@ -2,6 +2,7 @@
 // with time and bodies; samples at the scene's sample times; walls with a
 // finite extent; multistep schemes restarted after a discontinuity.
 #include "common/errors.hpp"
+#include "common/scene_builder.hpp"
 #include "dem/engine.hpp"
 #include "scenes.hpp"
 
@@ -33,20 +34,8 @@ TEST_CASE("bad options are InputErrors that say what was expected") {
 TEST_CASE("a blow-up is a NumericalError naming the time and the body") {
     // A ball squeezed between two walls; forward Euler with omega dt = 5
     // multiplies the amplitude by about 5 per step until it overflows.
-    Scene s;
-    s.name = "squeeze";
-    s.dimension = 2;
-    s.end_time = 10.0;
-    s.sample_dt = 0.5;
-    s.bodies.push_back(test::ball("A", 1.0, 1.0, Vec3(0, 1, 0), Vec3(0, 1, 0)));
-    s.walls.push_back(test::floor_wall("bottom"));
-    Wall top = test::floor_wall("top");
-    top.point = Vec3(0, 2, 0);
-    top.normal = -Vec3::UnitY();
-    s.walls.push_back(top);
     const double k = 25e4; // omega = 500 /s
-    s.contacts.push_back(test::wall_contact(s, 0, 0, Linear{k, 0, EndRule::overlap}));
-    s.contacts.push_back(test::wall_contact(s, 0, 1, Linear{k, 0, EndRule::overlap}));
+    const Scene s = test::squeeze(k);
     dem::Options opt;
     opt.method = "fe";
     opt.dt = 0.01;
@@ -113,19 +102,17 @@ TEST_CASE("samples fall on k * sample_dt and end_time") {
 }
 
 TEST_CASE("a wall's half_width limits where it touches") {
-    Scene s;
-    s.name = "edge";
-    s.dimension = 2;
-    s.end_time = 2.0;
-    s.sample_dt = 0.1;
-    s.gravity = Vec3(0, -9.8, 0);
-    s.bodies.push_back(test::ball("A", 40, 1.0, Vec3(40.0, 3.0, 0))); // beside the wall
-    s.bodies.push_back(test::ball("B", 40, 1.0, Vec3(20.0, 3.0, 0))); // above it
-    Wall w = test::floor_wall("floor", 15.0);
-    w.point = Vec3(15, 0, 0);
-    s.walls.push_back(w);
-    s.contacts.push_back(test::wall_contact(s, 0, 0, Tsuji{2000, 0.4, EndRule::overlap}));
-    s.contacts.push_back(test::wall_contact(s, 1, 0, Tsuji{2000, 0.4, EndRule::overlap}));
+    const Law law = Tsuji{2000, 0.4, EndRule::overlap};
+    const Scene s = SceneBuilder("edge", 2)
+                        .end_time(2.0)
+                        .sample_dt(0.1)
+                        .gravity(Vec3(0, -9.8, 0))
+                        .body("A", 40, 1.0, Vec3(40.0, 3.0, 0)) // beside the wall
+                        .body("B", 40, 1.0, Vec3(20.0, 3.0, 0)) // above it
+                        .wall("floor", Vec3(15, 0, 0), Vec3::UnitY(), 15.0)
+                        .contact("A", "floor", law)
+                        .contact("B", "floor", law)
+                        .build();
     dem::Options opt;
     opt.method = "verlet";
     opt.dt = 1e-3;

@@ -75,14 +75,7 @@ TEST_CASE("linear dashpot: both end rules against the closed forms") {
     for (EndRule end : {EndRule::overlap, EndRule::force}) {
         INFO("end rule " << (end == EndRule::force ? "force" : "overlap"));
         auto episode = [&](double dt) {
-            Scene s;
-            s.name = "dashpot";
-            s.dimension = 2;
-            s.end_time = 0.05;
-            s.sample_dt = 0.01;
-            s.bodies.push_back(test::ball("A", m, 0.1, Vec3(0, 0.11, 0), Vec3(0, -1, 0)));
-            s.walls.push_back(test::floor_wall());
-            s.contacts.push_back(test::wall_contact(s, 0, 0, Linear{k, c, end}));
+            const Scene s = test::dashpot(Linear{k, c, end}, m, 0.01, 0.05, 0.01);
             dem::Options opt;
             opt.method = "rk4";
             opt.dt = dt;
@@ -112,14 +105,7 @@ TEST_CASE("end rule force: the force never pulls") {
     // the ball leaves with the speed it had when the force reached zero.
     const double m = 1, k = 1e4, c = 120; // zeta = 0.6
     auto speed_after = [&](EndRule end) {
-        Scene s;
-        s.name = "dashpot";
-        s.dimension = 2;
-        s.end_time = 0.1;
-        s.sample_dt = 0.1;
-        s.bodies.push_back(test::ball("A", m, 0.1, Vec3(0, 0.1, 0), Vec3(0, -1, 0)));
-        s.walls.push_back(test::floor_wall());
-        s.contacts.push_back(test::wall_contact(s, 0, 0, Linear{k, c, end}));
+        const Scene s = test::dashpot(Linear{k, c, end}, m, 0.0, 0.1, 0.1);
         dem::Options opt;
         opt.method = "rk4";
         opt.dt = 1e-6;

@@ -49,17 +49,15 @@ bool finite(const Result& r) {
 // With dt > 0 the impact falls a quarter step after a step (N_FM = 0.25
 // whatever the step, so errors converge instead of following N_FM).
 Scene collision(const Law& law, double m, double v, double tc, double dt = 0) {
-    Scene s;
-    s.name = "collision";
-    s.source = "(test collision)";
-    s.dimension = 2;
     const double t_i = dt > 0 ? (std::floor(1.3183 * tc / dt) + 0.25) * dt : 1.3183 * tc;
-    s.end_time = t_i + 3 * tc;
-    s.sample_dt = s.end_time;
-    s.bodies.push_back(test::ball("A", m, 1.0, Vec3(0, 1 + v * t_i, 0), Vec3(0, -v, 0)));
-    s.walls.push_back(test::floor_wall());
-    s.contacts.push_back(test::wall_contact(s, 0, 0, law));
-    return s;
+    return SceneBuilder("collision", 2)
+        .source("(test collision)")
+        .end_time(t_i + 3 * tc)
+        .sample_dt(t_i + 3 * tc)
+        .body("A", m, 1.0, Vec3(0, 1 + v * t_i, 0), Vec3(0, -v, 0))
+        .wall("floor", Vec3::Zero())
+        .contact("A", "floor", law)
+        .build();
 }
 
 double rebound(const Result& r, double v) {
@@ -90,21 +88,8 @@ TEST_CASE("extremes: at a = 2, 3, 5, 9 every scheme ends with finite outputs or 
     // A persistent contact (ball between two walls it touches at rest,
     // linear law k = 1 on either side: omega = 1 /s, t_c = pi) for 400
     // periods, and a Hertz collision.
-    Scene squeeze;
-    squeeze.name = "squeeze";
-    squeeze.dimension = 2;
-    squeeze.end_time = 800 * std::numbers::pi;
-    squeeze.sample_dt = squeeze.end_time / 4;
-    squeeze.bodies.push_back(test::ball("A", 1.0, 1.0, Vec3(0, 1, 0), Vec3(0, 0.01, 0)));
-    squeeze.walls.push_back(test::floor_wall("bottom"));
-    Wall top = test::floor_wall("top");
-    top.point = Vec3(0, 2, 0);
-    top.normal = -Vec3::UnitY();
-    squeeze.walls.push_back(top);
-    for (int w : {0, 1}) {
-        squeeze.contacts.push_back(
-            test::wall_contact(squeeze, 0, w, Linear{1.0, 0, EndRule::overlap}));
-    }
+    const Scene squeeze =
+        test::squeeze(1.0, 800 * std::numbers::pi, 800 * std::numbers::pi / 4, 0.01);
     const double t_sq = std::numbers::pi; // omega = sqrt(k / m) = 1
     const test::Danby d;
     const Scene hertz = d.elastic(d.t_impact() + 3 * d.t_c());
@@ -198,9 +183,7 @@ TEST_CASE("extremes: alpha 1/2 and 5/2, rk4 at a = 1000: maximum overlap and reb
 TEST_CASE("extremes: a body of mass ratio 1e20 behaves as the wall") {
     const test::Danby d;
     const Law law = PowerLaw{d.k, 1.5, EndRule::overlap};
-    Scene heavy = d.scene(law, d.t_impact() + 1.5 * d.t_c());
-    heavy.bodies[1].mass = 1e20 * d.mp();
-    heavy.contacts[0].m_eff = pair_values(heavy, heavy.contacts[0].key()).m_eff;
+    const Scene heavy = d.scene(law, d.t_impact() + 1.5 * d.t_c(), 1e20 * d.mp());
     const Scene fixed = d.scene(law, heavy.end_time);
     for (const char* m : {"verlet", "rk4", "bd2", "gear"}) {
         const Result a = run(heavy, m, d.t_c() / 50), b = run(fixed, m, d.t_c() / 50);
@@ -272,21 +255,7 @@ TEST_CASE("extremes: the table method holds over nine decades of speed or refuse
 TEST_CASE("extremes: a ball and a stack of three settle at the overlaps n m g / k") {
     const double m = 1, r = 0.1, k = 1e5, zeta = 0.3, g = 9.81;
     for (int n : {1, 3}) {
-        Scene s;
-        s.name = "stack";
-        s.dimension = 2;
-        s.end_time = 3.0;
-        s.sample_dt = 3.0;
-        s.gravity = Vec3(0, -g, 0);
-        s.walls.push_back(test::floor_wall());
-        for (int i = 0; i < n; ++i)
-            s.bodies.push_back(test::ball(std::string(1, static_cast<char>('A' + i)), m, r,
-                                          Vec3(0, r + 2 * r * i + 1e-3 * r * (i + 1), 0)));
-        s.contacts.push_back(
-            test::wall_contact(s, 0, 0, Linear{k, 2 * zeta * std::sqrt(m * k), EndRule::overlap}));
-        for (int i = 0; i + 1 < n; ++i)
-            s.contacts.push_back(test::body_contact(
-                s, i + 1, i, Linear{k, 2 * zeta * std::sqrt(0.5 * m * k), EndRule::overlap}));
+        const Scene s = test::stack(n, m, r, k, zeta, 3.0, g);
         const double dt = std::numbers::pi * std::sqrt(m / k) / 50;
         for (const char* method : {"verlet", "rk4", "bd2"}) {
             const Result res = run(s, method, dt);
@@ -305,15 +274,14 @@ TEST_CASE("extremes: a grazing contact (overlap 1e-4 of the radii) matches the r
     // A passes the fixed sphere B with its centre line offset by
     // (rA + rB)(1 - 1e-4): elastic Hertz, deflected by a small angle.
     const double m = 1, r = 0.1, k = 1e6, v = 1;
-    Scene s;
-    s.name = "graze";
-    s.dimension = 2;
-    s.end_time = 1.0;
-    s.sample_dt = 1.0;
     const double b = 2 * r * (1 - 1e-4);
-    s.bodies.push_back(test::ball("A", m, r, Vec3(-0.5, b, 0), Vec3(v, 0, 0)));
-    s.bodies.push_back(test::ball("B", infinite_mass, r, Vec3::Zero()));
-    s.contacts.push_back(test::body_contact(s, 0, 1, PowerLaw{k, 1.5, EndRule::overlap}));
+    const Scene s = SceneBuilder("graze", 2)
+                        .end_time(1.0)
+                        .sample_dt(1.0)
+                        .body("A", m, r, Vec3(-0.5, b, 0), Vec3(v, 0, 0))
+                        .body("B", infinite_mass, r, Vec3::Zero())
+                        .contact("A", "B", PowerLaw{k, 1.5, EndRule::overlap})
+                        .build();
     const Result ref = reference::solve(s, reference::Options{});
     REQUIRE(ref.episodes.size() == 1);
     const Vec3 v_ref = ref.trajectory.vel(1, 0);
@@ -331,16 +299,7 @@ TEST_CASE("extremes: a grazing contact (overlap 1e-4 of the radii) matches the r
 
 TEST_CASE("extremes: two simultaneous contacts on one body, symmetric") {
     const double m = 1, r = 0.1, k = 1e6, v = 1, gap = 0.01;
-    Scene s;
-    s.name = "sandwich";
-    s.dimension = 2;
-    s.end_time = 0.05;
-    s.sample_dt = 0.05;
-    s.bodies.push_back(test::ball("A", m, r, Vec3(-2 * r - gap, 0, 0), Vec3(v, 0, 0)));
-    s.bodies.push_back(test::ball("B", m, r, Vec3::Zero()));
-    s.bodies.push_back(test::ball("C", m, r, Vec3(2 * r + gap, 0, 0), Vec3(-v, 0, 0)));
-    for (int a : {0, 2})
-        s.contacts.push_back(test::body_contact(s, a, 1, PowerLaw{k, 1.5, EndRule::overlap}));
+    const Scene s = test::sandwich(m, r, k, v, gap);
     const double tc = closed_form::power_collision_time(0.5 * m, k, 1.5, v);
     for (const auto& sch : dem::schemes()) {
         const Result res = run(s, std::string(sch.name), tc / 50);

@@ -4,6 +4,7 @@
 // tables refused; a step below the table step warned; impacts faster than
 // the table covers stepped by the curve and counted.
 #include "common/errors.hpp"
+#include "common/scene_builder.hpp"
 #include "dem/engine.hpp"
 #include "dem/table_motion.hpp"
 #include "dem/table_run.hpp"
@@ -22,31 +23,14 @@ namespace {
 constexpr double m = 40, k = 2000, a = 0.4, v0 = 5, gap = 0.3;
 
 Scene one_contact(double end_time, double sample_dt, double speed = v0) {
-    Scene s;
-    s.name = "table-contact";
-    s.source = "(test scene)";
-    s.dimension = 2;
-    s.end_time = end_time;
-    s.sample_dt = sample_dt;
-    Body b;
-    b.id = "A";
-    b.mass = m;
-    b.radius = 1;
-    b.x = Vec3(0, 1 + gap, 0);
-    b.v = Vec3(0, -speed, 0);
-    Wall w;
-    w.id = "B";
-    Contact c;
-    c.a = 0;
-    c.b = 0;
-    c.b_is_wall = true;
-    c.law = Tsuji{k, a, EndRule::overlap};
-    c.m_eff = m;
-    c.r_eff = 1;
-    s.bodies = {b};
-    s.walls = {w};
-    s.contacts = {c};
-    return s;
+    return SceneBuilder("table-contact", 2)
+        .source("(test scene)")
+        .end_time(end_time)
+        .sample_dt(sample_dt)
+        .body("A", m, 1, Vec3(0, 1 + gap, 0), Vec3(0, -speed, 0))
+        .wall("B", Vec3::Zero())
+        .contact("A", "B", Tsuji{k, a, EndRule::overlap})
+        .build();
 }
 
 // Collision time at v0 from the normalised curve's end (cross-checked with
@@ -181,7 +165,7 @@ TEST_CASE("table: mismatched tables refused naming the mismatch; a smaller step 
     other.contacts[0].law = Tsuji{k, 0.5};
     refused(other, ts, "parameter a: table 0.4, scene 0.5");
     other = scene;
-    other.contacts[0].m_eff = 4;
+    other.contacts[0].m_eff = 4; // not its bodies' value: only a table mismatch could show it
     refused(other, ts, "effective mass: table 40 kg, scene 4 kg");
     other = scene;
     other.contacts[0].law = Hertz{k};

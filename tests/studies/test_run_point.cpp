@@ -29,24 +29,11 @@ std::optional<NumericalKind> kind_of(F&& f) {
     return std::nullopt;
 }
 
-// A ball squeezed between two walls (as in dem/test_engine.cpp): forward
+// A ball squeezed between two walls (test::squeeze, dem/scenes.hpp): forward
 // Euler at omega dt = 5 overflows (the energy check, when not only marking,
 // refuses it first); at omega dt = 0.05 the energy grows 1e108-fold.
 Scene squeeze() {
-    Scene s;
-    s.name = "squeeze";
-    s.dimension = 2;
-    s.end_time = 10.0;
-    s.sample_dt = 0.5;
-    s.bodies.push_back(test::ball("A", 1.0, 1.0, Vec3(0, 1, 0), Vec3(0, 1, 0)));
-    s.walls.push_back(test::floor_wall("bottom"));
-    Wall top = test::floor_wall("top");
-    top.point = Vec3(0, 2, 0);
-    top.normal = -Vec3::UnitY();
-    s.walls.push_back(top);
-    s.contacts.push_back(test::wall_contact(s, 0, 0, Linear{25e4, 0, EndRule::overlap}));
-    s.contacts.push_back(test::wall_contact(s, 0, 1, Linear{25e4, 0, EndRule::overlap}));
-    return s;
+    return test::squeeze(25e4);
 }
 
 dem::Options engine(const std::string& method, double dt,
