@@ -2,6 +2,7 @@
 // one state slot each, kept across inserts, removals and rebuilds.
 #include "common/contact_set.hpp"
 #include "common/scene.hpp"
+#include "common/scene_builder.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -91,14 +92,15 @@ TEST_CASE("Rebuilding the contact set keeps the state of the pairs that stay", "
 }
 
 TEST_CASE("A scene's declared pairs are its contacts in order", "[contact-set]") {
-    Scene sc;
-    sc.bodies.resize(3);
-    sc.walls.resize(1);
-    sc.bodies[0].id = "A", sc.bodies[1].id = "B", sc.bodies[2].id = "C", sc.walls[0].id = "floor";
-    Contact bc, aw;
-    bc.a = 2, bc.b = 1;
-    aw.a = 0, aw.b = 0, aw.b_is_wall = true;
-    sc.contacts = {bc, aw};
+    const Law law = Linear{1000, 0, EndRule::overlap};
+    const Scene sc = SceneBuilder("pairs")
+                         .body("A", 1, 0.1, Vec3(0, 1, 0))
+                         .body("B", 1, 0.1, Vec3(1, 1, 0))
+                         .body("C", 1, 0.1, Vec3(2, 1, 0))
+                         .wall("floor", Vec3::Zero())
+                         .contact("C", "B", law)
+                         .contact("floor", "A", law)
+                         .build();
     const std::vector<PairKey> keys = declared_pairs(sc);
     REQUIRE(keys.size() == 2);
     CHECK(keys[0] == PairKey{1, 2, false});

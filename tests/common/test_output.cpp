@@ -3,6 +3,7 @@
 #include "common/errors.hpp"
 #include "common/output.hpp"
 #include "common/output_folder.hpp"
+#include "common/scene_builder.hpp"
 
 #include "support.hpp"
 
@@ -22,15 +23,11 @@ using demlab::test::slurp;
 
 namespace {
 Scene two_body_scene() {
-    Scene s;
-    s.name = "t";
-    s.dimension = 2;
-    s.bodies = {Body{"A", 1, 0.1, Vec3::Zero(), Vec3::Zero()},
-                Body{"B", infinite_mass, 0.1, Vec3::Zero(), Vec3::Zero()}};
-    Contact c;
-    c.a = 0, c.b = 1;
-    s.contacts = {c};
-    return s;
+    return SceneBuilder("t", 2)
+        .body("A", 1, 0.1, Vec3::Zero())
+        .body("B", infinite_mass, 0.1, Vec3::Zero())
+        .contact("A", "B", Linear{1000, 0, EndRule::overlap})
+        .build();
 }
 } // namespace
 

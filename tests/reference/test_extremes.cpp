@@ -5,7 +5,6 @@
 // stated accuracy (1e-10 relative, docs/reference-solver.md) of the closed
 // forms (exact.hpp, independent of common/closed_forms) or a clear error.
 #include "common/errors.hpp"
-#include "common/geometry.hpp"
 #include "exact.hpp"
 #include "reference/solver.hpp"
 #include "scenes.hpp"
@@ -41,44 +40,6 @@ void check_power(double m, double k, double alpha, double v, double r,
     CHECK(rel(e.max_overlap, xm) <= stated);
     CHECK(rel(e.duration(), tc) <= stated);
     CHECK(std::abs(e.restitution - 1) <= stated);
-}
-
-Scene stack(int n, double m, double r, double k, double zeta, double end_time) {
-    // n balls on a floor under gravity, each dropped from just above its
-    // equilibrium (the linear law, damped: it settles).
-    Scene s;
-    s.name = "stack";
-    s.dimension = 2;
-    s.end_time = end_time;
-    s.sample_dt = end_time;
-    s.gravity = Vec3(0, -9.81, 0);
-    const double c = 2 * zeta * std::sqrt(m * k);
-    s.walls.push_back(Wall{});
-    s.walls[0].id = "floor";
-    for (int i = 0; i < n; ++i) {
-        Body b;
-        b.id = std::string(1, static_cast<char>('A' + i));
-        b.mass = m;
-        b.radius = r;
-        b.x = Vec3(0, r + 2 * r * i + 1e-3 * r * (i + 1), 0);
-        s.bodies.push_back(b);
-    }
-    Contact w;
-    w.b_is_wall = true;
-    w.law = Linear{k, c, EndRule::overlap};
-    w.m_eff = m;
-    w.r_eff = r;
-    s.contacts.push_back(w);
-    for (int i = 0; i + 1 < n; ++i) {
-        Contact p;
-        p.a = i + 1;
-        p.b = i;
-        p.law = Linear{k, 2 * zeta * std::sqrt(0.5 * m * k), EndRule::overlap};
-        p.m_eff = 0.5 * m;
-        p.r_eff = 0.5 * r;
-        s.contacts.push_back(p);
-    }
-    return s;
 }
 
 } // namespace
@@ -224,9 +185,8 @@ TEST_CASE("reference at extremes: mass ratio 1e20 is the wall (and the immovable
     const double tc = test::exact::power_duration(m, k, 1.5, v);
     const double gap = v * tc / 3;
     for (double ratio : {1e20, infinite_mass}) {
-        Scene s = test::two_spheres(law, m, r, r, v, gap, gap / v + 1.5 * tc, tc / 4);
-        s.bodies[1].mass = ratio * m;
-        s.contacts[0].m_eff = pair_values(s, s.contacts[0].key()).m_eff;
+        const Scene s = test::two_spheres(law, m, r, r, v, gap, gap / v + 1.5 * tc, tc / 4,
+                                          Vec3::Zero(), ratio * m);
         const Result res = reference::solve(s, reference::Options{});
         REQUIRE(res.episodes.size() == 1);
         const Episode& e = res.episodes[0];
@@ -245,7 +205,7 @@ TEST_CASE("reference at extremes: mass ratio 1e20 is the wall (and the immovable
 TEST_CASE("reference at extremes: a ball and a stack of three settle at the overlaps n m g / k") {
     const double m = 1, r = 0.1, k = 1e5, zeta = 0.3, g = 9.81;
     for (int n : {1, 3}) {
-        const Scene s = stack(n, m, r, k, zeta, 3.0); // 3 s: the slowest mode decays by e^-60
+        const Scene s = test::stack(n, m, r, k, zeta, 3.0); // 3 s: the slowest mode decays by e^-60
         const Result res = reference::solve(s, reference::Options{});
         const Trajectory& tr = res.trajectory;
         const std::size_t last = tr.samples() - 1;
@@ -266,24 +226,7 @@ TEST_CASE("reference at extremes: two simultaneous contacts on one body, symmetr
     // A and C hit B (at rest, between them) at the same instant with equal
     // speeds: B must not move, A and C rebound with the impact speed.
     const double m = 1, r = 0.1, k = 1e6, v = 1, gap = 0.01;
-    Scene s;
-    s.name = "sandwich";
-    s.dimension = 2;
-    s.end_time = 0.05;
-    s.sample_dt = 0.05;
-    const Law law = PowerLaw{k, 1.5, EndRule::overlap};
-    s.bodies = {Body{"A", m, r, Vec3(-2 * r - gap, 0, 0), Vec3(v, 0, 0)},
-                Body{"B", m, r, Vec3::Zero(), Vec3::Zero()},
-                Body{"C", m, r, Vec3(2 * r + gap, 0, 0), Vec3(-v, 0, 0)}};
-    for (int a : {0, 2}) {
-        Contact c;
-        c.a = a;
-        c.b = 1;
-        c.law = law;
-        c.m_eff = 0.5 * m;
-        c.r_eff = 0.5 * r;
-        s.contacts.push_back(c);
-    }
+    const Scene s = test::sandwich(m, r, k, v, gap);
     const Result res = reference::solve(s, reference::Options{});
     REQUIRE(res.episodes.size() >= 2);
     const Trajectory& tr = res.trajectory;

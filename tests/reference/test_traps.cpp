@@ -3,6 +3,7 @@
 // its scene (a diagnostic counter, or the contact lost when the guard is
 // switched off) and that the result is still right.
 #include "common/errors.hpp"
+#include "common/scene_builder.hpp"
 #include "exact.hpp"
 #include "reference/hybrid.hpp"
 #include "reference/solver.hpp"
@@ -52,9 +53,13 @@ TEST_CASE("trap: two sign changes of the overlap inside one step (a grazing pass
     // One output, at the end (an output time inside the pass would let
     // CVODE see the overlap there).
     const double T = 2.7 * L / u0;
-    Scene s = test::two_spheres(PowerLaw{k, 1.5}, m, rp, rq, u0, 0.0, T, T);
-    s.bodies[0].x = Vec3(-L, b, 0);
-    s.bodies[0].v = Vec3(u0, 0, 0);
+    const Scene s = SceneBuilder("graze", 2)
+                        .end_time(T)
+                        .sample_dt(T)
+                        .body("p", m, rp, Vec3(-L, b, 0), Vec3(u0, 0, 0))
+                        .body("q", infinite_mass, rq, Vec3::Zero())
+                        .contact("p", "q", PowerLaw{k, 1.5})
+                        .build();
     // Straight-line motion until the onset: |(-L + u0 t, b)| = R.
     const double t_on = (L - std::sqrt(depth * (2 * R - depth))) / u0;
 
@@ -162,19 +167,17 @@ TEST_CASE("simultaneous events: a ball into a corner touches both walls at once"
     // gaps, so both onsets (and maxima, separations) coincide. The normals
     // are orthogonal: each contact is an exact one-dimensional collision.
     const double alpha = 1.5, r = 0.01, gap = 4e-4;
-    Scene s = test::ball_on_wall(PowerLaw{k, alpha}, m, r, u0, gap, 1.0, 1.0);
-    s.bodies[0].x = Vec3(r + gap, r + gap, 0);
-    s.bodies[0].v = Vec3(-u0, -u0, 0);
-    Wall left;
-    left.id = "left";
-    left.normal = Vec3(1, 0, 0);
-    s.walls.push_back(left);
-    Contact c = s.contacts[0];
-    c.b = 1;
-    s.contacts.push_back(c);
     const double tc = test::exact::power_duration(m, k, alpha, u0);
-    s.end_time = 2 * gap / u0 + tc;
-    s.sample_dt = tc / 10;
+    const Law law = PowerLaw{k, alpha};
+    const Scene s = SceneBuilder("corner", 2)
+                        .end_time(2 * gap / u0 + tc)
+                        .sample_dt(tc / 10)
+                        .body("ball", m, r, Vec3(r + gap, r + gap, 0), Vec3(-u0, -u0, 0))
+                        .wall("floor", Vec3::Zero())
+                        .wall("left", Vec3::Zero(), Vec3(1, 0, 0))
+                        .contact("ball", "floor", law)
+                        .contact("ball", "left", law)
+                        .build();
     reference::Report rep;
     const Result res = reference::solve(s, reference::Options{}, &rep);
     REQUIRE(res.episodes.size() == 2);
