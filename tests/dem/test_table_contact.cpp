@@ -165,7 +165,7 @@ TEST_CASE("table: mismatched tables refused naming the mismatch; a smaller step 
     other.contacts[0].law = Tsuji{k, 0.5};
     refused(other, ts, "parameter a: table 0.4, scene 0.5");
     other = scene;
-    other.contacts[0].m_eff = 4; // not its bodies' value: only a table mismatch could show it
+    other.contacts[0].m_eff = 4; // by hand: no body gives it; the table check must name it
     refused(other, ts, "effective mass: table 40 kg, scene 4 kg");
     other = scene;
     other.contacts[0].law = Hertz{k};
