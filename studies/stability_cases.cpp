@@ -3,7 +3,7 @@
 #include "common/closed_forms.hpp"
 #include "common/errors.hpp"
 #include "common/geometry.hpp"
-#include "common/pair_values.hpp"
+#include "common/scene_builder.hpp"
 #include "dem/engine.hpp"
 #include "reference/table_cache.hpp"
 #include "studies/stability.hpp"
@@ -33,42 +33,20 @@ double collision_time(const Collision& c) {
 Scene collision_scene(const Collision& c) {
     const double tc = collision_time(c);
     const double t_i = 1.3183 * tc; // no simple fraction of t_c: N_FM varies with a
-    Scene s;
-    s.name = c.name;
-    s.source = "stability collision '" + c.name + "'";
-    s.dimension = 2;
-    s.end_time = t_i + 3 * tc;
-    s.sample_dt = s.end_time;
-    Body a;
-    a.id = "A";
-    a.mass = c.m;
-    a.radius = c.radius;
-    a.v = Vec3(0, -c.speed, 0);
-    Contact k;
-    k.a = 0;
-    k.law = c.law;
+    SceneBuilder s(c.name, 2);
+    s.source("stability collision '" + c.name + "'").end_time(t_i + 3 * tc).sample_dt(t_i + 3 * tc);
+    const Vec3 v(0, -c.speed, 0);
     if (c.mass_ratio == 0) {
-        a.x = Vec3(0, c.radius + c.speed * t_i, 0);
-        Wall w;
-        w.id = "W";
-        s.walls.push_back(w);
-        k.b = 0;
-        k.b_is_wall = true;
-        s.bodies = {a};
+        s.body("A", c.m, c.radius, Vec3(0, c.radius + c.speed * t_i, 0), v)
+            .wall("W", Vec3::Zero())
+            .contact("A", "W", c.law);
     } else {
-        a.x = Vec3(0, 2 * c.radius + c.speed * t_i, 0);
-        Body b;
-        b.id = "B";
-        b.radius = c.radius;
-        b.mass = std::isinf(c.mass_ratio) ? infinite_mass : c.mass_ratio * c.m;
-        k.b = 1;
-        s.bodies = {a, b};
+        s.body("A", c.m, c.radius, Vec3(0, 2 * c.radius + c.speed * t_i, 0), v)
+            .body("B", std::isinf(c.mass_ratio) ? infinite_mass : c.mass_ratio * c.m, c.radius,
+                  Vec3::Zero())
+            .contact("A", "B", c.law);
     }
-    const PairValues pv = pair_values(s, k.key());
-    k.m_eff = pv.m_eff;
-    k.r_eff = pv.r_eff;
-    s.contacts = {k};
-    return s;
+    return s.build();
 }
 
 Exact collision_exact(const Collision& c) {
@@ -115,7 +93,7 @@ std::vector<std::string> all_methods() {
     std::vector<std::string> out;
     for (const auto& s : dem::schemes())
         out.emplace_back(s.name);
-    for (const auto& s : dem::table_schemes()) // table, table-curve and their -strang variants
+    for (const auto& s : dem::table_schemes())
         out.emplace_back(s.name);
     return out;
 }

@@ -2,7 +2,7 @@
 // over many contacts, per method and for the reference solver.
 #include "common/closed_forms.hpp"
 #include "common/errors.hpp"
-#include "common/pair_values.hpp"
+#include "common/scene_builder.hpp"
 #include "reference/solver.hpp"
 #include "studies/stability.hpp"
 #include "studies/sweep.hpp"
@@ -43,29 +43,16 @@ double final_energy(const Result& res) {
 } // namespace
 
 Scene bouncing_ball(long contacts) {
-    Scene s;
-    s.name = "bouncing-ball";
-    s.source = "stability bouncing ball";
-    s.dimension = 2;
-    s.end_time = (static_cast<double>(contacts) - 0.5) * bounce_period();
-    s.sample_dt = s.end_time;
-    s.gravity = Vec3(0, -g, 0);
-    Body b;
-    b.id = "A";
-    b.mass = m;
-    b.radius = r;
-    b.x = Vec3(0, r + v_impact * v_impact / (2 * g), 0); // apex
-    s.bodies = {b};
-    s.walls = {Wall{}};
-    s.walls[0].id = "floor";
-    Contact c;
-    c.law = law;
-    c.b_is_wall = true;
-    const PairValues pv = pair_values(s, c.key());
-    c.m_eff = pv.m_eff;
-    c.r_eff = pv.r_eff;
-    s.contacts = {c};
-    return s;
+    const double end = (static_cast<double>(contacts) - 0.5) * bounce_period();
+    return SceneBuilder("bouncing-ball", 2)
+        .source("stability bouncing ball")
+        .end_time(end)
+        .sample_dt(end)
+        .gravity(Vec3(0, -g, 0))
+        .body("A", m, r, Vec3(0, r + v_impact * v_impact / (2 * g), 0)) // apex
+        .wall("floor", Vec3::Zero())
+        .contact("A", "floor", law)
+        .build();
 }
 
 Drift run_drift(const std::string& method, long contacts, double a) {

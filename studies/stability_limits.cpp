@@ -1,7 +1,7 @@
 // Largest stable step per method: a ladder scan over a = t_c/dt and a
 // bisection at the lowest stable rung (studies/stability.hpp).
 #include "common/errors.hpp"
-#include "common/pair_values.hpp"
+#include "common/scene_builder.hpp"
 #include "dem/engine.hpp"
 #include "studies/stability.hpp"
 
@@ -22,29 +22,15 @@ constexpr double k_osc = 4 * std::numbers::pi * std::numbers::pi;
 
 Scene oscillator_scene(const Oscillator& o) {
     const double x_eq = m * g / k_osc;
-    Scene s;
-    s.name = "oscillator";
-    s.source = "stability oscillator";
-    s.dimension = 2;
-    s.end_time = o.periods;
-    s.sample_dt = s.end_time;
-    s.gravity = Vec3(0, -g, 0);
-    Body b;
-    b.id = "A";
-    b.mass = m;
-    b.radius = r;
-    b.x = Vec3(0, r - 1.5 * x_eq, 0);
-    s.bodies = {b};
-    s.walls = {Wall{}};
-    s.walls[0].id = "floor";
-    Contact c;
-    c.law = Linear{k_osc, 2 * o.zeta * std::sqrt(m * k_osc), EndRule::overlap};
-    c.b_is_wall = true;
-    const PairValues pv = pair_values(s, c.key());
-    c.m_eff = pv.m_eff;
-    c.r_eff = pv.r_eff;
-    s.contacts = {c};
-    return s;
+    return SceneBuilder("oscillator", 2)
+        .source("stability oscillator")
+        .end_time(o.periods)
+        .sample_dt(o.periods)
+        .gravity(Vec3(0, -g, 0))
+        .body("A", m, r, Vec3(0, r - 1.5 * x_eq, 0))
+        .wall("floor", Vec3::Zero())
+        .contact("A", "floor", Linear{k_osc, 2 * o.zeta * std::sqrt(m * k_osc), EndRule::overlap})
+        .build();
 }
 
 // Oscillation energy 1/2 m v^2 + 1/2 k u^2, u the overlap's deviation from
