@@ -12,7 +12,7 @@
 #include "common/closed_forms.hpp"
 #include "common/errors.hpp"
 #include "common/law_registry.hpp"
-#include "common/pair_values.hpp"
+#include "common/scene_builder.hpp"
 #include "reference/run.hpp"
 
 #include <fmt/core.h>
@@ -87,29 +87,15 @@ SingleContact single_contact(const Law& law, double m, double v, const Options& 
     const Law elastic = undamped(law);
     const double tc = closed_form::estimated_collision_time(elastic, m, v);
     const double R = 4 * closed_form::estimated_max_overlap(elastic, m, v);
-    Scene s;
-    s.name = "single-contact";
-    s.source = "(calibration)";
-    s.dimension = 2;
-    s.end_time = 200 * tc;
-    s.sample_dt = s.end_time;
-    Body p;
-    p.id = "p";
-    p.mass = m;
-    p.radius = R;
-    p.x = Vec3(0, R, 0); // touching the wall: the onset is at t = 0
-    p.v = Vec3(0, -v, 0);
-    s.bodies.push_back(p);
-    Wall w;
-    w.id = "wall";
-    s.walls.push_back(w);
-    Contact c;
-    c.b_is_wall = true;
-    c.law = law;
-    const PairValues pv = pair_values(s, c.key());
-    c.m_eff = pv.m_eff;
-    c.r_eff = pv.r_eff;
-    s.contacts.push_back(c);
+    const Scene s = SceneBuilder("single-contact", 2)
+                        .source("(calibration)")
+                        .end_time(200 * tc)
+                        .sample_dt(200 * tc)
+                        // touching the wall: the onset is at t = 0
+                        .body("p", m, R, Vec3(0, R, 0), Vec3(0, -v, 0))
+                        .wall("wall", Vec3::Zero())
+                        .contact("p", "wall", law)
+                        .build();
     Hooks hooks;
     hooks.stop_at_first_separation = true;
     Options o = opt;
