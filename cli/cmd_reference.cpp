@@ -124,9 +124,8 @@ std::string loose_rtol(const reference::Options& opt) {
 }
 
 void run(const Args& a) {
-    // Above 1e-3 CVODE's error test no longer holds even a few digits
-    // (--rtol 0.5: danby_elastic's overlap 30% off, no separation; 1e-3:
-    // 3e-4), which no option makes a reference.
+    // Above 1e-3 CVODE's error test does not hold even a few digits
+    // (docs/reference-solver.md), which no option makes a reference.
     if (!(a.rtol > 0 && a.rtol <= rtol_refused_above))
         throw InputError(fmt::format("--rtol: expected a number in (0, {:g}], got {}",
                                      rtol_refused_above, a.rtol));

@@ -15,9 +15,9 @@ namespace demlab {
 /// budget, and small enough that count * small factor cannot overflow.
 inline constexpr std::int64_t max_count = std::int64_t{1} << 62;
 
-/// Default of --max-steps: 1e9 steps. A step costs ~20 ns per contact
-/// (bench_engine), so the default allows a one-contact run of ~20 s and
-/// refuses a mistyped step (1e-19 s) at once.
+/// Default of --max-steps: 1e9 steps. At step_seconds_per_contact the
+/// default allows a one-contact run of ~20 s and refuses a mistyped step
+/// (1e-19 s) at once.
 inline constexpr std::int64_t default_max_steps = 1'000'000'000;
 
 /// Points of one study sweep at most (each point is a run).
@@ -27,7 +27,8 @@ inline constexpr int max_free_steps = 1'000'000;
 /// Wall-time repeats per point at most.
 inline constexpr int max_repeats = 1000;
 
-/// Time an engine step is assumed to cost, per contact (for estimates in messages).
+/// Time an engine step is assumed to cost, per contact (for estimates in
+/// messages; bench_engine's figures are in docs/schemes.md).
 inline constexpr double step_seconds_per_contact = 20e-9;
 
 /// ceil(span / step) (less 1e-9, so that an exact multiple is not rounded

@@ -30,8 +30,8 @@ inline double spow(double x, double p) {
 }
 /// spow(x, 1.5), spow(x, 0.25) and spow(x, 0.5) from square roots: the
 /// fixed exponents of the Tsuji and Kuwabara-Kono laws, within an ulp of pow
-/// (tests/common/test_laws.cpp) and much cheaper (verlet with the Tsuji law:
-/// 41 -> 21 ns per contact-step, docs/schemes.md).
+/// (tests/common/test_laws.cpp) and much cheaper (docs/schemes.md gives the
+/// cost per contact-step).
 inline double spow15(double x) {
     const double a = std::abs(x);
     return std::copysign(a * std::sqrt(a), x);

@@ -6,9 +6,8 @@
 // The engine's hot functions (a step, the accelerations, the per-step
 // tracking) are compiled with every call inside them inlined: the kernel
 // files instantiate many of them, and GCC's unit-growth limit otherwise stops
-// inlining even Vec3 arithmetic and the pair kinematics (measured: verlet on
-// zhang_whiten_1 spent 30 % of its time in out-of-line Vec3 loops and
-// WallGeometry::kin).
+// inlining even Vec3 arithmetic and the pair kinematics (docs/schemes.md,
+// "Cost per contact-step").
 #if defined(__GNUC__)
 #define DEMLAB_HOT [[gnu::flatten]]
 #else

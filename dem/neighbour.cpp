@@ -148,9 +148,9 @@ void NeighbourSearch::check_and_wrap(const SpheresView& s) {
         ++count[k];
     }
     // A level pays only where its bodies are dense: one holding fewer than 4
-    // bodies per cell of the next coarser level joins that level (measured:
-    // below that, the extra cell visits cost more than the distance tests
-    // saved), finest first. Empty levels go.
+    // bodies per cell of the next coarser level joins that level (below
+    // that, the extra cell visits cost more than the distance tests save;
+    // docs/many-body.md), finest first. Empty levels go.
     std::vector<std::size_t> into(h.size());
     for (std::size_t k = 0; k < h.size(); ++k)
         into[k] = k;

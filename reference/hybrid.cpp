@@ -345,8 +345,8 @@ double Model::overlap_estimate(int pair, double speed) const {
                 solve([&](double x) { return l.energy(x); }, 0.5 * p.m * speed * speed);
             const double x_s = solve([&](double x) { return l.elastic(x); }, p.m * gravity_.norm());
             // 10x: the tolerance needs the order of magnitude only, and a
-            // damped law's maximum is below the elastic one (measured: 1x
-            // costs Danby's elastic contact 707 rhs evaluations, 10x 558).
+            // damped law's maximum is below the elastic one; a tighter scale
+            // costs more rhs evaluations (docs/reference-solver.md).
             const double x = std::min(10 * std::max(x_e, x_s), p.R);
             return x > 0 ? x : p.R;
         },

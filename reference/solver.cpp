@@ -36,9 +36,9 @@ namespace {
 constexpr double eps = std::numeric_limits<double>::epsilon();
 
 // The estimate of one quantity from the two solves: twice the difference
-// (the repeat's own error is ~1/100 of the first's; the factor covers
-// differences that misjudge the error, measured within 35% on the
-// closed-form cases) plus a rounding floor of 16 eps |value|.
+// (the repeat's own error is ~1/100 of the first's; the factor covers a
+// difference that misjudges the error, as on some closed-form cases of
+// docs/reference-solver.md) plus a rounding floor of 16 eps |value|.
 // `scale` is the magnitude the rounding refers to (a duration's times).
 double bound(double a, double b, double scale) {
     return 2 * std::abs(a - b) + 16 * eps * scale;

@@ -23,9 +23,9 @@ inline constexpr int solver_revision = 3;
 enum class Inaccuracy { error, warn };
 
 struct Options {
-    // Defaults chosen from the measured accuracy (docs/reference-solver.md):
     // 1e-13 keeps every closed-form test within 1e-10 (1e-12 does not for
-    // alpha = 1/2 and Tsuji contacts, whose forces are singular at x = 0).
+    // alpha = 1/2 and Tsuji contacts, whose forces are singular at x = 0;
+    // docs/reference-solver.md).
     double rtol = 1e-13;
     // Relative to per-component scales (displacements: the body's smallest
     // contact radius, in contact 10x the episode's estimated maximum overlap
@@ -33,14 +33,14 @@ struct Options {
     double atol = 1e-15;
     Method method = Method::automatic;
     double sample_dt = 0; // 0: the scene's sample interval
-    // Added (compatible): limits. CVODE's default of 500 steps per call is
+    // Limits. CVODE's default of 500 steps per call is
     // far too few for a long persistent contact; a limit stays so that a
     // run-away solve ends with a message instead of running for ever.
     long max_steps = 10'000'000;        // steps per CVode call (between outputs/events)
     long max_events = 1'000'000;        // onset/max/separation events in one run
     bool closest_approach_roots = true; // false only to show the trap they close (tests)
     bool max_norm = true; // error test in the weighted max norm (false: CVODE's RMS norm)
-    // Added (compatible): the stated accuracy (relative, on maximum overlap,
+    // The stated accuracy (relative, on maximum overlap,
     // duration and restitution). An episode whose duration cannot be
     // represented that well (two absolute times in double precision) throws
     // NumericalError naming the contact, the time and the achieved bound, or
@@ -50,7 +50,7 @@ struct Options {
     // Newton refinement of contact roots and maximum overlaps (false only to
     // measure what it closes: CVODE's root tolerance, ~100 eps x local time).
     bool refine_roots = true;
-    // Added: memory budget for the samples, bytes (0: half the machine's;
+    // Memory budget for the samples, bytes (0: half the machine's;
     // common/budget.hpp), checked before any sample is stored.
     double max_memory = 0;
 };
@@ -66,7 +66,7 @@ struct Diagnostics {
     long persistent_contacts = 0; // contacts found persistent (overlap minimum inside an episode)
     double bdf_time = 0;          // simulated time spent with BDF, s
     long refined_roots = 0;       // roots and maxima moved by a Newton step
-    // Added (compatible): degenerate roots (docs/reference-solver.md).
+    // Degenerate roots (docs/reference-solver.md).
     long guarded_boundaries = 0;       // engagement roots offset at a restart (Pair::guard)
     long zero_root_restarts = 0;       // restarts because a root function was exactly 0 at a root
     std::vector<std::string> warnings; // Inaccuracy::warn: what missed Options::accuracy
@@ -79,7 +79,7 @@ struct Calibration {
     double impact_speed = 0;
     double damping = 0; // the calibrated value of the law's damping parameter
     double achieved_restitution = 0;
-    // Added (compatible): where the speed came from: "scene" (impact_speed
+    // Where the speed came from: "scene" (impact_speed
     // key), "first impact", or "default" (1 m/s: the pair never touched).
     std::string speed_source;
     int iterations = 0; // single-contact solves used by the root finding
@@ -100,7 +100,7 @@ Scene with_calibration(const Scene& scene, const std::vector<std::pair<int, doub
 /// naming the time, the bodies in contact and the CVODE flag on failure.
 Result solve(const Scene& scene, const Options& opt);
 
-/// Added (compatible): the same, also reporting calibrations and diagnostics.
+/// The same, also reporting calibrations and diagnostics.
 struct Report {
     std::vector<Calibration> calibrations;
     Diagnostics diagnostics;

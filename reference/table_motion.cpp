@@ -257,7 +257,8 @@ table::MotionTable build_motion_table(const MotionSpec& s) {
     const double scale_dv = rc.scale_dv, scale_dx = rc.scale_dx;
 
     // At least 3 cells (4 nodes) on each axis: the Catmull-Rom stencil
-    // reads 4 nodes (a coarse fixed grid gave 2 cells: reads past the array).
+    // reads 4 nodes (a coarse fixed grid can give 2 cells, and the stencil
+    // would read past the array).
     DyadicGrid onset(
         1.0, d, 4, 0, s.v_max, fixed ? std::max(3, cv / 2 + 1) : 8,
         [&](double sigma, double v) {

@@ -1,5 +1,5 @@
 // `demlab stability`: the numerical extremes of every scheme and the table
-// method (issue 7, docs/stability.md). Four measurements:
+// method (docs/stability.md). Four measurements:
 //  1. robustness at a = 2, 3, 5, 9 steps per collision on single collisions
 //     and the bundled scenes: finite outputs, or a blow-up reported;
 //  2. the largest stable step per scheme (smallest stable a), by a ladder
@@ -80,7 +80,8 @@ Outcome run_scene(const Scene& scene, const std::string& method, double dt, Resu
 /// The collision at a = t_c/dt steps per collision, restitution measured.
 Outcome run_collision(const Collision& c, const std::string& method, double a);
 
-/// Every method of the engine: the schemes, then table-curve and table.
+/// Every method of the engine: the schemes (dem::schemes()), then the table
+/// methods (dem::table_schemes()).
 std::vector<std::string> all_methods();
 
 // ---- 2. stability limits ---------------------------------------------------
