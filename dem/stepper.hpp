@@ -21,8 +21,8 @@
 // NewtonFailure; the driver turns it into a NumericalError naming the step,
 // the time and the bodies.
 //
-// Plugging in the table method (dem/table_*; Zhang & Whiten 1998, eqs.
-// 15-16): a stepper `TableStepper<Sys>` that per step
+// The table methods (Zhang & Whiten 1998, eqs. 15-16) plug in as such a
+// stepper, `TableStepper<Sys>` (dem/table_stepper.hpp), which per step
 //   1. for every pair list (Sys::each_list; each Item has law, m, contact and
 //      its geometry G with kin(x, v) and the bodies' inverse masses) reads
 //      the pair's overlap x and rate v, looks up (dv, dx) of the relative
@@ -30,12 +30,10 @@
 //      the two bodies by mass along the normal (G::apply does that split for
 //      a force; the table needs the same with dv and dx);
 //   2. adds the free motion with the constant non-contact acceleration
-//      (gravity): X += V dt + dX_c + g dt^2/2, V += dV_c + g dt;
-// then
-//   3. a SchemeInfo row "table" (family "table") and a coefficient type (the
-//      table grid) in schemes.hpp/.cpp, an alternative in `Coefficients`, and
-//      one more branch in the visitor of engine.cpp calling drive<> with the
-//      new stepper from a kernel_table.cpp, as kernel_rk.cpp does.
+//      (gravity): X += V dt + dX_c + g dt^2/2, V += dV_c + g dt.
+// Each table method is a SchemeInfo row of family "table" in schemes.cpp
+// whose coefficients are a TableMethod (an alternative of `Coefficients`);
+// the visitor of engine.cpp calls kernel_table (table_kernel.cpp) for it.
 // Episodes, samples, blow-up checks, restarts and the observer come from the
 // driver unchanged.
 #pragma once

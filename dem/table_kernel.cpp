@@ -1,4 +1,4 @@
-// Kernel of the table methods ("table", "table-curve"): the scene's system,
+// Kernel of the table methods (family "table"): the scene's system,
 // one lookup per contact from Options::tables, TableStepper, the engine's
 // driver (episodes, samples, blow-up checks and the observer unchanged).
 #include "common/errors.hpp"

@@ -7,7 +7,7 @@
 
 namespace demlab::dem {
 struct TableMethod {
-    bool curve = false;  // true: table-curve
+    bool curve = false;  // true: the normalised curve (table-curve, table-curve-strang)
     bool strang = false; // true: half a gravity kick before and after the table step
 };
 } // namespace demlab::dem

@@ -14,7 +14,7 @@
 namespace demlab::dem {
 
 /// Checks that `tables` serve every contact of the scene with this step:
-/// one per contact, of the kind the method needs (curve: "table-curve");
+/// one per contact, of the kind the method needs (curves for table-curve[-strang]);
 /// motion tables: same law, parameters, end rule and effective mass, and
 /// the table step the run asked for (tables.table_dt); curves: the same
 /// normal form. Throws InputError naming the contact and every mismatch.

@@ -12,7 +12,7 @@
 namespace demlab::reference {
 
 struct TablePlan {
-    bool curve = false;     // "table-curve": normalised curves only
+    bool curve = false;     // the curve methods (table-curve[-strang]): normalised curves only
     double dt = 0;          // the run's step, s
     double table_dt = 0;    // the tables' step (0: dt)
     double accuracy = 1e-5; // motion tables: requested accuracy (MotionSpec::accuracy)
