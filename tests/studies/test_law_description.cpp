@@ -29,6 +29,7 @@ std::map<std::string, double> distinct_params(const LawInfo& info) {
     return p;
 }
 
+// One Contact, no scene: law_parameters reads only the contact itself.
 Contact contact_with(const Law& law) {
     Contact c;
     c.law = law;
