@@ -1,4 +1,5 @@
-// A scene: plain data read from a TOML file and validated (scene_reader).
+// A scene: plain data, read from a TOML file and validated (scene_reader), or
+// built in code through the same resolution (scene_builder.hpp).
 // SI units throughout: m, kg, s, N. 2-D scenes keep z = 0.
 #pragma once
 #include "common/laws.hpp"

@@ -1,5 +1,6 @@
-// Internal to the scene reader (scene_reader.cpp reads the TOML tables,
-// scene_validate.cpp resolves contacts and checks the scene as a whole).
+// Internal to the scene reader and SceneBuilder (scene_reader.cpp reads the
+// TOML tables, scene_validate.cpp resolves contacts and checks the scene as a
+// whole; scene_builder.cpp feeds scenes built in code to the same resolve).
 // Not part of the public interface: include common/scene.hpp instead.
 #pragma once
 #include "common/scene.hpp"

@@ -1,4 +1,4 @@
-// Whole-scene checks of the scene reader: unique ids, contact pairs and
+// Whole-scene checks of the scene reader and SceneBuilder: unique ids, contact pairs and
 // rules resolved into Scene::contacts (with effective mass and radius), and
 // the initial configuration (no overlap without a declared contact).
 #include "common/errors.hpp"

@@ -29,8 +29,7 @@ struct SchemeInfo {
     int steps;     // steps of history (1 for one-step schemes); Gear: 3, see docs/schemes.md
     bool implicit; // solved by Newton's method with the contact Jacobian
     std::string_view description;
-    // Added for the studies and tests (appended: aggregate order unchanged).
-    std::string_view family = {}; // "runge-kutta", "splitting", "adams", "bdf", "gear"
+    std::string_view family = {}; // "runge-kutta", "splitting", "adams", "bdf", "gear", "table"
     int startup_steps = 0;        // steps taken by the start-up scheme before the method
     bool symplectic = false;      // energy bounded for conservative forces
     int evals_per_step = 1;       // force evaluations per step (implicit: per Newton iteration)
@@ -44,7 +43,7 @@ struct SchemeInfo {
 
 /// Every method `run` accepts, in a fixed order (the registry of schemes).
 std::span<const SchemeInfo> schemes();
-/// Added: the table methods "table" and "table-curve" (dem/table_run.hpp),
+/// The table methods (family "table", dem/table_run.hpp),
 /// listed apart from schemes() because they need Options::tables;
 /// find_scheme and scheme_names include them.
 std::span<const SchemeInfo> table_schemes();
@@ -92,20 +91,19 @@ struct Options {
     int newton_max_iter = 20;
     // table method
     std::string table_cache; // folder for built tables ("" : default)
-    // Added (appended: designated initialisers above stay valid).
     Startup startup = Startup::rk4;
     Restart restart = Restart::never;
     GearVariant gear_variant = GearVariant::automatic;
     bool record_trajectory = true; // false: episodes, events and cost only
-    // Added: the tables of the methods "table" and "table-curve", one per
+    // The tables of the table methods, one per
     // contact (dem/table_run.hpp); built or read by the caller, since dem/
     // cannot build them (reference/table_cache.hpp does).
     std::shared_ptr<const table::TableSet> tables;
     bool table_warnings = true; // print check_tables' warnings on stderr (studies collect them)
-    // Added: resource budgets (common/budget.hpp), refused before the run.
+    // Resource budgets (common/budget.hpp), refused before the run.
     std::int64_t max_steps = default_max_steps; // steps of the run (--max-steps)
     double max_memory = 0;                      // bytes for samples; 0: half the machine's
-    // Added: energy/rebound check (dem/blowup.hpp): fail the run, or mark it.
+    // Energy/rebound check (dem/blowup.hpp): fail the run, or mark it.
     BlowUpCheck blow_up = BlowUpCheck::error;
     bool progress = false; // a progress line on stderr when it is a terminal and the run is long
 };

@@ -40,7 +40,7 @@ System<Ls...> build_system(const Scene& scene, State& state) {
         const Body& b = scene.bodies[static_cast<std::size_t>(sys.scene_index[k])];
         sys.ids.push_back(b.id);
         state.x[static_cast<std::size_t>(k)] = b.x;
-        // Fixed bodies are immovable (the scene reader rejects a velocity).
+        // Fixed bodies are immovable (the reader and SceneBuilder reject a velocity).
         state.v[static_cast<std::size_t>(k)] = b.fixed() ? Vec3::Zero() : b.v;
     }
     sys.keys = declared_pairs(scene); // slot ci = Scene::contacts[ci]
