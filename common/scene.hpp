@@ -115,9 +115,11 @@ struct Scene {
 };
 
 /// Reads and validates a scene file; throws InputError naming file, line,
-/// key and what was expected.
-Scene read_scene(const std::string& path);
+/// key and what was expected. `max_memory_bytes` bounds the estimated
+/// memory of the [[fill]] bodies (0: the default budget, half of the
+/// machine's memory).
+Scene read_scene(const std::string& path, double max_memory_bytes = 0);
 /// Same, from text (`source` is used in messages).
-Scene parse_scene(const std::string& text, const std::string& source);
+Scene parse_scene(const std::string& text, const std::string& source, double max_memory_bytes = 0);
 
 } // namespace demlab

@@ -68,7 +68,8 @@ std::string before(std::size_t bodies) {
     return bodies ? fmt::format(" (and the {} before this block)", bodies) : std::string();
 }
 
-void read_fill(const std::string& source, const toml::table& t, std::size_t index, Draft& draft) {
+void read_fill(const std::string& source, const toml::table& t, std::size_t index, double max_bytes,
+               Draft& draft) {
     Scene& s = draft.scene;
     const int dim = s.dimension;
     auto prefix = t["prefix"].value_exact<std::string>();
@@ -92,14 +93,17 @@ void read_fill(const std::string& source, const toml::table& t, std::size_t inde
         bytes_per_filled_body(f.prefix.size() + fmt::formatted_size("{}", count - 1));
     const double need =
         static_cast<double>(count + static_cast<std::int64_t>(s.bodies.size())) * per_body;
-    const double budget = memory_budget(0);
+    const double budget = memory_budget(max_bytes);
     if (need > budget)
         r.fail_at("count",
                   fmt::format("{} bodies{} need an estimated {} to read (about {:.0f} bytes "
-                              "per body), more than the memory budget of {} (half of the "
-                              "machine's {}); expected a smaller count",
+                              "per body), more than the memory budget of {} ({}); expected a "
+                              "smaller count",
                               count, before(s.bodies.size()), gigabytes(need), per_body,
-                              gigabytes(budget), gigabytes(physical_memory_bytes())));
+                              gigabytes(budget),
+                              max_bytes > 0 ? std::string("given")
+                                            : fmt::format("half of the machine's {}",
+                                                          gigabytes(physical_memory_bytes()))));
     if (count > max_scene_bodies - static_cast<std::int64_t>(s.bodies.size()))
         r.fail_at("count", fmt::format("{} bodies{} are more than a scene holds: {} in all "
                                        "(bodies are indexed by 32-bit integers)",
@@ -216,10 +220,11 @@ void read_box(const std::string& source, const toml::table& scene_table, Draft& 
     }
 }
 
-void read_fills(const std::string& source, const toml::table& root, Draft& draft) {
+void read_fills(const std::string& source, const toml::table& root, double max_bytes,
+                Draft& draft) {
     auto fills = tables(source, root, "fill");
     for (std::size_t i = 0; i < fills.size(); ++i)
-        read_fill(source, *fills[i], i, draft);
+        read_fill(source, *fills[i], i, max_bytes, draft);
 }
 
 } // namespace demlab::scene_detail

@@ -290,7 +290,7 @@ void read_contact(const std::string& source, const toml::table& t, std::size_t i
 
 } // namespace
 
-Scene parse_scene(const std::string& text, const std::string& source) {
+Scene parse_scene(const std::string& text, const std::string& source, double max_memory_bytes) {
     toml::table root;
     try {
         root = toml::parse(text, std::string_view(source));
@@ -309,7 +309,7 @@ Scene parse_scene(const std::string& text, const std::string& source) {
         fail(source, 1, "no [[body]] or [[fill]] table: a scene needs at least one body");
     for (std::size_t i = 0; i < bodies.size(); ++i)
         read_body(source, *bodies[i], i, draft);
-    scene_detail::read_fills(source, root, draft);
+    scene_detail::read_fills(source, root, max_memory_bytes, draft);
     s.detected = !draft.fills.empty();
     // Listed pairs have no periodic images: periodic axes go with detection.
     if (!s.detected && s.box && s.box->any_periodic())
@@ -332,7 +332,7 @@ Scene parse_scene(const std::string& text, const std::string& source) {
     return std::move(draft.scene);
 }
 
-Scene read_scene(const std::string& path) {
+Scene read_scene(const std::string& path, double max_memory_bytes) {
     std::error_code ec;
     if (!std::filesystem::is_regular_file(path, ec))
         throw InputError(fmt::format("{}: no such scene file (expected a TOML file)", path));
@@ -341,7 +341,7 @@ Scene read_scene(const std::string& path) {
         throw InputError(fmt::format("{}: cannot read scene file: {}", path, std::strerror(errno)));
     std::ostringstream text;
     text << in.rdbuf();
-    return parse_scene(text.str(), path);
+    return parse_scene(text.str(), path, max_memory_bytes);
 }
 
 } // namespace demlab

@@ -180,7 +180,8 @@ void read_box(const std::string& source, const toml::table& scene_table, Draft& 
 
 /// Reads every [[fill]] block and appends its bodies (scene_fill.cpp):
 /// keys checked, the memory estimated against the budget before placing,
-/// fill_bodies' errors prefixed with FILE:LINE of the block.
-void read_fills(const std::string& source, const toml::table& root, Draft& draft);
+/// fill_bodies' errors prefixed with FILE:LINE of the block. max_bytes: the
+/// memory budget (0: the default, half of the machine's memory).
+void read_fills(const std::string& source, const toml::table& root, double max_bytes, Draft& draft);
 
 } // namespace demlab::scene_detail

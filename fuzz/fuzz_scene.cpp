@@ -31,7 +31,9 @@ bool safe_name(const std::string& s) {
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     const std::string text(reinterpret_cast<const char*>(data), size);
     try {
-        demlab::Scene s = demlab::parse_scene(text, "fuzz.toml");
+        // fills within what the fuzzer's 2 GB RSS limit holds (the default
+        // budget is half of the machine's memory)
+        demlab::Scene s = demlab::parse_scene(text, "fuzz.toml", 256e6);
         if (!usable(s.end_time) || !usable(s.sample_dt) || !s.gravity.allFinite()) std::abort();
         if (s.dimension != 2 && s.dimension != 3) std::abort();
         if (!safe_name(s.name)) std::abort();
@@ -45,6 +47,21 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
                 std::abort();
         for (const auto& c : s.contacts)
             if (!usable(c.m_eff) || !usable(c.r_eff)) std::abort();
+        // many bodies: indices in range, rules only when detected, bodies in the box
+        const auto groups = static_cast<int>(s.groups.size());
+        for (const auto& b : s.bodies)
+            if (b.group < -1 || b.group >= groups) std::abort();
+        if (!s.detected && !s.rules.empty()) std::abort();
+        if (s.detected && !s.contacts.empty()) std::abort();
+        for (const auto& r : s.rules)
+            if (r.group_a < -1 || r.group_a >= groups || r.group_b < -1 || r.group_b >= groups ||
+                (r.kind == demlab::ContactRule::Kind::bodies_with_wall &&
+                 (r.wall < 0 || r.wall >= static_cast<int>(s.walls.size()))))
+                std::abort();
+        if (s.box)
+            for (const auto& b : s.bodies)
+                for (int a = 0; a < s.dimension; ++a)
+                    if (!(b.x[a] >= s.box->min[a] && b.x[a] <= s.box->max[a])) std::abort();
     } catch (const demlab::InputError&) {
     }
     return 0;

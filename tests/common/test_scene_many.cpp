@@ -368,3 +368,42 @@ TEST_CASE("the bundled many-body scenes read with their counts") {
     CHECK(phi > 0.1);
     CHECK(phi < 0.2);
 }
+
+TEST_CASE("a fill's memory is estimated against the given budget before placing") {
+    const std::string text = header3 + fill_lattice;
+    CHECK_NOTHROW(parse_scene(text, "mem.toml"));
+    // 12 bodies of ~500 bytes: refused under a 1 kB budget, with the estimate
+    double per_body = 0;
+    try {
+        parse_scene(text, "mem.toml", 1000);
+        FAIL("accepted");
+    } catch (const InputError& e) {
+        const std::string m = e.what();
+        CHECK(has(m, fmt::format("mem.toml:{}: [[fill]] prefix = \"p\": key 'count'",
+                                 line_of(text, "count"))));
+        CHECK(has(m, "12 bodies need an estimated"));
+        CHECK(has(m, "more than the memory budget of 1e-06 GB (given)"));
+        const auto at = m.find("(about ");
+        REQUIRE(at != std::string::npos);
+        per_body = std::stod(m.substr(at + 7));
+    }
+    CHECK(per_body > 100);
+    CHECK(per_body < 1000);
+    // the bodies before a block count too
+    const std::string two = text + R"(
+[[fill]]
+prefix = "q"
+count = 1
+region = { min = [0.0, 0.0, 0.035], max = [0.02, 0.03, 0.04] }
+radius = 0.001
+density = 2000.0
+)";
+    CHECK(message_of(two).empty()); // accepted with the default budget
+    CHECK_NOTHROW(parse_scene(text, "mem.toml", 12.5 * per_body));
+    try {
+        parse_scene(two, "mem.toml", 12.5 * per_body); // holds the first block, not both
+        FAIL("accepted");
+    } catch (const InputError& e) {
+        CHECK(has(e.what(), "1 bodies (and the 12 before this block) need an estimated"));
+    }
+}
