@@ -5,6 +5,7 @@
 // restitution target only where one calibration serves every pair, and the
 // initial configuration (no overlap that no rule covers) with a cell grid
 // in O(bodies) rather than over all pairs.
+#include "common/geometry.hpp"
 #include "common/law_registry.hpp"
 #include "common/scene_detail.hpp"
 
@@ -14,6 +15,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <unordered_map>
 
 namespace demlab::scene_detail {
@@ -184,6 +186,32 @@ struct Detected {
         });
     }
 
+    // The effective mass and radius a b / (a + b) of a body pair grow with
+    // each of a and b, so the two bodies with the smallest values give the
+    // smallest: when that pair is covered, it must be a normal double.
+    void check_effective(std::string_view what, std::string_view unit, double (*value)(const Body&),
+                         double (*effective)(double, double)) const {
+        std::size_t lo[2] = {s.bodies.size(), s.bodies.size()};
+        for (std::size_t i = 0; i < s.bodies.size(); ++i) {
+            if (s.bodies[i].fixed()) continue;
+            const double x = value(s.bodies[i]);
+            if (lo[0] == s.bodies.size() || x < value(s.bodies[lo[0]]))
+                lo[1] = lo[0], lo[0] = i;
+            else if (lo[1] == s.bodies.size() || x < value(s.bodies[lo[1]]))
+                lo[1] = i;
+        }
+        if (lo[1] == s.bodies.size()) return;
+        const Body &A = s.bodies[lo[0]], &B = s.bodies[lo[1]];
+        const double e = effective(value(A), value(B));
+        if (std::isnormal(e) || !pair_covered(A, B)) return;
+        fail(src, d.body_line[lo[1]],
+             fmt::format("{}: bodies \"{}\" ({} {} {}) and \"{}\" ({} {} {}), which a rule "
+                         "covers, give an effective {} a b / (a + b) of {} {}; expected a normal "
+                         "double (at least {} {})",
+                         d.body_context(lo[1]), A.id, what, value(A), unit, B.id, what, value(B),
+                         unit, what, e, unit, std::numeric_limits<double>::min(), unit));
+    }
+
     void overlap_error(std::size_t i, std::size_t j, double overlap) const {
         const Body &A = s.bodies[j], &B = s.bodies[i]; // A placed first
         fail(src, d.body_line[i],
@@ -315,6 +343,10 @@ void resolve_detected(Draft& draft) {
         r.rule_line.push_back(c.groups.empty() ? c.rule_line : c.groups_line);
     }
     r.check_disjoint(draft.contacts);
+    r.check_effective(
+        "mass", "kg", [](const Body& b) { return b.mass; }, effective_mass);
+    r.check_effective(
+        "radius", "m", [](const Body& b) { return b.radius; }, effective_radius);
     r.check_body_overlaps();
     r.check_wall_overlaps();
 }

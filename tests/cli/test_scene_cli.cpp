@@ -185,6 +185,11 @@ const std::vector<InvalidCase> invalid_cases = {
       "mass, stiffness and impact speed", "give 'c' instead"}},
     {"unknown_group", 17, {"key 'groups'", "unknown group \"grain\"", "did you mean \"grains\"?"}},
     {"rule_groups_three", 16, {"key 'groups'", "one or two group names", "array of 3"}},
+    {"effective_radius_detected",
+     13,
+     {"[[body]] \"B\": bodies \"A\" (radius 3e-308 m) and \"B\" (radius 3e-308 m), which a rule "
+      "covers",
+      "effective radius a b / (a + b) of 1.5", "e-308 m", "a normal double"}},
     {"groups_with_pair", 20, {"[[contact]] A-floor: key 'groups'", "not with 'pair'"}},
 };
 
