@@ -4,6 +4,7 @@
 #pragma once
 #include "common/scene.hpp"
 
+#include <functional>
 #include <optional>
 #include <span>
 #include <string>
@@ -70,6 +71,11 @@ std::pair<int, int> rule_groups(const Draft& draft, const ContactDecl& c);
 /// The box checks once all bodies are known (scene_box.cpp): each body
 /// inside the box, periodic axes at least two largest diameters long.
 void check_box(const Draft& draft);
+
+/// Calls found(i, j, overlap) for each pair of bodies j < i that overlap
+/// (by overlap > 0 m; nearest image on the box's periodic axes).
+void for_each_overlap(const Scene& s,
+                      const std::function<void(std::size_t, std::size_t, double)>& found);
 
 /// Resolves the contacts of a scene with [[fill]] blocks into Scene::rules
 /// (scene_rules.cpp) and checks the initial configuration with a cell grid

@@ -5,6 +5,7 @@
 #include "common/errors.hpp"
 #include "common/fill.hpp"
 #include "common/scene.hpp"
+#include "common/scene_detail.hpp"
 #include "support.hpp"
 
 #include <catch2/catch.hpp>
@@ -13,6 +14,8 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <random>
+#include <set>
 #include <string>
 
 using namespace demlab;
@@ -406,4 +409,48 @@ density = 2000.0
     } catch (const InputError& e) {
         CHECK(has(e.what(), "1 bodies (and the 12 before this block) need an estimated"));
     }
+}
+
+TEST_CASE("the overlap grid finds exactly the overlapping pairs, through periodic faces") {
+    // random bodies (overlapping freely) against all pairs by nearest image,
+    // in boxes of 1, 2 and many cells per axis, 2-D and 3-D
+    std::mt19937_64 rng(5);
+    auto draw = [&] { return unit_draw(rng()); };
+    for (int dim : {2, 3})
+        for (double side : {0.004, 0.006, 0.05})
+            for (int periodic_mask : {0, 1, 3, 7}) {
+                Scene s;
+                s.dimension = dim;
+                Box box;
+                box.max = Vec3(side, side * 1.3, dim == 3 ? side * 0.9 : 0.0);
+                for (int a = 0; a < dim; ++a)
+                    box.periodic[static_cast<std::size_t>(a)] = (periodic_mask >> a) & 1;
+                s.box = box;
+                for (int i = 0; i < 300; ++i) {
+                    Body b;
+                    b.radius = 0.0002 + 0.0008 * draw();
+                    b.mass = 1;
+                    for (int a = 0; a < dim; ++a)
+                        b.x[a] = box.max[a] * draw();
+                    s.bodies.push_back(b);
+                }
+                std::set<std::pair<std::size_t, std::size_t>> grid, brute;
+                scene_detail::for_each_overlap(s, [&](std::size_t i, std::size_t j, double x) {
+                    CHECK(j < i);
+                    CHECK(x > 0);
+                    grid.emplace(j, i);
+                });
+                const Vec3 len = box.max - box.min;
+                for (std::size_t i = 0; i < s.bodies.size(); ++i)
+                    for (std::size_t j = i + 1; j < s.bodies.size(); ++j) {
+                        Vec3 d = s.bodies[j].x - s.bodies[i].x;
+                        for (int a = 0; a < dim; ++a)
+                            if (box.periodic[static_cast<std::size_t>(a)])
+                                d[a] -= len[a] * std::round(d[a] / len[a]);
+                        if (d.norm() < s.bodies[i].radius + s.bodies[j].radius) brute.emplace(i, j);
+                    }
+                CAPTURE(dim, side, periodic_mask);
+                CHECK(brute.size() > 0);
+                CHECK(grid == brute);
+            }
 }
