@@ -5,6 +5,7 @@
 #include "common/errors.hpp"
 #include "common/fill.hpp"
 #include "common/scene.hpp"
+#include "common/scene_detail.hpp"
 #include "support.hpp"
 
 #include <catch2/catch.hpp>
@@ -13,6 +14,8 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <random>
+#include <set>
 #include <string>
 
 using namespace demlab;
@@ -367,4 +370,87 @@ TEST_CASE("the bundled many-body scenes read with their counts") {
     const double phi = volume / (len[0] * len[1] * len[2]);
     CHECK(phi > 0.1);
     CHECK(phi < 0.2);
+}
+
+TEST_CASE("a fill's memory is estimated against the given budget before placing") {
+    const std::string text = header3 + fill_lattice;
+    CHECK_NOTHROW(parse_scene(text, "mem.toml"));
+    // 12 bodies of ~500 bytes: refused under a 1 kB budget, with the estimate
+    double per_body = 0;
+    try {
+        parse_scene(text, "mem.toml", 1000);
+        FAIL("accepted");
+    } catch (const InputError& e) {
+        const std::string m = e.what();
+        CHECK(has(m, fmt::format("mem.toml:{}: [[fill]] prefix = \"p\": key 'count'",
+                                 line_of(text, "count"))));
+        CHECK(has(m, "12 bodies need an estimated"));
+        CHECK(has(m, "more than the memory budget of 1e-06 GB (given)"));
+        const auto at = m.find("(about ");
+        REQUIRE(at != std::string::npos);
+        per_body = std::stod(m.substr(at + 7));
+    }
+    CHECK(per_body > 100);
+    CHECK(per_body < 1000);
+    // the bodies before a block count too
+    const std::string two = text + R"(
+[[fill]]
+prefix = "q"
+count = 1
+region = { min = [0.0, 0.0, 0.035], max = [0.02, 0.03, 0.04] }
+radius = 0.001
+density = 2000.0
+)";
+    CHECK(message_of(two).empty()); // accepted with the default budget
+    CHECK_NOTHROW(parse_scene(text, "mem.toml", 12.5 * per_body));
+    try {
+        parse_scene(two, "mem.toml", 12.5 * per_body); // holds the first block, not both
+        FAIL("accepted");
+    } catch (const InputError& e) {
+        CHECK(has(e.what(), "1 bodies (and the 12 before this block) need an estimated"));
+    }
+}
+
+TEST_CASE("the overlap grid finds exactly the overlapping pairs, through periodic faces") {
+    // random bodies (overlapping freely) against all pairs by nearest image,
+    // in boxes of 1, 2 and many cells per axis, 2-D and 3-D
+    std::mt19937_64 rng(5);
+    auto draw = [&] { return unit_draw(rng()); };
+    for (int dim : {2, 3})
+        for (double side : {0.004, 0.006, 0.05})
+            for (int periodic_mask : {0, 1, 3, 7}) {
+                Scene s;
+                s.dimension = dim;
+                Box box;
+                box.max = Vec3(side, side * 1.3, dim == 3 ? side * 0.9 : 0.0);
+                for (int a = 0; a < dim; ++a)
+                    box.periodic[static_cast<std::size_t>(a)] = (periodic_mask >> a) & 1;
+                s.box = box;
+                for (int i = 0; i < 300; ++i) {
+                    Body b;
+                    b.radius = 0.0002 + 0.0008 * draw();
+                    b.mass = 1;
+                    for (int a = 0; a < dim; ++a)
+                        b.x[a] = box.max[a] * draw();
+                    s.bodies.push_back(b);
+                }
+                std::set<std::pair<std::size_t, std::size_t>> grid, brute;
+                scene_detail::for_each_overlap(s, [&](std::size_t i, std::size_t j, double x) {
+                    CHECK(j < i);
+                    CHECK(x > 0);
+                    grid.emplace(j, i);
+                });
+                const Vec3 len = box.max - box.min;
+                for (std::size_t i = 0; i < s.bodies.size(); ++i)
+                    for (std::size_t j = i + 1; j < s.bodies.size(); ++j) {
+                        Vec3 d = s.bodies[j].x - s.bodies[i].x;
+                        for (int a = 0; a < dim; ++a)
+                            if (box.periodic[static_cast<std::size_t>(a)])
+                                d[a] -= len[a] * std::round(d[a] / len[a]);
+                        if (d.norm() < s.bodies[i].radius + s.bodies[j].radius) brute.emplace(i, j);
+                    }
+                CAPTURE(dim, side, periodic_mask);
+                CHECK(brute.size() > 0);
+                CHECK(grid == brute);
+            }
 }
