@@ -164,7 +164,7 @@ Scene calibrated(const Scene& scene, const nlohmann::json* ref_summary, nlohmann
 }
 
 void run(const Args& a) {
-    const Scene scene0 = read_scene(a.scene);
+    const Scene scene0 = read_scene(a.scene, a.budget.memory_bytes());
     if (scene0.detected) {
         if (!a.reference.empty())
             throw InputError("--reference: scoring a many-body scene against a reference is not "

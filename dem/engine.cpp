@@ -47,6 +47,11 @@ void check_budgets(const Scene& scene, const Options& opt) {
 }
 
 void check(const Scene& scene, const Options& opt) {
+    if (scene.detected)
+        throw InputError(fmt::format("{}: a many-body scene ([[fill]], contacts by detection) runs "
+                                     "on the many-body engine (dem::run_many, `demlab run`), not "
+                                     "on the declared-pairs engine of this command",
+                                     scene.source));
     if (!find_entry(opt.method))
         throw InputError(
             fmt::format("method \"{}\" is not one of: {}", opt.method, scheme_names()));

@@ -7,6 +7,10 @@
 #include "reference/run.hpp"
 #include "reference/scales.hpp"
 
+#include "common/errors.hpp"
+
+#include <fmt/core.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -14,6 +18,10 @@
 namespace demlab::reference {
 
 Result solve(const Scene& scene, const Options& opt, Report* report) {
+    if (scene.detected)
+        throw InputError(fmt::format("{}: a many-body scene ([[fill]], contacts by detection) has "
+                                     "no event-driven reference yet; `demlab run` runs it",
+                                     scene.source));
     check_scales(scene); // before any calibration or integration
     Scene s = scene;
     detail::Calibrator cal(s, opt); // targets with a given speed: calibrated here

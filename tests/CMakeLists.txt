@@ -49,3 +49,12 @@ if(DEMLAB_VTK_PYTHON)
   set_tests_properties("common: VTK files read back by vtkXMLPolyDataReader"
                        PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
 endif()
+if(DEMLAB_VTK_PYTHON)
+  add_test(NAME "cli: a many-body run's VTK frames read back by vtkXMLPolyDataReader"
+           COMMAND ${DEMLAB_VTK_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/vtk/read_many.py
+                   $<TARGET_FILE:demlab> ${CMAKE_CURRENT_SOURCE_DIR}/data/many/small_gas.toml
+                   ${CMAKE_CURRENT_BINARY_DIR}/vtk_read_many
+                   ${PROJECT_SOURCE_DIR}/../shared/tools/check-output)
+  set_tests_properties("cli: a many-body run's VTK frames read back by vtkXMLPolyDataReader"
+                       PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
+endif()
