@@ -16,13 +16,13 @@
 #include "dem/granular.hpp"
 #include "reference/solver.hpp"
 
-#include <fmt/core.h>
+#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cmath>
 #include <memory>
-#include <sstream>
+#include <iterator>
 
 namespace demlab::cli {
 namespace {
@@ -110,20 +110,20 @@ void run_many_scene(const ManyArgs& a, const Scene& scene0) {
     std::unique_ptr<VtkSeries> vtk;
     if (a.vtk) vtk = std::make_unique<VtkSeries>(stage.path(""));
     const bool gravity = !scene.gravity.isZero(), contacts = !scene.rules.empty();
-    std::ostringstream energy;
-    energy.precision(17);
-    energy << "t,kinetic" << (gravity ? ",gravity" : "") << (contacts ? ",elastic" : "")
-           << ",dissipated" << (contacts ? ",contacts" : "") << "\n";
+    // shortest round-trip decimals ({} of fmt), as trajectory.csv writes them
+    std::string energy = fmt::format("t,kinetic{}{},dissipated{}\n", gravity ? ",gravity" : "",
+                                     contacts ? ",elastic" : "", contacts ? ",contacts" : "");
     std::vector<Vec3> xs, vs;
     std::vector<double> rs;
     const auto sink = [&](const dem::ManySample& s) {
         const auto& e = s.energy;
-        energy << s.t << ',' << e.kinetic;
-        if (gravity) energy << ',' << e.gravity;
-        if (contacts) energy << ',' << e.elastic;
-        energy << ',' << e.dissipated;
-        if (contacts) energy << ',' << e.contacts;
-        energy << '\n';
+        auto out = std::back_inserter(energy);
+        fmt::format_to(out, "{},{}", s.t, e.kinetic);
+        if (gravity) fmt::format_to(out, ",{}", e.gravity);
+        if (contacts) fmt::format_to(out, ",{}", e.elastic);
+        fmt::format_to(out, ",{}", e.dissipated);
+        if (contacts) fmt::format_to(out, ",{}", e.contacts);
+        energy += '\n';
         if (!vtk) return;
         const std::size_t n = s.id.size();
         xs.resize(n), vs.resize(n), rs.resize(n);
@@ -163,7 +163,7 @@ void run_many_scene(const ManyArgs& a, const Scene& scene0) {
                                      {"max_overlap", spread_json(st.max_overlap)}};
     if (want_csv) write_file_atomic(stage.path("trajectory.csv"), trajectory_csv(r.trajectory));
     if (small) write_file_atomic(stage.path("events.csv"), events_csv(scene, r.events));
-    write_file_atomic(stage.path("energy.csv"), energy.str());
+    write_file_atomic(stage.path("energy.csv"), energy);
     write_file_atomic(stage.path("summary.json"), summary.dump(2) + "\n");
     stage.commit();
     fmt::print("{} with {} (dt = {:g} s): {} bodies, {} steps, {} completed contact episodes, "
