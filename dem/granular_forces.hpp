@@ -61,6 +61,22 @@ inline double crossing(double t, double dt, double prev, double now) {
     if (!(std::isfinite(prev)) || prev == now) return t;
     return t - dt * now / (now - prev);
 }
+
+// A touching evaluation of a pair's track: opens the episode (onset
+// interpolated from the overlap of the last evaluation, which `prev`
+// computes only then) or raises its maximum.
+template <class Prev>
+inline void touching(PairTrack& tr, const EvalContext& e, Prev&& prev, double ov, double rate) {
+    if (!tr.open()) [[unlikely]] {
+        tr.onset = crossing(e.t, e.dt, prev(), ov);
+        tr.impact = rate;
+        tr.best = ov;
+        tr.t_best = e.t;
+    } else if (ov > tr.best) {
+        tr.best = ov;
+        tr.t_best = e.t;
+    }
+}
 } // namespace granular_detail
 
 /// Body pair c: true when touching, with the force on body i in f (body j
@@ -98,15 +114,8 @@ inline bool pair_force(const EvalContext& e, const Candidate& c, const L& law, P
     const double ov = R - dist;
     const double rate =
         -((e.vx[i] - e.vx[j]) * nx + (e.vy[i] - e.vy[j]) * ny + (e.vz[i] - e.vz[j]) * nz);
-    if (!tr.open()) [[unlikely]] {
-        tr.onset = granular_detail::crossing(e.t, e.dt, R - std::sqrt(tr.last), ov);
-        tr.impact = rate;
-        tr.best = ov;
-        tr.t_best = e.t;
-    } else if (ov > tr.best) {
-        tr.best = ov;
-        tr.t_best = e.t;
-    }
+    granular_detail::touching(
+        tr, e, [&] { return R - std::sqrt(tr.last); }, ov, rate);
     tr.last = d2;
     double F = law.force(ov, rate, 1.0 / (B.inv_m[i] + B.inv_m[j]));
     if constexpr (ForceEnd) F = std::max(F, 0.0);
@@ -141,15 +150,8 @@ inline bool wall_force(const EvalContext& e, const WallCandidate& c, const Walls
         tr.last = ov;
         return false;
     }
-    if (!tr.open()) [[unlikely]] {
-        tr.onset = granular_detail::crossing(e.t, e.dt, tr.last, ov);
-        tr.impact = rate;
-        tr.best = ov;
-        tr.t_best = e.t;
-    } else if (ov > tr.best) {
-        tr.best = ov;
-        tr.t_best = e.t;
-    }
+    granular_detail::touching(
+        tr, e, [&] { return tr.last; }, ov, rate);
     tr.last = ov;
     double F = law.force(ov, rate, B.m[i]);
     if constexpr (ForceEnd) F = std::max(F, 0.0);
