@@ -82,8 +82,9 @@ inline void touching(PairTrack& tr, const EvalContext& e, Prev&& prev, double ov
 /// Body pair c: true when touching, with the force on body i in f (body j
 /// takes -f). Updates the pair's track; a completed episode goes to `ended`.
 template <class L, bool ForceEnd, bool Periodic>
-inline bool pair_force(const EvalContext& e, const Candidate& c, const L& law, PairTrack& tr,
-                       double& fx, double& fy, double& fz, std::vector<Ended>& ended) {
+[[gnu::always_inline]] inline bool pair_force(const EvalContext& e, const Candidate& c,
+                                              const L& law, PairTrack& tr, double& fx, double& fy,
+                                              double& fz, std::vector<Ended>& ended) {
     const Bodies& B = *e.b;
     const std::size_t i = static_cast<std::size_t>(c.i), j = static_cast<std::size_t>(c.j);
     double dx = B.x[i] - B.x[j], dy = B.y[i] - B.y[j], dz = B.z[i] - B.z[j];
@@ -128,9 +129,9 @@ inline bool pair_force(const EvalContext& e, const Candidate& c, const L& law, P
 /// Body against plane wall c: true when touching, the force on the body in
 /// f. The track's `last` holds the overlap.
 template <class L, bool ForceEnd>
-inline bool wall_force(const EvalContext& e, const WallCandidate& c, const Walls& W, const L& law,
-                       PairTrack& tr, double& fx, double& fy, double& fz,
-                       std::vector<Ended>& ended) {
+[[gnu::always_inline]] inline bool
+wall_force(const EvalContext& e, const WallCandidate& c, const Walls& W, const L& law,
+           PairTrack& tr, double& fx, double& fy, double& fz, std::vector<Ended>& ended) {
     const Bodies& B = *e.b;
     const std::size_t i = static_cast<std::size_t>(c.body), w = static_cast<std::size_t>(c.wall);
     const double ex = B.x[i] - W.px[w], ey = B.y[i] - W.py[w], ez = B.z[i] - W.pz[w];
