@@ -90,7 +90,7 @@ void read_fill(const std::string& source, const toml::table& t, std::size_t inde
     if (!n->is_integer() || *n->value<std::int64_t>() < 1) r.bad("count", count_rule);
     const std::int64_t count = *n->value<std::int64_t>();
     const double per_body =
-        bytes_per_filled_body(f.prefix.size() + fmt::formatted_size("{}", count - 1));
+        bytes_per_filled_body(f.prefix.size() + std::to_string(count - 1).size());
     const double need =
         static_cast<double>(count + static_cast<std::int64_t>(s.bodies.size())) * per_body;
     const double budget = memory_budget(max_bytes);
