@@ -4,9 +4,10 @@
 // lattice (common/fill, spacing 2 r (1 + 5e-7)) ten layers deep in a box
 // periodic in x and y, on a floor, under gravity, with velocities uniform in
 // +-0.1 m/s per component; tsuji contacts (Y = 5e7 Pa, nu = 0.3, e = 0.9,
-// docs/peers.md), dt = 1e-6 s (about t_c / 50 at 1 m/s), skin 0.1 mm.
-// Each benchmark first runs the bed for 2 ms (not timed) so that the
-// lattice has collapsed into contacts, then times `steps` steps from there.
+// docs/peers.md), dt = 2.142374431e-6 s (t_c / 50 of a pair at 1 m/s) and
+// skin 0.1 mm, as scripts/peers/bed_throughput.py runs LIGGGHTS. Each
+// benchmark first settles the bed for 0.05 s (not timed; the driver's
+// default), then times `steps` steps from there: LIGGGHTS's timed phase.
 //
 // BM_bed/N/threads: counters particle_steps_per_s, ns_per_particle_step,
 //   bytes_per_body (engine and neighbour search), contacts_per_body
@@ -27,6 +28,7 @@ using namespace demlab;
 
 namespace {
 
+constexpr double dt = 2.142374431e-6;
 constexpr double R = 1e-3, rho = 2500, Y = 5e7, nu = 0.3, e_rest = 0.9;
 
 double tsuji_a() {
@@ -86,7 +88,7 @@ Scene settled(long long n, bool floor, double settle, int threads) {
     s.end_time = settle;
     s.sample_dt = settle;
     dem::ManyOptions o;
-    o.dt = 1e-6;
+    o.dt = dt;
     o.skin = 1e-4;
     o.threads = threads;
     dem::run_many(s, o, [&](const dem::ManySample& m) {
@@ -103,12 +105,12 @@ Scene settled(long long n, bool floor, double settle, int threads) {
 void run_bed(benchmark::State& state, bool floor) {
     const long long n = state.range(0);
     const int threads = static_cast<int>(state.range(1));
-    const long steps = n >= 100000 ? 200 : 1000;
-    Scene s = settled(n, floor, floor ? 2e-3 : 0, threads);
-    s.end_time = static_cast<double>(steps) * 1e-6;
+    const long steps = n >= 100000 ? 1000 : 5000;
+    Scene s = settled(n, floor, floor ? 0.05 : dt, threads);
+    s.end_time = static_cast<double>(steps) * dt;
     s.sample_dt = s.end_time;
     dem::ManyOptions o;
-    o.dt = 1e-6;
+    o.dt = dt;
     o.skin = 1e-4;
     o.threads = threads;
     dem::ManyResult r;
@@ -141,7 +143,7 @@ BENCHMARK(BM_bed)
     ->Args({100000, 2})
     ->UseManualTime()
     ->Unit(benchmark::kMillisecond)
-    ->Iterations(3);
+    ->Iterations(2);
 BENCHMARK(BM_bed_no_walls)
     ->Args({10000, 1})
     ->UseManualTime()
