@@ -21,8 +21,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <memory>
 #include <iterator>
+#include <memory>
 
 namespace demlab::cli {
 namespace {

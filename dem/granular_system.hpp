@@ -117,7 +117,8 @@ private:
         ended.resize(static_cast<std::size_t>(2 * T));
         const auto np = static_cast<std::int64_t>(C.pairs.size());
         const auto nw = static_cast<std::int64_t>(C.walls.size());
-        DEMLAB_OMP(parallel num_threads(T)) {
+        DEMLAB_OMP(parallel num_threads(T))
+        {
             const int t = thread_index(), nt = thread_count();
             // contiguous chunks in thread order: buffers joined in pair order
             std::vector<Ended>& out = ended[static_cast<std::size_t>(t)];
