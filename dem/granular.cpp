@@ -98,7 +98,7 @@ ManyResult run_typed(const Scene& scene, const ManyOptions& opt, const SampleSin
     std::vector<double> x0, y0, z0;
     const auto rebuild = [&](double t) {
         const auto c0 = std::chrono::steady_clock::now();
-        wrap_and_check(scene, B, t);
+        wrap_and_check(scene, B, t, true);
         rebuild_contacts(scene, rt, search, B, skin, C, index);
         x0 = B.x, y0 = B.y, z0 = B.z;
         ++out.rebuilds;
@@ -149,28 +149,21 @@ ManyResult run_typed(const Scene& scene, const ManyOptions& opt, const SampleSin
                 0.5 * B.m[u] * (B.vx[u] * B.vx[u] + B.vy[u] * B.vy[u] + B.vz[u] * B.vz[u]);
             en.gravity -= B.m[u] * (sys.g.x() * B.x[u] + sys.g.y() * B.y[u] + sys.g.z() * B.z[u]);
         }
+        // the overlaps of the last force evaluation, which was at this state
         for (std::size_t k = 0; k < C.pairs.size(); ++k) {
+            const PairTrack& tr = C.pairs.track[k];
+            if (!tr.open()) continue;
             const Candidate& c = C.pairs.keys[k];
-            const auto i = static_cast<std::size_t>(c.i), j = static_cast<std::size_t>(c.j);
-            double dx = B.x[i] - B.x[j], dy = B.y[i] - B.y[j], dz = B.z[i] - B.z[j];
-            if constexpr (Periodic) {
-                dx -= c.image[0] * e.lx, dy -= c.image[1] * e.ly, dz -= c.image[2] * e.lz;
-            }
-            const double ov = B.r[i] + B.r[j] - std::sqrt(dx * dx + dy * dy + dz * dz);
-            if (ov > 0)
-                en.elastic += sys.laws[C.pairs.rule.empty() ? 0 : C.pairs.rule[k]].energy(ov),
-                    ++en.contacts;
+            const double R =
+                B.r[static_cast<std::size_t>(c.i)] + B.r[static_cast<std::size_t>(c.j)];
+            en.elastic += sys.law_of(C.pairs, k).energy(R - std::sqrt(tr.last));
+            ++en.contacts;
         }
         for (std::size_t k = 0; k < C.walls.size(); ++k) {
-            const WallCandidate& c = C.walls.keys[k];
-            const auto i = static_cast<std::size_t>(c.body), w = static_cast<std::size_t>(c.wall);
-            const double dist = (B.x[i] - sys.walls.px[w]) * sys.walls.nx[w] +
-                                (B.y[i] - sys.walls.py[w]) * sys.walls.ny[w] +
-                                (B.z[i] - sys.walls.pz[w]) * sys.walls.nz[w];
-            const double ov = B.r[i] - dist;
-            if (ov > 0 && C.walls.track[k].open())
-                en.elastic += sys.wall_laws[C.walls.rule.empty() ? 0 : C.walls.rule[k]].energy(ov),
-                    ++en.contacts;
+            const PairTrack& tr = C.walls.track[k];
+            if (!tr.open()) continue;
+            en.elastic += sys.wall_law_of(C.walls, k).energy(tr.last);
+            ++en.contacts;
         }
         return en;
     };
@@ -182,6 +175,7 @@ ManyResult run_typed(const Scene& scene, const ManyOptions& opt, const SampleSin
     const std::vector<double> times =
         sample_times(scene.end_time, opt.sample_dt > 0 ? opt.sample_dt : scene.sample_dt);
     std::size_t next = 0;
+    std::vector<double> out_pos[3];
     const auto emit = [&](long step, double t) {
         Energies en = energies();
         en.dissipated = total0 - (en.kinetic + en.gravity + en.elastic);
@@ -193,25 +187,34 @@ ManyResult run_typed(const Scene& scene, const ManyOptions& opt, const SampleSin
                             "large for its contacts",
                             t, en.kinetic + en.elastic, supply, dt));
         }
+        // positions for output, wrapped into the periodic axes (the state
+        // itself is wrapped only at list rebuilds)
+        const auto n = static_cast<std::size_t>(B.n);
+        std::vector<double>* pos[3] = {&B.x, &B.y, &B.z};
+        for (int a = 0; a < 3; ++a) {
+            out_pos[a] = *pos[a];
+            if (scene.box && scene.box->periodic[static_cast<std::size_t>(a)])
+                for (double& p : out_pos[a])
+                    p = wrapped(p, scene.box->min[a], scene.box->max[a]);
+        }
         if (opt.keep_trajectory) {
             Trajectory& tr = out.result.trajectory;
-            const std::size_t s = tr.t.size(), n = static_cast<std::size_t>(B.n);
+            const std::size_t s = tr.t.size();
             tr.t.push_back(t);
             tr.x.resize((s + 1) * n);
             tr.v.resize((s + 1) * n);
             for (std::size_t k = 0; k < n; ++k) {
                 const auto i = static_cast<std::size_t>(B.id[k]);
-                tr.x[s * n + i] = Vec3(B.x[k], B.y[k], B.z[k]);
+                tr.x[s * n + i] = Vec3(out_pos[0][k], out_pos[1][k], out_pos[2][k]);
                 tr.v[s * n + i] = Vec3(B.vx[k], B.vy[k], B.vz[k]);
             }
         }
         if (sink) {
-            const auto n = static_cast<std::size_t>(B.n);
             ManySample smp{step,
                            t,
-                           {B.x.data(), n},
-                           {B.y.data(), n},
-                           {B.z.data(), n},
+                           out_pos[0],
+                           out_pos[1],
+                           out_pos[2],
                            {B.vx.data(), n},
                            {B.vy.data(), n},
                            {B.vz.data(), n},
@@ -240,45 +243,38 @@ ManyResult run_typed(const Scene& scene, const ManyOptions& opt, const SampleSin
     const bool predict = kdk.last != 0;
     const int T = opt.threads;
     const int nf = B.nfree;
-    double* x = B.x.data();
-    double* y = B.y.data();
-    double* z = B.z.data();
-    double* vx = B.vx.data();
-    double* vy = B.vy.data();
-    double* vz = B.vz.data();
-    double* ax = B.ax.data();
-    double* ay = B.ay.data();
-    double* az = B.az.data();
-    double* px = B.px.data();
-    double* py = B.py.data();
-    double* pz = B.pz.data();
+    double *x = B.x.data(), *y = B.y.data(), *z = B.z.data();
+    double *vx = B.vx.data(), *vy = B.vy.data(), *vz = B.vz.data();
+    double *ax = B.ax.data(), *ay = B.ay.data(), *az = B.az.data();
+    double *px = B.px.data(), *py = B.py.data(), *pz = B.pz.data();
     if (predict) e.vx = px, e.vy = py, e.vz = pz;
     const SpheresView now{B.x, B.y, B.z, B.r};
     for (long n = 1; n <= nsteps; ++n) {
         const double t = static_cast<double>(n) * dt;
-DEMLAB_OMP(parallel for num_threads(T) if (T > 1) schedule(static))
-for (int k = 0; k < nf; ++k) {
-    vx[k] += h1 * ax[k], vy[k] += h1 * ay[k], vz[k] += h1 * az[k];
-    x[k] += dt * vx[k], y[k] += dt * vy[k], z[k] += dt * vz[k];
-    if (predict) px[k] = vx[k] + h2 * ax[k], py[k] = vy[k] + h2 * ay[k], pz[k] = vz[k] + h2 * az[k];
-}
-const double d2 = max_displacement_sq(now, x0, y0, z0);
-if (!(d2 <= 0.25 * skin * skin)) rebuild(t);
-e.t = t;
-sys.accel(B, C, e);
-if (predict) {
-DEMLAB_OMP(parallel for num_threads(T) if (T > 1) schedule(static))
-for (int k = 0; k < nf; ++k)
-    vx[k] += h2 * ax[k], vy[k] += h2 * ay[k], vz[k] += h2 * az[k];
-}
-sys.drain(record);
-if (next < times.size() && sample_step(next) == n) {
-    while (next < times.size() && sample_step(next) == n)
-        ++next;
-    wrap_and_check(scene, B, t); // also the finiteness of the sample
-    emit(n, t);
-}
-if ((n & 1023) == 0) progress.tick(n, nsteps);
+        DEMLAB_OMP(parallel for num_threads(T) if (T > 1) schedule(static))
+        for (int k = 0; k < nf; ++k) {
+            vx[k] += h1 * ax[k], vy[k] += h1 * ay[k], vz[k] += h1 * az[k];
+            x[k] += dt * vx[k], y[k] += dt * vy[k], z[k] += dt * vz[k];
+            if (predict)
+                px[k] = vx[k] + h2 * ax[k], py[k] = vy[k] + h2 * ay[k], pz[k] = vz[k] + h2 * az[k];
+        }
+        const double d2 = max_displacement_sq(now, x0, y0, z0);
+        if (!(d2 <= 0.25 * skin * skin)) rebuild(t);
+        e.t = t;
+        sys.accel(B, C, e);
+        if (predict) {
+            DEMLAB_OMP(parallel for num_threads(T) if (T > 1) schedule(static))
+            for (int k = 0; k < nf; ++k)
+                vx[k] += h2 * ax[k], vy[k] += h2 * ay[k], vz[k] += h2 * az[k];
+        }
+        sys.drain(record);
+        if (next < times.size() && sample_step(next) == n) {
+            while (next < times.size() && sample_step(next) == n)
+                ++next;
+            wrap_and_check(scene, B, t, false); // the sample's state is finite and in the box
+            emit(n, t);
+        }
+        if ((n & 1023) == 0) progress.tick(n, nsteps);
     }
     for (const PairTrack& tr : C.pairs.track)
         out.statistics.open += tr.open();

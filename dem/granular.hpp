@@ -46,7 +46,8 @@ struct Energies {
 };
 
 /// One sample's state, bodies in the engine's order: id[k] is the scene
-/// index of the body stored at k.
+/// index of the body stored at k. Positions are wrapped into the box on
+/// periodic axes.
 struct ManySample {
     long step = 0;
     double t = 0;

@@ -161,7 +161,13 @@ void rebuild_contacts(const Scene& scene, const RuleTables& rules, NeighbourSear
     if (index) index_layer(C, B.n);
 }
 
-void wrap_and_check(const Scene& scene, Bodies& B, double t) {
+double wrapped(double p, double lo, double hi) {
+    if (p >= lo && p < hi) return p;
+    p -= (hi - lo) * std::floor((p - lo) / (hi - lo));
+    return p >= hi ? lo : p; // rounding of the line above
+}
+
+void wrap_and_check(const Scene& scene, Bodies& B, double t, bool wrap) {
     const Box* box = scene.box ? &*scene.box : nullptr;
     std::vector<double>* pos[3] = {&B.x, &B.y, &B.z};
     const char* axis[3] = {"x", "y", "z"};
@@ -179,8 +185,7 @@ void wrap_and_check(const Scene& scene, Bodies& B, double t) {
             double& p = (*pos[a])[u];
             const double lo = box->min[a], hi = box->max[a];
             if (box->periodic[static_cast<std::size_t>(a)]) {
-                if (p < lo || p >= hi) p -= (hi - lo) * std::floor((p - lo) / (hi - lo));
-                if (p >= hi) p = lo; // rounding of the line above
+                if (wrap) p = wrapped(p, lo, hi);
             } else if (p < lo || p > hi) {
                 throw NumericalError(
                     NumericalKind::left_domain,

@@ -48,9 +48,13 @@ double skin_of(const Scene& scene, const ManyOptions& opt);
 void rebuild_contacts(const Scene& scene, const RuleTables& rules, NeighbourSearch& search,
                       const Bodies& B, double skin, ContactLayer& C, bool index);
 
-/// Wraps positions into the box on periodic axes; throws NumericalError
-/// naming the body, axis and time when a free body has left a closed axis
-/// or its state is not finite.
-void wrap_and_check(const Scene& scene, Bodies& B, double t);
+/// Throws NumericalError naming the body, axis and time when a free body
+/// has left a closed axis or its state is not finite; with `wrap`, also
+/// wraps positions into the box on periodic axes (only at a list rebuild:
+/// the list's periodic images refer to the positions it was built from).
+void wrap_and_check(const Scene& scene, Bodies& B, double t, bool wrap);
+
+/// p wrapped into [lo, hi) (a periodic axis), for output.
+double wrapped(double p, double lo, double hi);
 
 } // namespace demlab::dem

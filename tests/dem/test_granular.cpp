@@ -332,6 +332,7 @@ TEST_CASE("a gas of soft spheres cools slower than Haff's law", "[granular]") {
     // cools more slowly than hard-sphere theory says (docs/many-body.md).
     const std::vector<double> soft = haff_ratios(5e7, 2e-6, nullptr);
     REQUIRE(soft.size() == 9);
+    INFO("T / T_Haff at tau/4, tau/2, tau: " << soft[2] << ", " << soft[4] << ", " << soft[8]);
     CHECK(soft.back() > 1.03);
     for (std::size_t k = 2; k < soft.size(); ++k)
         CHECK(soft[k] >= soft[k - 2]); // the lag grows with time
