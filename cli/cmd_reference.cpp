@@ -37,10 +37,6 @@ struct Args {
     BudgetFlags budget;
 };
 
-nlohmann::json num(double x) {
-    return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json();
-}
-
 const char* method_name(reference::Method m) {
     switch (m) {
     case reference::Method::adams:
@@ -81,17 +77,17 @@ nlohmann::json estimate_json(const reference::ErrorEstimate& e, double wall_s) {
     return {{"method", "difference from a repeat solve at 100x tighter tolerances"},
             {"rtol", e.rtol},
             {"atol", e.atol},
-            {"max_position", num(e.max_position)},
-            {"max_velocity", num(e.max_velocity)},
-            {"onset", num(e.onset)},
-            {"separation", num(e.separation)},
-            {"duration", num(e.duration)},
-            {"t_max_overlap", num(e.t_max_overlap)},
-            {"max_overlap", num(e.max_overlap)},
-            {"max_overlap_rel", num(e.max_overlap_rel)},
-            {"impact_speed", num(e.impact_speed)},
-            {"rebound_speed", num(e.rebound_speed)},
-            {"restitution", num(e.restitution)},
+            {"max_position", json_number(e.max_position)},
+            {"max_velocity", json_number(e.max_velocity)},
+            {"onset", json_number(e.onset)},
+            {"separation", json_number(e.separation)},
+            {"duration", json_number(e.duration)},
+            {"t_max_overlap", json_number(e.t_max_overlap)},
+            {"max_overlap", json_number(e.max_overlap)},
+            {"max_overlap_rel", json_number(e.max_overlap_rel)},
+            {"impact_speed", json_number(e.impact_speed)},
+            {"rebound_speed", json_number(e.rebound_speed)},
+            {"restitution", json_number(e.restitution)},
             {"episodes", e.episodes},
             {"episodes_repeat", e.episodes_repeat},
             {"episodes_match", e.episodes_match},

@@ -65,6 +65,13 @@ void write_vtk(const std::string& dir, const Scene& scene, const Result& r) {
                    std::span<const Vec3>(tr.v).subspan(s * n, n), radius});
 }
 
+void check_sample(const Args& a) {
+    if (!(std::isfinite(a.sample) && (a.sample > 0 || (a.sample == 0 && !a.sample_given))))
+        throw InputError(fmt::format("--sample: expected an interval > 0 s (leave it out for the "
+                                     "scene's), got {}",
+                                     a.sample));
+}
+
 dem::Options options(const Args& a, const Scene& scene) {
     if (!dem::find_scheme(a.method))
         throw InputError(fmt::format("--method: unknown method \"{}\" (valid: {})", a.method,
@@ -74,10 +81,7 @@ dem::Options options(const Args& a, const Scene& scene) {
     if (a.dt > scene.end_time)
         throw InputError(fmt::format("--dt: {} s exceeds the scene's end_time {} s ({})", a.dt,
                                      scene.end_time, scene.source));
-    if (!(std::isfinite(a.sample) && (a.sample > 0 || (a.sample == 0 && !a.sample_given))))
-        throw InputError(fmt::format("--sample: expected an interval > 0 s (leave it out for the "
-                                     "scene's), got {}",
-                                     a.sample));
+    check_sample(a);
     if (a.sample > scene.end_time)
         throw InputError(fmt::format("--sample: {} s exceeds the scene's end_time {} s", a.sample,
                                      scene.end_time));
@@ -168,17 +172,13 @@ void run(const Args& a) {
     if (scene0.detected) {
         if (!a.reference.empty())
             throw InputError("--reference: scoring a many-body scene against a reference is not "
-                             "available yet (issue 18); run it without --reference");
+                             "available yet; run it without --reference");
         if (!a.tables.empty())
             throw InputError("--table: the table methods do not run many-body scenes yet");
-        if (a.budget.steps() <= 0) throw InputError("--max-steps: expected at least 1");
-        ManyArgs m{a.method,  a.dir, a.dt,         a.sample,         a.skin,
-                   a.threads, a.vtk, a.trajectory, a.budget.steps(), a.budget.memory_bytes()};
-        if (!(std::isfinite(a.sample) && (a.sample > 0 || (a.sample == 0 && !a.sample_given))))
-            throw InputError(fmt::format("--sample: expected an interval > 0 s (leave it out for "
-                                         "the scene's), got {}",
-                                         a.sample));
-        run_many_scene(m, scene0);
+        check_sample(a);
+        run_many_scene({a.method, a.dir, a.dt, a.sample, a.skin, a.threads, a.vtk, a.trajectory,
+                        a.budget.steps(), a.budget.memory_bytes()},
+                       scene0);
         return;
     }
     if (a.threads != 1)

@@ -27,12 +27,10 @@
 namespace demlab::cli {
 namespace {
 
-nlohmann::json num(double x) {
-    return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json();
-}
-
 nlohmann::json spread_json(const dem::Spread& s) {
-    return {{"min", num(s.min)}, {"median", num(s.median)}, {"max", num(s.max)}};
+    return {{"min", json_number(s.min)},
+            {"median", json_number(s.median)},
+            {"max", json_number(s.max)}};
 }
 
 // A rule's target restitution, calibrated once on a unit pair: for the law

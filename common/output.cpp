@@ -87,12 +87,9 @@ std::string events_csv(const Scene& scene, const std::vector<Event>& events) {
     return s;
 }
 
-namespace {
-// JSON has no NaN or infinity: an undefined quantity is written as null.
-nlohmann::json num(double x) {
+nlohmann::json json_number(double x) {
     return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json();
 }
-} // namespace
 
 nlohmann::json summary_json(const Scene& scene, const Result& r) {
     nlohmann::json j;
@@ -104,7 +101,7 @@ nlohmann::json summary_json(const Scene& scene, const Result& r) {
         // the Result codec's episode keys, the pair named by its ids
         nlohmann::json ej = result_json::episode_fields(e);
         ej["pair"] = {scene.id_a(e.pair), scene.id_b(e.pair)};
-        ej["duration"] = num(e.duration());
+        ej["duration"] = json_number(e.duration());
         contacts.push_back(std::move(ej));
     }
     j["cost"] = result_json::cost_fields(r.cost);
@@ -112,10 +109,14 @@ nlohmann::json summary_json(const Scene& scene, const Result& r) {
 }
 
 nlohmann::json errors_json(const Errors& e) {
-    return {{"max_position", num(e.max_position)},     {"rms_position", num(e.rms_position)},
-            {"final_position", num(e.final_position)}, {"max_overlap_rel", num(e.max_overlap_rel)},
-            {"duration_rel", num(e.duration_rel)},     {"restitution_rel", num(e.restitution_rel)},
-            {"episodes_run", e.episodes_run},          {"episodes_reference", e.episodes_reference},
+    return {{"max_position", json_number(e.max_position)},
+            {"rms_position", json_number(e.rms_position)},
+            {"final_position", json_number(e.final_position)},
+            {"max_overlap_rel", json_number(e.max_overlap_rel)},
+            {"duration_rel", json_number(e.duration_rel)},
+            {"restitution_rel", json_number(e.restitution_rel)},
+            {"episodes_run", e.episodes_run},
+            {"episodes_reference", e.episodes_reference},
             {"episodes_matched", e.episodes_matched}};
 }
 

@@ -18,6 +18,9 @@ std::string trajectory_csv(const Trajectory& t);
 std::string events_csv(const Scene& scene, const std::vector<Event>& events);
 
 /// The contract's summary: "contacts", "cost", plus scene/method info.
+/// A double in summary.json and the other JSON outputs: JSON has no NaN or
+/// infinity, so an undefined quantity is written as null.
+nlohmann::json json_number(double x);
 nlohmann::json summary_json(const Scene& scene, const Result& r);
 nlohmann::json errors_json(const Errors& e);
 

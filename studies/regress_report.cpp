@@ -2,6 +2,8 @@
 // for CI systems.
 #include "studies/regress_run.hpp"
 
+#include "common/output.hpp"
+
 #include <fmt/core.h>
 #include <nlohmann/json.hpp>
 
@@ -70,10 +72,6 @@ std::string figure_line(const FigureCheck& f) {
     return fmt::format("{} {}: old {}, new {}, band {}{}", to_string(f.status), f.name,
                        fig(f.old_value, f.unit), fig(f.new_value, f.unit), band(f),
                        f.note.empty() ? "" : " (" + f.note + ")");
-}
-
-nlohmann::json num(double x) {
-    return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json();
 }
 
 } // namespace
@@ -197,10 +195,12 @@ std::string report_json(const std::vector<CaseResult>& results) {
             {"notes", r.notes}};
         auto& figs = c["figures"] = nlohmann::ordered_json::array();
         for (const auto& f : r.figures) {
-            nlohmann::ordered_json fj = {
-                {"name", f.name},          {"unit", f.unit},
-                {"old", num(f.old_value)}, {"band", {num(f.band.lo), num(f.band.hi)}},
-                {"new", num(f.new_value)}, {"status", to_string(f.status)}};
+            nlohmann::ordered_json fj = {{"name", f.name},
+                                         {"unit", f.unit},
+                                         {"old", json_number(f.old_value)},
+                                         {"band", {json_number(f.band.lo), json_number(f.band.hi)}},
+                                         {"new", json_number(f.new_value)},
+                                         {"status", to_string(f.status)}};
             if (!f.note.empty()) fj["note"] = f.note;
             figs.push_back(std::move(fj));
         }
