@@ -49,7 +49,10 @@ std::array<long long, 3> lattice_sites(const FillSpec& s) {
     std::array<long long, 3> n{1, 1, 1};
     for (int a = 0; a < s.dimension; ++a) {
         const double free = s.region_max[a] - s.region_min[a] - 2 * s.radius_max;
-        n[static_cast<std::size_t>(a)] = static_cast<long long>(std::floor(free / h)) + 1;
+        // at most 2^40 sites an axis (a count is below 2^31): the conversion
+        // stays defined however wide the region
+        n[static_cast<std::size_t>(a)] =
+            static_cast<long long>(std::min(std::floor(free / h), 0x1p40)) + 1;
     }
     return n;
 }
@@ -67,8 +70,11 @@ struct Grid {
             double cells = 1;
             for (int a = 0; a < s.dimension; ++a) {
                 const double len = s.region_max[a] - s.region_min[a];
+                // clamped before the conversion: a region many orders of
+                // magnitude wider than the bodies has more cells than a long
+                // long holds (the loop then coarsens the grid)
                 n[static_cast<std::size_t>(a)] =
-                    std::max(1LL, static_cast<long long>(std::floor(len / h)));
+                    std::max(1LL, static_cast<long long>(std::min(std::floor(len / h), 1e15)));
                 inv[a] = n[static_cast<std::size_t>(a)] / len;
                 cells *= static_cast<double>(n[static_cast<std::size_t>(a)]);
             }
@@ -112,7 +118,9 @@ bool overlaps(const Grid& g, const std::vector<Body>& placed, const Vec3& x, dou
 long long lattice_capacity(const FillSpec& s) {
     validate(s);
     const auto n = lattice_sites(s);
-    return n[0] * n[1] * n[2];
+    // saturated at 2^62, above any count
+    return static_cast<long long>(std::min(
+        static_cast<double>(n[0]) * static_cast<double>(n[1]) * static_cast<double>(n[2]), 0x1p62));
 }
 
 std::vector<Body> fill_bodies(const FillSpec& s) {

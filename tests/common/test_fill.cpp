@@ -168,3 +168,14 @@ TEST_CASE("the unit draw maps the top 53 bits to the unit interval, 1 excluded")
     g.discard(9999);
     CHECK(g() == 9981545732273789042ULL);
 }
+
+TEST_CASE("a region vastly wider than its bodies places them without overflowing the grid") {
+    // found by fuzz_scene: a region 1e65 wide with millimetre spheres made the
+    // cell count overflow the integer it was converted to
+    FillSpec s = spec(Arrangement::random, 3, 20, 1e-3, 1e-3);
+    s.region_min = {-1e65, -1e65, -1e65};
+    s.region_max = {1e65, 1e65, 1e65};
+    check_fill(s, fill_bodies(s));
+    s.arrangement = Arrangement::lattice; // the capacity saturates instead of wrapping
+    CHECK(lattice_capacity(s) == static_cast<long long>(0x1p62));
+}
