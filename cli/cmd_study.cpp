@@ -3,12 +3,15 @@
 //               [--points N] [--quick] [--write-golden FILE] [--check-golden FILE]
 //   study zhang-whiten [-o DIR]      (added by the table-method work, below)
 //   study chung-ooi [-o DIR] [--tests LIST] [--points N] [--rtol R] [--no-plot]
+//                   [--engine LIST] [--steps-per-contact LIST]
 #include "cli/commands.hpp"
 #include "cli/option_checks.hpp"
 #include "common/budget.hpp"
 #include "common/errors.hpp"
 #include "common/output.hpp"
 #include "common/output_folder.hpp"
+#include "common/scene.hpp"
+#include "dem/granular.hpp"
 #include "studies/chung_ooi.hpp"
 #include "studies/danby_golden.hpp"
 #include "studies/danby_output.hpp"
@@ -214,7 +217,27 @@ void add_chung_ooi(CLI::App& study) {
     c->add_option("--points", o->points, "points per curve (default per test)");
     c->add_option("--rtol", o->rtol, "reference relative tolerance (default 1e-13)");
     c->add_flag("!--no-plot", o->plot, "write the data, draw no figure");
+    c->add_option("--engine", o->engine_methods,
+                  "fixed-step schemes to run on every point beside the reference, "
+                  "comma-separated (splitting schemes: verlet, se)")
+        ->delimiter(',');
+    c->add_option("--steps-per-contact", o->engine_steps,
+                  "with --engine: dt = each point's contact duration / N, comma-separated "
+                  "(default 50)")
+        ->delimiter(',');
     c->callback([o] {
+        Scene frictional; // what the oblique tests are, for the scheme check
+        frictional.source = "chung-ooi's oblique tests";
+        frictional.rules.emplace_back().friction.mu = 0.1;
+        for (const std::string& m : o->engine_methods) {
+            std::string why = dem::many_body_refusal(m);
+            if (why.empty()) why = dem::friction_refusal(frictional, m);
+            if (!why.empty()) throw InputError("--engine: " + why);
+        }
+        for (int n : o->engine_steps)
+            if (n < 4 || n > 100000)
+                throw InputError(fmt::format(
+                    "--steps-per-contact: expected a whole number from 4 to 100000, got {}", n));
         for (int t : o->tests)
             if (t < 1 || t > 8)
                 throw InputError(

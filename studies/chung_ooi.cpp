@@ -230,7 +230,11 @@ void check_oblique(const Point& p, const Frame& f, double rtol, Row& row) {
 } // namespace
 
 Quantities quantities(const Point& p, const ob::Bodies& after) {
-    const Frame f = frame(p, ob::solve(p.problem));
+    return quantities(p, ob::solve(p.problem), after);
+}
+
+Quantities quantities(const Point& p, const ob::Result& ref, const ob::Bodies& after) {
+    const Frame f = frame(p, ref);
     return measure(p, f, out_of(p, f, after));
 }
 
@@ -270,6 +274,10 @@ StudyResult run_study(const Options& opt, const std::vector<EngineCurve>& engine
         for (const Case& c : cases(t, opt.points))
             r.curves.push_back(reference_curve(c, opt.rtol));
     r.engines = engines;
+    for (const Curve& c : r.curves)
+        for (const std::string& m : opt.engine_methods)
+            for (int n : opt.engine_steps)
+                r.engines.push_back(engine_curve(c, m, n));
     write_outputs(opt, r);
     return r;
 }

@@ -53,6 +53,9 @@ struct Quantities {
     double spin_n = 0;         // normalised spin r w' / (mu vn) (Chung & Ooi test 5)
 };
 Quantities quantities(const Point& p, const ob::Bodies& after);
+/// The same, measured in the frame of the point's reference result `ref`
+/// (no second solve).
+Quantities quantities(const Point& p, const ob::Result& ref, const ob::Bodies& after);
 
 struct Row {
     double x = 0;
@@ -80,6 +83,15 @@ struct EngineCurve {
     int test = 0;
     std::string material;
     std::vector<ob::Bodies> before, after;
+    std::string method;        // set by engine_curve
+    int steps_per_contact = 0; // dt = the reference's contact duration / this
+};
+
+/// The largest differences between an engine's curve and the reference's
+/// over the points: normal and tangential restitution, rebound spin as
+/// r |dw| over the impact speed, rebound angle (degrees).
+struct EngineError {
+    double en = 0, et = 0, spin = 0, angle = 0;
 };
 
 struct Options {
@@ -88,6 +100,10 @@ struct Options {
     int points = 0; // per curve (0: each test's default)
     double rtol = 1e-13;
     bool plot = true;
+    /// The fixed-step engine on every point, per method and step (dt = the
+    /// point's reference contact duration / steps): none when empty.
+    std::vector<std::string> engine_methods;
+    std::vector<int> engine_steps = {50};
 };
 
 /// The cases of test n (1..8), with `points` points per curve (0: default).
@@ -96,6 +112,12 @@ std::vector<Case> cases(int test, int points = 0);
 double tsuji_damping_for(double e);
 /// The reference curve of a case, each row checked against its closed form.
 Curve reference_curve(const Case& c, double rtol);
+
+/// The many-body engine (dem::run_many) on every point of a reference
+/// curve, by `method` at dt = each point's contact duration / steps.
+EngineCurve engine_curve(const Curve& c, const std::string& method, int steps);
+/// An engine curve against the reference curve of the same case.
+EngineError engine_error(const Curve& c, const EngineCurve& e);
 
 struct StudyResult {
     std::vector<Curve> curves;

@@ -111,7 +111,7 @@ void add_curves(plot::Figure& f, const std::vector<const Curve*>& cs, Get get,
             plot::Series s{c->c.material.name + " " + e.label, {}, {}, "points"};
             for (std::size_t i = 0; i < e.after.size() && i < c->c.points.size(); ++i) {
                 s.x.push_back(c->c.points[i].x);
-                s.y.push_back(get(quantities(c->c.points[i], e.after[i])));
+                s.y.push_back(get(quantities(c->c.points[i], c->rows[i].ref, e.after[i])));
             }
             f.series.push_back(s);
         }
@@ -240,6 +240,14 @@ std::string summary_text(const StudyResult& r) {
     }
     s += fmt::format("chung-ooi: {}\n", r.pass() ? "every point within its tolerance"
                                                  : "some points outside their tolerance");
+    for (const EngineCurve& e : r.engines)
+        for (const Curve& c : r.curves)
+            if (c.c.test == e.test && c.c.material.name == e.material) {
+                const EngineError x = engine_error(c, e);
+                s += fmt::format("engine {:<16} test {} {:<16} max error against the reference: "
+                                 "e_n {:.2e}  e_t {:.2e}  spin {:.2e}  rebound angle {:.2e} deg\n",
+                                 e.label, e.test, e.material, x.en, x.et, x.spin, x.angle);
+            }
     return s;
 }
 
@@ -263,7 +271,7 @@ void write_outputs(const Options& opt, StudyResult& r) {
             for (const Curve& c : r.curves) {
                 if (e.test != c.c.test || e.material != c.c.material.name) continue;
                 for (std::size_t i = 0; i < e.after.size() && i < c.rows.size(); ++i) {
-                    const Quantities q = quantities(c.c.points[i], e.after[i]);
+                    const Quantities q = quantities(c.c.points[i], c.rows[i].ref, e.after[i]);
                     const Quantities& f = c.rows[i].q;
                     s += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", e.label,
                                      c.c.test, c.c.material.name, num(c.rows[i].x), num(q.en),
@@ -300,9 +308,22 @@ void write_outputs(const Options& opt, StudyResult& r) {
         j["tests"].push_back(t);
     if (!r.engines.empty()) {
         j["engines"] = json::array();
-        for (const EngineCurve& e : r.engines)
-            j["engines"].push_back(
-                {{"label", e.label}, {"test", e.test}, {"material", e.material}});
+        for (const EngineCurve& e : r.engines) {
+            json je = {{"label", e.label}, {"test", e.test}, {"material", e.material}};
+            if (!e.method.empty()) {
+                je["method"] = e.method;
+                je["steps_per_contact"] = e.steps_per_contact;
+            }
+            for (const Curve& c : r.curves)
+                if (c.c.test == e.test && c.c.material.name == e.material) {
+                    const EngineError x = engine_error(c, e);
+                    je["max_error"] = {{"restitution", x.en},
+                                       {"tangential_restitution", x.et},
+                                       {"spin", x.spin},
+                                       {"rebound_angle_deg", x.angle}};
+                }
+            j["engines"].push_back(je);
+        }
     }
     if (!r.plot_message.empty()) j["plot"] = r.plot_message;
     write_file_atomic((dir / "chung-ooi.json").string(), j.dump(2));

@@ -7,6 +7,7 @@
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -83,4 +84,53 @@ TEST_CASE("chung-ooi: outputs name each check, its tolerance and status") {
     std::getline(csv, header);
     CHECK(header.rfind("test,material,x,check,status,error,tolerance", 0) == 0);
     std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("chung-ooi: the engine on every test converges to the reference as dt falls") {
+    // verlet at t_c/50 against t_c/400 on each test's last curve. Elastic
+    // normal contacts converge fast (the restitution's error falls ~400x:
+    // the symmetric Hertz pulse); damped ones whose force ends at zero
+    // (tsuji, force end rule) converge slowly, since the force-zero end
+    // falls inside a step (3-5x here); the tangential restitution, the spin
+    // and the rebound angle fall at least by the step's ratio (8x), 40-250x
+    // measured (docs/friction.md, "Chung & Ooi in the engine").
+    const int test = GENERATE(1, 3, 4, 5, 6, 7, 8);
+    CAPTURE(test);
+    const co::Case c = co::cases(test, 2).back();
+    const bool damped = std::any_of(c.points.begin(), c.points.end(),
+                                    [](const co::Point& p) { return p.target_restitution < 1; });
+    const co::Curve curve = co::reference_curve(c, 1e-13);
+    const co::EngineError coarse = co::engine_error(curve, co::engine_curve(curve, "verlet", 50));
+    const co::EngineError fine = co::engine_error(curve, co::engine_curve(curve, "verlet", 400));
+    CAPTURE(damped, coarse.en, fine.en, coarse.et, fine.et, coarse.spin, fine.spin, coarse.angle,
+            fine.angle);
+    CHECK(coarse.en < 1e-3);
+    CHECK(fine.en <= coarse.en / (damped ? 2 : 64));
+    CHECK(fine.et <= coarse.et / 8);
+    CHECK(fine.spin <= coarse.spin / 8);
+    CHECK(fine.angle <= coarse.angle / 8 + 1e-13);
+    CHECK(fine.angle < 1e-3); // degrees
+}
+
+TEST_CASE("chung-ooi: engine curves reach the outputs with their errors") {
+    const auto dir = std::filesystem::temp_directory_path() / "demlab-test-chung-ooi-engine";
+    std::filesystem::remove_all(dir);
+    co::Options o;
+    o.out_dir = dir.string();
+    o.tests = {4};
+    o.points = 3;
+    o.plot = false;
+    o.engine_methods = {"verlet", "se"};
+    o.engine_steps = {50};
+    const co::StudyResult r = co::run_study(o);
+    REQUIRE(r.engines.size() == 2 * r.curves.size());
+    std::ifstream in(dir / "chung-ooi.json");
+    const auto j = nlohmann::json::parse(in);
+    REQUIRE(j.at("engines").size() == r.engines.size());
+    for (const auto& e : j.at("engines")) {
+        CHECK(e.at("steps_per_contact") == 50);
+        CHECK(e.at("max_error").at("restitution").get<double>() >= 0);
+        CHECK(e.at("max_error").at("restitution").get<double>() < 0.05);
+    }
+    CHECK(std::filesystem::exists(dir / "engines.csv"));
 }
