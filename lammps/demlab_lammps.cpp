@@ -1,0 +1,27 @@
+// demlab-lammps: LAMMPS with demlab's styles registered. Debian's LAMMPS
+// has no plugin loader, so this driver is `lmp` (the same command line:
+// -in FILE, -log, -var, ...) with pair_style demlab and fix nve/demlab
+// added to the style maps before the input is read (docs/lammps.md).
+#include "lammps/fix_nve_demlab.hpp"
+#include "lammps/pair_demlab.hpp"
+
+#include "force.h"
+#include "input.h"
+#include "lammps.h"
+#include "modify.h"
+
+#include <mpi.h>
+
+int main(int argc, char** argv) {
+    MPI_Init(&argc, &argv);
+    {
+        auto* lmp = new LAMMPS_NS::LAMMPS(argc, argv, MPI_COMM_WORLD);
+        (*lmp->force->pair_map)["demlab"] = &demlab::lammps::PairDemlab::creator;
+        (*lmp->modify->fix_map)["nve/demlab"] = &demlab::lammps::FixNVEDemlab::creator;
+        lmp->input->file();
+        delete lmp;
+    }
+    MPI_Barrier(MPI_COMM_WORLD);
+    MPI_Finalize();
+    return 0;
+}
