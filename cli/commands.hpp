@@ -14,4 +14,5 @@ void add_tradeoff_command(CLI::App& app);  // tradeoff
 void add_demo_command(CLI::App& app);      // demo
 void add_regress_commands(CLI::App& app);  // regress record|check
 void add_stability_command(CLI::App& app); // stability
+void add_lammps_commands(CLI::App& app);   // export lammps, import lammps
 } // namespace demlab::cli

@@ -79,6 +79,7 @@ int main(int argc, char** argv) {
     add_demo_command(app);
     add_regress_commands(app);
     add_stability_command(app);
+    add_lammps_commands(app);
     int status = run(app, argc, argv);
     // Output lost to a full disk or a closed pipe is a failure of the
     // environment, not of the numbers: exit 2, as for an unwritable -o.
