@@ -48,7 +48,7 @@ FixWallDemlab::FixWallDemlab(LAMMPS* lmp, int narg, char** arg) : Fix(lmp, narg,
     } catch (const std::exception& e) {
         std::string what = e.what();
         const std::string from = "pair_style demlab: pair_coeff";
-        if (what.rfind(from, 0) == 0) what = "fix wall/demlab:" + what.substr(from.size());
+        if (what.rfind(from, 0) == 0) what = "fix wall/demlab" + what.substr(from.size());
         error->all(FLERR, what);
     }
 }
