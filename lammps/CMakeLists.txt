@@ -33,6 +33,10 @@ if(BUILD_TESTING)
                      --scene ${dir}/gas.toml --dt 2e-6 --box 0.012,0.012,0.012
                      --tol-x 1e-12 --tol-v 1e-9 --work ${CMAKE_CURRENT_BINARY_DIR}/gas-${np})
   endforeach()
+  add_test(NAME "lammps: undamped, fix nve/demlab = fix nve/sphere byte for byte and = demlab run --method verlet"
+           COMMAND ${DEMLAB_PYTHON3} ${dir}/agreement.py ${exes} --np 1 --nve-sphere-identical
+                   --scene ${dir}/collide_elastic.toml --dt 1e-6 --tol-x 1e-16 --tol-v 1e-13
+                   --work ${CMAKE_CURRENT_BINARY_DIR}/collide-elastic)
   set_tests_properties("lammps: four spheres on a floor, demlab-lammps on 2 rank(s) = demlab run --method verlet; its dump scores as the run"
                        "lammps: periodic gas of 50, demlab-lammps on 2 rank(s) = demlab run --method verlet"
                        PROPERTIES PROCESSORS 2)

@@ -47,6 +47,8 @@ def main():
     p.add_argument("--tol-v", type=float, required=True)
     p.add_argument("--box", default="")
     p.add_argument("--reference", action="store_true")
+    p.add_argument("--nve-sphere-identical", action="store_true",
+                   help="also run with fix nve/sphere: the dump must be the same bytes")
     a = p.parse_args()
     a.demlab, a.lammps, a.scene = (os.path.abspath(x) for x in (a.demlab, a.lammps, a.scene))
     shutil.rmtree(a.work, ignore_errors=True)
@@ -55,6 +57,9 @@ def main():
     run(mpi_prefix(a.mpirun, a.np) + [a.lammps, "-in", "in.lammps", "-log", "log.lammps",
                                       "-screen", "none"], cwd=lmp)
     dump = os.path.join(lmp, "dump.lammpstrj")
+    calibrated = [float(line.split(" a ")[1].split()[0])
+                  for line in open(os.path.join(lmp, "log.lammps"))
+                  if "calibrated by the reference solver" in line]
     mine = os.path.join(a.work, "demlab")
     cmd = [a.demlab, "run", a.scene, "--method", "verlet", "--dt", a.dt, "-o", mine,
            "--trajectory", "csv"]
@@ -67,6 +72,27 @@ def main():
             "--tol-v", str(a.tol_v)]
     if a.box:
         args += ["--box", a.box]
+    # A rule's restitution: pair_style demlab must calibrate the value demlab did.
+    cal = [c["value"] for c in json.load(open(os.path.join(mine, "summary.json"))).get(
+        "calibration", []) if "rule" in c]
+    if cal and calibrated != cal:
+        print(f"calibrated damping: pair_style demlab {calibrated}, demlab run {cal}")
+        return 1
+    if cal:
+        print(f"calibrated damping a = {cal[0]!r} in both")
+    if a.nve_sphere_identical:
+        sph = os.path.join(a.work, "nve-sphere")
+        shutil.copytree(lmp, sph)
+        with open(os.path.join(sph, "in.lammps")) as f:
+            text = f.read().replace("fix integrate all nve/demlab", "fix integrate all nve/sphere")
+        with open(os.path.join(sph, "in.lammps"), "w") as f:
+            f.write(text)
+        run(mpi_prefix(a.mpirun, a.np) + [a.lammps, "-in", "in.lammps", "-log", "none",
+                                          "-screen", "none"], cwd=sph)
+        if open(dump, "rb").read() != open(os.path.join(sph, "dump.lammpstrj"), "rb").read():
+            print("fix nve/sphere's dump differs from fix nve/demlab's")
+            return 1
+        print("fix nve/sphere's dump is fix nve/demlab's, byte for byte")
     sys.argv = ["compare.py"] + args
     status = compare.main()
     if status != 0 or not a.reference:
