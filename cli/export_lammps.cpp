@@ -230,7 +230,10 @@ LammpsInput lammps_input(const Scene& s, double dt, double skin) {
                      s.name, s.source, s.hash);
     in += "units si\natom_style sphere\ndimension 3\nboundary" + boundary + "\n";
     in += "comm_modify vel yes\nread_data data.lammps\n\npair_style demlab\n" + coeffs;
-    in += fmt::format("\nneighbor {:.17g} bin\nneigh_modify delay 0 every 1 check yes\n", skin);
+    // Binning needs a box larger than the cutoff, which a shrink-wrapped box
+    // of a few bodies may not be: those (declared pairs) take the all-pairs list.
+    in += fmt::format("\nneighbor {:.17g} {}\nneigh_modify delay 0 every 1 check yes\n", skin,
+                      s.box ? "bin" : "nsq");
     const double g = s.gravity.norm();
     if (g > 0)
         in += fmt::format("fix gravity all gravity {:.17g} vector {:.17g} {:.17g} {:.17g}\n", g,

@@ -33,6 +33,10 @@ if(BUILD_TESTING)
                      --scene ${dir}/gas.toml --dt 2e-6 --box 0.012,0.012,0.012
                      --tol-x 1e-12 --tol-v 1e-9 --work ${CMAKE_CURRENT_BINARY_DIR}/gas-${np})
   endforeach()
+  add_test(NAME "lammps: one sphere bouncing on a floor (data/scenes/peer_hertz_bounce.toml) = demlab run --method verlet"
+           COMMAND ${DEMLAB_PYTHON3} ${dir}/agreement.py ${exes} --np 1
+                   --scene ${PROJECT_SOURCE_DIR}/data/scenes/peer_hertz_bounce.toml --dt 2e-6
+                   --tol-x 1e-16 --tol-v 1e-13 --work ${CMAKE_CURRENT_BINARY_DIR}/bounce)
   add_test(NAME "lammps: undamped, fix nve/demlab = fix nve/sphere byte for byte and = demlab run --method verlet"
            COMMAND ${DEMLAB_PYTHON3} ${dir}/agreement.py ${exes} --np 1 --nve-sphere-identical
                    --scene ${dir}/collide_elastic.toml --dt 1e-6 --tol-x 1e-16 --tol-v 1e-13
