@@ -37,6 +37,9 @@ if(BUILD_TESTING)
            COMMAND ${DEMLAB_PYTHON3} ${dir}/agreement.py ${exes} --np 1
                    --scene ${PROJECT_SOURCE_DIR}/data/scenes/peer_hertz_bounce.toml --dt 2e-6
                    --tol-x 1e-16 --tol-v 1e-13 --work ${CMAKE_CURRENT_BINARY_DIR}/bounce)
+  add_test(NAME "lammps: pair_coeff tsuji restitution 0.8 gives 0.8 in a head-on collision"
+           COMMAND ${DEMLAB_PYTHON3} ${dir}/restitution.py $<TARGET_FILE:demlab-lammps>
+                   ${CMAKE_CURRENT_BINARY_DIR}/restitution)
   add_test(NAME "lammps: undamped, fix nve/demlab = fix nve/sphere byte for byte and = demlab run --method verlet"
            COMMAND ${DEMLAB_PYTHON3} ${dir}/agreement.py ${exes} --np 1 --nve-sphere-identical
                    --scene ${dir}/collide_elastic.toml --dt 1e-6 --tol-x 1e-16 --tol-v 1e-13
