@@ -33,6 +33,12 @@ if(BUILD_TESTING)
                      --scene ${dir}/gas.toml --dt 2e-6 --box 0.012,0.012,0.012
                      --tol-x 1e-12 --tol-v 1e-9 --work ${CMAKE_CURRENT_BINARY_DIR}/gas-${np})
   endforeach()
+  add_test(NAME "lammps: every law (general, power, tsuji end force, linear end force, kuwabara-kono), 2 ranks = demlab run --method verlet"
+           COMMAND ${DEMLAB_PYTHON3} ${dir}/agreement.py ${exes} --np 2
+                   --scene ${dir}/laws.toml --dt 1e-6 --tol-x 1e-16 --tol-v 1e-13
+                   --work ${CMAKE_CURRENT_BINARY_DIR}/laws)
+  set_tests_properties("lammps: every law (general, power, tsuji end force, linear end force, kuwabara-kono), 2 ranks = demlab run --method verlet"
+                       PROPERTIES PROCESSORS 2)
   add_test(NAME "lammps: one sphere bouncing on a floor (data/scenes/peer_hertz_bounce.toml) = demlab run --method verlet"
            COMMAND ${DEMLAB_PYTHON3} ${dir}/agreement.py ${exes} --np 1
                    --scene ${PROJECT_SOURCE_DIR}/data/scenes/peer_hertz_bounce.toml --dt 2e-6
