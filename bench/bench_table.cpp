@@ -6,7 +6,16 @@
 // 2. BM_contact_step/<method>: 8 balls resting on a floor under gravity with
 //    the example-1 law (every step of every pair is a contact step), dt 1e-3
 //    s: time per contact-step for table, table-curve, table-strang beside
-//    verlet and rk4 (tables built before the timing).
+//    verlet and rk4 (tables built before the timing), and verlet-hertz:
+//    verlet on the same scene with the undamped Hertz law k x^1.5 (a `pow`
+//    per force), the cost the table contact-step is to stay under.
+// 4. BM_lookup/<search|index>: one motion-table lookup of the example-1
+//    table at 4096 random states of its contact grid (the coverage test,
+//    then the interpolation where covered), "search": table::table_covers
+//    and table::interpolate as the stepper used them before (separate dv,
+//    dx arrays, the coverage by powers and a loop over the strip rows),
+//    "index": dem::MotionIndex (interleaved pairs, one threshold per rate
+//    stencil). Both give the same bits (tests/dem/test_table_index.cpp).
 // 3. BM_equal_accuracy/<example>/<table>/<classic>: the table method and a
 //    classic scheme at steps of about equal accuracy (from `demlab study
 //    zhang-whiten`), both timed inside every iteration; counters: "ratio" =
@@ -17,6 +26,7 @@
 #include "common/scene.hpp"
 #include "common/score.hpp"
 #include "dem/engine.hpp"
+#include "dem/table_index.hpp"
 #include "reference/solver.hpp"
 #include "reference/table_builder.hpp"
 #include "reference/table_cache.hpp"
@@ -29,7 +39,9 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <random>
 #include <string>
+#include <vector>
 
 using namespace demlab;
 
@@ -65,11 +77,14 @@ std::shared_ptr<const table::TableSet> tables(const Scene& scene, const std::str
     return studies::tables_for(scene, method, dt, plan);
 }
 
-void BM_contact_step(benchmark::State& state, const std::string& method) {
+void BM_contact_step(benchmark::State& state, const std::string& name) {
     const int balls = 8;
     const double dt = 1e-3;
     const long steps = 2000;
-    const Scene scene = bench::resting_balls(Tsuji{2000, 0.4, EndRule::overlap}, balls, steps * dt);
+    const bool hertz = name == "verlet-hertz";
+    const std::string method = hertz ? "verlet" : name;
+    const Law law = hertz ? Law(Hertz{2000, EndRule::overlap}) : zw_law;
+    const Scene scene = bench::resting_balls(law, balls, steps * dt);
     dem::Options opt;
     opt.method = method;
     opt.dt = dt;
@@ -83,6 +98,45 @@ void BM_contact_step(benchmark::State& state, const std::string& method) {
     if (r.episodes.size() != static_cast<std::size_t>(balls)) state.SkipWithError("left contact");
     state.counters["per_contact_step"] = benchmark::Counter(
         static_cast<double>(r.cost.steps) * balls,
+        benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+
+enum class Lookup { search, index };
+
+void BM_lookup(benchmark::State& state, Lookup how) {
+    reference::MotionSpec spec;
+    spec.law = zw_law;
+    spec.m_eff = 40;
+    spec.dt = 0.01;
+    spec.v_max = 17.1;
+    spec.accuracy = 1e-3;
+    static const table::MotionTable t = reference::build_motion_table(spec);
+    const dem::MotionIndex ix(t);
+    std::mt19937_64 rng(1);
+    std::uniform_real_distribution<double> ux(0.0, 1.0), uv(-1.0, 1.0);
+    std::vector<double> xs(4096), vs(4096);
+    for (std::size_t i = 0; i < xs.size(); ++i)
+        xs[i] = t.x_max * ux(rng), vs[i] = t.v_max * uv(rng);
+    long covered = 0;
+    for (auto _ : state) {
+        double sum = 0;
+        covered = 0;
+        for (std::size_t i = 0; i < xs.size(); ++i) {
+            table::Increment r{};
+            if (how == Lookup::search) {
+                if (table::table_covers(t, xs[i], vs[i]))
+                    r = table::interpolate(t.contact, xs[i], vs[i]), ++covered;
+            } else if (ix.inside(xs[i], vs[i])) {
+                const dem::GridCell c = ix.contact().cell(xs[i], vs[i]);
+                if (ix.covered(c)) r = ix.contact().interpolate(c), ++covered;
+            }
+            sum += r.dv + r.dx;
+        }
+        benchmark::DoNotOptimize(sum);
+    }
+    state.counters["covered"] = static_cast<double>(covered) / static_cast<double>(xs.size());
+    state.counters["per_lookup"] = benchmark::Counter(
+        static_cast<double>(xs.size()),
         benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 
@@ -158,11 +212,15 @@ void register_all() {
             ->Iterations(1)
             ->Unit(benchmark::kSecond);
     benchmark::RegisterBenchmark("BM_build_curve", BM_build_curve)->Unit(benchmark::kMillisecond);
-    for (const char* m : {"table", "table-curve", "table-strang", "verlet", "rk4"})
+    for (const char* m : {"table", "table-curve", "table-strang", "verlet", "verlet-hertz", "rk4"})
         benchmark::RegisterBenchmark(
             ("BM_contact_step/" + std::string(m)).c_str(),
             [name = std::string(m)](benchmark::State& st) { BM_contact_step(st, name); })
             ->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark("BM_lookup/search",
+                                 [](benchmark::State& st) { BM_lookup(st, Lookup::search); });
+    benchmark::RegisterBenchmark("BM_lookup/index",
+                                 [](benchmark::State& st) { BM_lookup(st, Lookup::index); });
     for (const Pair& p : pairs)
         benchmark::RegisterBenchmark(fmt_name(p).c_str(), [p](benchmark::State& st) {
             BM_equal_accuracy(st, p);

@@ -54,7 +54,7 @@ Result kernel_table(const RunSetup& rs, TableMethod m) {
     std::vector<const MotionLookup*> ptrs;
     for (const auto& t : ts.motion) {
         auto& l = unique[t.get()];
-        if (!l) l = std::make_unique<MotionLookup>(t);
+        if (!l) l = std::make_unique<MotionLookup>(t, rs.dt);
         ptrs.push_back(l.get());
     }
     Result r;

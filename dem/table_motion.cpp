@@ -18,36 +18,44 @@ double table_k_over_m(const table::MotionTable& t) {
 }
 } // namespace
 
-MotionLookup::MotionLookup(std::shared_ptr<const table::MotionTable> t)
-    : t_(std::move(t)),
-      curve_(std::shared_ptr<const table::Curve>(t_, &t_->curve), table_k_over_m(*t_)) {}
+namespace {
+/// A step h as n whole table steps dt and a fraction f of one.
+std::pair<long, double> repeats_of(double h, double dt) {
+    const double q = h / dt;
+    const long n = std::lround(std::floor(q + 1e-9));
+    double f = q - static_cast<double>(n);
+    if (f < 1e-9) f = 0;
+    return {n, f};
+}
+} // namespace
 
-TableStep MotionLookup::table_step(double x, double v) const {
+MotionLookup::MotionLookup(std::shared_ptr<const table::MotionTable> t, double h)
+    : t_(std::move(t)), index_(*t_),
+      curve_(std::shared_ptr<const table::Curve>(t_, &t_->curve), table_k_over_m(*t_)) {
+    h_ = h > 0 ? h : t_->dt;
+    const auto [n, f] = repeats_of(h_, t_->dt);
+    repeats_ = n;
+    rest_ = f;
+    single_ = n == 1 && f == 0;
+}
+
+TableStep MotionLookup::from_curve(double x, double v) const {
     const table::MotionTable& t = *t_;
-    const double h = t.dt;
-    if (x <= 0) {
-        if (v <= 0 || x + v * h <= 0) return {{}, TableStep::free_motion};
-        if (v > t.v_max) {
-            ++outside_;
-            return curve_.step(x, v, h);
-        }
-        return {table::interpolate(t.onset, 1 + x / (v * h), v), TableStep::ok};
-    }
-    if (table::table_covers(t, x, v)) return {table::interpolate(t.contact, x, v), TableStep::ok};
-    if (x > t.x_max || std::abs(v) > t.v_max)
+    if (x <= 0 || x > t.x_max || std::abs(v) > t.v_max)
         ++outside_;
     else
         ++from_curve_;
-    return curve_.step(x, v, h);
+    return curve_.step(x, v, t.dt);
 }
 
 TableStep MotionLookup::step(double x, double v, double h) const {
-    const double dt = t_->dt;
-    const double q = h / dt;
-    long n = std::lround(std::floor(q + 1e-9));
-    double f = q - static_cast<double>(n);
-    if (f < 1e-9) f = 0;
+    const auto [n, f] = repeats_of(h, t_->dt);
     if (n == 1 && f == 0) return table_step(x, v);
+    return repeated(x, v, n, f, h);
+}
+
+TableStep MotionLookup::repeated(double x, double v, long n, double f, double h) const {
+    const double dt = t_->dt;
     double xs = x, vs = v;
     bool any = false;
     for (long k = 0; k < n; ++k) {

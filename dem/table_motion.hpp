@@ -15,8 +15,11 @@
 // table step's increment scaled as a constant force would scale it
 // (dv r/dt, dx (r/dt)^2): their "linear interpolation", which their Fig. 9
 // shows to lose accuracy, hence the warning for h < dt.
+// Grid lookups go through MotionIndex (table_index.hpp): constant time, no
+// search, the same values as table::interpolate and table::table_covers.
 #pragma once
 #include "dem/table_curve.hpp"
+#include "dem/table_index.hpp"
 
 #include <memory>
 
@@ -24,18 +27,42 @@ namespace demlab::dem {
 
 class MotionLookup {
 public:
-    explicit MotionLookup(std::shared_ptr<const table::MotionTable> t);
-    /// One table step from (x, v).
-    TableStep table_step(double x, double v) const;
+    /// h: the run's step, which step(x, v) advances by (0: the table step).
+    explicit MotionLookup(std::shared_ptr<const table::MotionTable> t, double h = 0);
+    /// One table step from (x, v): the grids inline, the curve out of line.
+    TableStep table_step(double x, double v) const {
+        const double h = t_->dt;
+        if (x <= 0) {
+            if (v <= 0 || x + v * h <= 0) return {{}, TableStep::free_motion};
+            if (v > t_->v_max) return from_curve(x, v);
+            return {index_.onset().interpolate(1 + x / (v * h), v), TableStep::ok};
+        }
+        if (index_.inside(x, v)) {
+            const GridCell c = index_.contact().cell(x, v);
+            if (index_.covered(c)) return {index_.contact().interpolate(c), TableStep::ok};
+        }
+        return from_curve(x, v);
+    }
     /// The contact-only change over h (repeats and remainder).
     TableStep step(double x, double v, double h) const;
+    /// The same over the step given to the constructor (its repeats found once).
+    TableStep step(double x, double v) const {
+        return single_ ? table_step(x, v) : repeated(x, v, repeats_, rest_, h_);
+    }
     const table::MotionTable& table() const { return *t_; }
     long outside() const { return outside_; }
     long from_curve() const { return from_curve_; }
 
 private:
+    TableStep from_curve(double x, double v) const;
+    TableStep repeated(double x, double v, long n, double f, double h) const;
+
     std::shared_ptr<const table::MotionTable> t_;
+    MotionIndex index_;
     CurveLookup curve_;
+    long repeats_ = 1;
+    double rest_ = 0, h_ = 0;
+    bool single_ = true;
     mutable long outside_ = 0, from_curve_ = 0;
 };
 

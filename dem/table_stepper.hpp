@@ -52,7 +52,7 @@ public:
                 const PairKin k = p.g.kin(s.x.data(), s.v.data());
                 if (!k.in_range) continue;
                 const TableStep r =
-                    lookups_[static_cast<std::size_t>(p.slot)]->step(k.overlap, k.rate, dt);
+                    lookup_step(*lookups_[static_cast<std::size_t>(p.slot)], k.overlap, k.rate, dt);
                 if (r.status == TableStep::ok) {
                     p.g.apply(dV_.data(), -p.m * r.inc.dv, k.n);
                     p.g.apply(dX_.data(), -p.m * r.inc.dx, k.n);
@@ -73,6 +73,14 @@ public:
     }
 
 private:
+    // A motion lookup knows the run's step (its repeats found once); a curve
+    // lookup takes any step.
+    static TableStep lookup_step(const Lookup& l, double x, double v, double h) {
+        if constexpr (std::is_same_v<Lookup, MotionLookup>)
+            return (void)h, l.step(x, v);
+        else
+            return l.step(x, v, h);
+    }
     template <class G>
     [[noreturn]] static void off_curve(const Sys& sys, const G& g, double t, const PairKin& k) {
         std::string who = sys.ids[g.a];
