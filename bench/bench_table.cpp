@@ -14,7 +14,7 @@
 //    then the interpolation where covered), "search": table::table_covers
 //    and table::interpolate as the stepper used them before (separate dv,
 //    dx arrays, the coverage by powers and a loop over the strip rows),
-//    "index": dem::MotionIndex (interleaved pairs, one threshold per rate
+//    "index": table::MotionIndex (interleaved pairs, one threshold per rate
 //    stencil). Both give the same bits (tests/dem/test_table_index.cpp).
 // 3. BM_equal_accuracy/<example>/<table>/<classic>: the table method and a
 //    classic scheme at steps of about equal accuracy (from `demlab study
@@ -25,8 +25,8 @@
 #include "bench_scenes.hpp"
 #include "common/scene.hpp"
 #include "common/score.hpp"
+#include "common/table_index.hpp"
 #include "dem/engine.hpp"
-#include "dem/table_index.hpp"
 #include "reference/solver.hpp"
 #include "reference/table_builder.hpp"
 #include "reference/table_cache.hpp"
@@ -111,7 +111,7 @@ void BM_lookup(benchmark::State& state, Lookup how) {
     spec.v_max = 17.1;
     spec.accuracy = 1e-3;
     static const table::MotionTable t = reference::build_motion_table(spec);
-    const dem::MotionIndex ix(t);
+    const table::MotionIndex ix(t);
     std::mt19937_64 rng(1);
     std::uniform_real_distribution<double> ux(0.0, 1.0), uv(-1.0, 1.0);
     std::vector<double> xs(4096), vs(4096);
@@ -127,7 +127,7 @@ void BM_lookup(benchmark::State& state, Lookup how) {
                 if (table::table_covers(t, xs[i], vs[i]))
                     r = table::interpolate(t.contact, xs[i], vs[i]), ++covered;
             } else if (ix.inside(xs[i], vs[i])) {
-                const dem::GridCell c = ix.contact().cell(xs[i], vs[i]);
+                const table::GridCell c = ix.contact().cell(xs[i], vs[i]);
                 if (ix.covered(c)) r = ix.contact().interpolate(c), ++covered;
             }
             sum += r.dv + r.dx;

@@ -219,6 +219,8 @@ std::string mismatch(const Identity& have, const Identity& want);
 ///    of the step spent in contact) and v in [0, v_max]: the onset inside a
 ///    step is a smooth function of sigma, not of x.
 /// Read by bicubic (Catmull-Rom) interpolation (dem/table_motion.hpp).
+class MotionIndex; // common/table_index.hpp
+
 struct MotionTable {
     Identity id;
     double dt = 0;    // the table's step, s
@@ -233,6 +235,10 @@ struct MotionTable {
     double build_seconds = 0;
     long integrations = 0; // one-step integrations done to build and check it
     Curve curve;           // for states outside the grid (dem/table_motion.hpp)
+    // The constant-time lookup structure derived from the grids, strip and
+    // margin when the table is read or built (table::index_table); not in
+    // the file. Null: the lookup builds its own.
+    std::shared_ptr<const MotionIndex> index;
     double accuracy() const { return std::max(err_dv / scale_dv, err_dx / scale_dx); }
 };
 

@@ -12,6 +12,7 @@
 #include "common/hash.hpp"
 #include "common/output.hpp"
 #include "common/table_file.hpp"
+#include "common/table_index.hpp"
 
 #include <fmt/core.h>
 #include <nlohmann/json.hpp>
@@ -416,6 +417,11 @@ MotionTable read_motion_table(const std::string& path) {
         r.fail("onset grid does not span sigma in [0, 1], v in [0, v_max]");
     for (double e : t.x_sep)
         if (e < 0) r.fail("array 'contact.x_sep' holds a negative overlap");
+    try {
+        index_table(t);
+    } catch (const InputError& e) {
+        throw InputError(fmt::format("{}: {}", path, e.what()));
+    }
     return t;
 }
 

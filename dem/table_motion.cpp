@@ -30,7 +30,8 @@ std::pair<long, double> repeats_of(double h, double dt) {
 } // namespace
 
 MotionLookup::MotionLookup(std::shared_ptr<const table::MotionTable> t, double h)
-    : t_(std::move(t)), index_(*t_),
+    : t_(std::move(t)),
+      index_(t_->index ? t_->index : std::make_shared<const table::MotionIndex>(*t_)),
       curve_(std::shared_ptr<const table::Curve>(t_, &t_->curve), table_k_over_m(*t_)) {
     h_ = h > 0 ? h : t_->dt;
     const auto [n, f] = repeats_of(h_, t_->dt);

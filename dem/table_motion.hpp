@@ -18,8 +18,8 @@
 // Grid lookups go through MotionIndex (table_index.hpp): constant time, no
 // search, the same values as table::interpolate and table::table_covers.
 #pragma once
+#include "common/table_index.hpp"
 #include "dem/table_curve.hpp"
-#include "dem/table_index.hpp"
 
 #include <memory>
 
@@ -35,11 +35,11 @@ public:
         if (x <= 0) {
             if (v <= 0 || x + v * h <= 0) return {{}, TableStep::free_motion};
             if (v > t_->v_max) return from_curve(x, v);
-            return {index_.onset().interpolate(1 + x / (v * h), v), TableStep::ok};
+            return {index_->onset().interpolate(1 + x / (v * h), v), TableStep::ok};
         }
-        if (index_.inside(x, v)) {
-            const GridCell c = index_.contact().cell(x, v);
-            if (index_.covered(c)) return {index_.contact().interpolate(c), TableStep::ok};
+        if (index_->inside(x, v)) {
+            const table::GridCell c = index_->contact().cell(x, v);
+            if (index_->covered(c)) return {index_->contact().interpolate(c), TableStep::ok};
         }
         return from_curve(x, v);
     }
@@ -58,7 +58,7 @@ private:
     TableStep repeated(double x, double v, long n, double f, double h) const;
 
     std::shared_ptr<const table::MotionTable> t_;
-    MotionIndex index_;
+    std::shared_ptr<const table::MotionIndex> index_;
     CurveLookup curve_;
     long repeats_ = 1;
     double rest_ = 0, h_ = 0;

@@ -10,6 +10,7 @@
 // uses). The axis whose midpoints miss is halved, and the check repeats.
 // Values are cached by position, so every node is integrated once.
 #include "common/errors.hpp"
+#include "common/table_index.hpp"
 #include "reference/table_builder.hpp"
 
 #include <fmt/core.h>
@@ -283,6 +284,7 @@ table::MotionTable build_motion_table(const MotionSpec& s) {
     t.integrations = step.integrations();
     t.build_seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    table::index_table(t);
     return t;
 }
 

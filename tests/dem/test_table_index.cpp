@@ -1,10 +1,12 @@
 // The constant-time motion-table lookup (dem/table_index.hpp) against the
 // search-based functions it replaces in the stepper (table::table_covers,
-// table::interpolate, common/table_file.hpp): the same coverage decision, the
-// same stencils and bit-identical increments, on random states inside and
-// outside both grids, at every cell's centre, on the nodes and the grid's
-// edges; and the lookup's stored repeats equal to the step given each call.
-#include "dem/table_index.hpp"
+// table::interpolate, common/table_file.hpp): the same coverage decision,
+// the same cell (but within rounding of a cell edge) and the same increments
+// up to rounding (the per-cell polynomials sum in another order, the node
+// coordinates are multiplied where the search divides), on random states inside and outside
+// both grids, at every cell's centre, on the nodes and the grid's edges;
+// and the lookup's stored repeats equal to the step given each call.
+#include "common/table_index.hpp"
 #include "dem/table_motion.hpp"
 #include "reference/table_builder.hpp"
 
@@ -30,29 +32,54 @@ std::shared_ptr<const table::MotionTable> example_table() {
     return t;
 }
 
-bool same_stencil(const table::Stencil& p, const table::Stencil& q) {
-    return p.b == q.b && p.w[0] == q.w[0] && p.w[1] == q.w[1] && p.w[2] == q.w[2] &&
-           p.w[3] == q.w[3];
+// Rounding allowed between the cell polynomial and the stencil sums, as a
+// fraction of the table's largest entry (measured: below 1e-15).
+constexpr double rounding = 1e-14;
+double worst = 0; // largest difference seen / scale, printed by the last case
+
+long boundary = 0; // states whose cell differs from the search's (on a cell edge)
+
+// The node coordinates agree with the search's (u, w: (u_of(x) - lo) / step)
+// up to rounding (the index multiplies where the search divides), hence the
+// same cell, except within rounding of a cell edge: returns false there.
+bool check_cell(const table::GridCell& c, const table::Grid& g, double u, double w) {
+    auto base = [](int i, int n) { return i == 0 ? 0 : (i == n - 2 ? n - 4 : i - 1); };
+    auto at_edge = [](double y) {
+        return std::abs(y - std::round(y)) <= 1e-12 * (1 + std::abs(y));
+    };
+    CHECK(std::abs(c.ix + c.s - u) <= 1e-13 * (1 + std::abs(u)));
+    CHECK(std::abs(c.iv + c.r - w) <= 1e-13 * (1 + std::abs(w)));
+    const bool same = base(c.ix, g.x.n) == table::stencil(u, g.x.n).b &&
+                      base(c.iv, g.v.n) == table::stencil(w, g.v.n).b;
+    if (!same) {
+        ++boundary;
+        CHECK((at_edge(u) || at_edge(w)));
+    }
+    return same;
+}
+
+void check_same(const table::Increment& p, const table::Increment& q, const table::MotionTable& t) {
+    const double e =
+        std::max(std::abs(p.dv - q.dv) / t.scale_dv, std::abs(p.dx - q.dx) / t.scale_dx);
+    worst = std::max(worst, e);
+    CHECK(e <= rounding);
 }
 
 // One contact-grid state: the index decides as table_covers does and, where
 // it serves, interpolates exactly as table::interpolate. Returns whether covered.
-bool check_contact_state(const table::MotionTable& t, const dem::MotionIndex& ix, double x,
+bool check_contact_state(const table::MotionTable& t, const table::MotionIndex& ix, double x,
                          double v) {
     const bool old = table::table_covers(t, x, v);
     bool now = ix.inside(x, v);
     if (now) {
-        const dem::GridCell c = ix.contact().cell(x, v);
+        const table::GridCell c = ix.contact().cell(x, v);
         const table::Grid& g = t.contact;
-        CHECK(same_stencil(c.sx, table::stencil((g.u_of(x) - g.x.lo) / g.x.step, g.x.n)));
-        CHECK(same_stencil(c.sv, table::stencil((v - g.v.lo) / g.v.step, g.v.n)));
+        const bool same =
+            check_cell(c, g, (g.u_of(x) - g.x.lo) / g.x.step, (v - g.v.lo) / g.v.step);
         now = ix.covered(c);
-        if (now) {
-            const table::Increment p = ix.contact().interpolate(c);
-            const table::Increment q = table::interpolate(g, x, v);
-            CHECK(p.dv == q.dv);
-            CHECK(p.dx == q.dx);
-        }
+        if (now) check_same(ix.contact().interpolate(c), table::interpolate(g, x, v), t);
+        // On a cell edge either neighbour's decision is the search's up to rounding.
+        if (!same) return old;
     }
     INFO("x = " << x << ", v = " << v);
     CHECK(now == old);
@@ -64,7 +91,7 @@ bool check_contact_state(const table::MotionTable& t, const dem::MotionIndex& ix
 TEST_CASE("table index: coverage and contact-grid increments equal the search's, random "
           "states in and out of range") {
     const auto t = example_table();
-    const dem::MotionIndex ix(*t);
+    const table::MotionIndex ix(*t);
     std::mt19937_64 rng(19);
     std::uniform_real_distribution<double> ux(-0.05, 1.2), uv(-1.3, 1.3);
     long covered = 0, refused = 0;
@@ -80,7 +107,7 @@ TEST_CASE("table index: coverage and contact-grid increments equal the search's,
 
 TEST_CASE("table index: every cell's centre, every node and the grid's edges") {
     const auto t = example_table();
-    const dem::MotionIndex ix(*t);
+    const table::MotionIndex ix(*t);
     const table::Grid& g = t->contact;
     std::vector<double> xs, vs;
     for (int i = 0; i < g.x.n; ++i) {
@@ -110,7 +137,7 @@ TEST_CASE("table index: onset-grid increments equal table::interpolate, edges in
     // The stepper reads the onset grid for sigma in [0, 1] (touching within
     // the step) and 0 < v <= v_max (faster: the curve).
     const auto t = example_table();
-    const dem::MotionIndex ix(*t);
+    const table::MotionIndex ix(*t);
     const table::Grid& g = t->onset;
     std::mt19937_64 rng(7);
     std::uniform_real_distribution<double> us(0.0, 1.0), uv(0.0, 1.0);
@@ -121,12 +148,14 @@ TEST_CASE("table index: onset-grid increments equal table::interpolate, edges in
         for (double v : {4.9e-324, 1e-12, t->v_max, g.v_of(g.v.at(1))})
             states.emplace_back(sigma, v);
     for (const auto& [sigma, v] : states) {
-        const table::Increment p = ix.onset().interpolate(sigma, v);
-        const table::Increment q = table::interpolate(g, sigma, v);
         INFO("sigma = " << sigma << ", v = " << v);
-        CHECK(p.dv == q.dv);
-        CHECK(p.dx == q.dx);
+        const table::GridCell c = ix.onset().cell(sigma, v);
+        (void)check_cell(c, g, (g.u_of(sigma) - g.x.lo) / g.x.step,
+                         (g.w_of(v) - g.v.lo) / g.v.step);
+        check_same(ix.onset().interpolate(c), table::interpolate(g, sigma, v), *t);
     }
+    WARN("largest difference from table::interpolate: " << worst << " of the largest entry; "
+                                                        << boundary << " states on a cell edge");
 }
 
 TEST_CASE("motion lookup: the run's step given once equals the step given each call") {
