@@ -8,8 +8,25 @@ namespace demlab::dem {
 CurveLookup::CurveLookup(std::shared_ptr<const table::Curve> curve, double k_over_m)
     : c_(std::move(curve)), km_(k_over_m), alpha_(c_->form.alpha) {
     phase_.reserve(c_->t.size());
-    for (std::size_t i = 0; i < c_->t.size(); ++i)
+    acc_.reserve(c_->t.size());
+    for (std::size_t i = 0; i < c_->t.size(); ++i) {
         phase_.push_back(c_->form.phase(c_->x[i], c_->v[i]));
+        acc_.push_back(-c_->form.force(c_->x[i], c_->v[i]));
+    }
+}
+
+table::CurveState CurveLookup::state(std::size_t i, double t) const {
+    const table::Curve& c = *c_;
+    if (t <= 0) return {t, 1.0};
+    if (t >= c.t.back()) return {c.x.back() + c.v.back() * (t - c.t.back()), c.v.back()};
+    const double h = c.t[i + 1] - c.t[i];
+    const double s = (t - c.t[i]) / h;
+    const double s2 = s * s, s3 = s2 * s;
+    const double h00 = 2 * s3 - 3 * s2 + 1, h10 = s3 - 2 * s2 + s;
+    const double h01 = -2 * s3 + 3 * s2, h11 = s3 - s2;
+    const double a0 = acc_[i], a1 = acc_[i + 1];
+    return {h00 * c.x[i] + h * (h10 * c.v[i] + h11 * c.v[i + 1]) + h01 * c.x[i + 1],
+            h00 * c.v[i] + h * (h10 * a0 + h11 * a1) + h01 * c.v[i + 1]};
 }
 
 double CurveLookup::time_at_phase(double ph) const {
@@ -25,7 +42,7 @@ double CurveLookup::time_at_phase(double ph) const {
     const double q = 0.5 * (alpha_ + 1);
     // Newton on phase(t) - ph, kept inside the bracket [lo, hi].
     for (int k = 0; k < 12; ++k) {
-        const table::CurveState s = table::curve_state(c, i, t);
+        const table::CurveState s = state(i, t);
         const double xp = std::max(s.x, 0.0);
         const double X = std::pow(xp, q);
         const double g = std::atan2(X, s.v) - ph;
@@ -51,7 +68,7 @@ TableStep CurveLookup::step(double x, double v, double h) const {
         // Free flight to onset, then the curve from t* = 0 with v0 = v.
         const double s = h + x / v; // time in contact
         const double L = std::pow(v * v / km_, 1 / (alpha_ + 1));
-        const table::CurveState e = table::curve_state(c, s * v / L);
+        const table::CurveState e = state(s * v / L);
         return {{v * (e.v - 1), L * e.x - v * s}, TableStep::ok};
     }
     const double ph = std::atan2(std::sqrt(km_ * std::pow(x, alpha_ + 1)), v);
@@ -62,7 +79,7 @@ TableStep CurveLookup::step(double x, double v, double h) const {
         return {{}, TableStep::off_curve};
     }
     const double tn = time_at_phase(ph);
-    const table::CurveState sn = table::curve_state(c, tn);
+    const table::CurveState sn = state(tn);
     double v0;
     if (std::abs(std::cos(ph)) >= M_SQRT1_2 && sn.v != 0)
         v0 = v / sn.v;
@@ -70,7 +87,7 @@ TableStep CurveLookup::step(double x, double v, double h) const {
         v0 = std::sqrt(km_ * std::pow(x / sn.x, alpha_ + 1));
     const double L = std::pow(v0 * v0 / km_, 1 / (alpha_ + 1));
     const double dts = h * v0 / L;
-    const table::CurveState s1 = table::curve_state(c, tn + dts);
+    const table::CurveState s1 = state(tn + dts);
     return {{v0 * (s1.v - sn.v), L * (s1.x - sn.x - sn.v * dts)}, TableStep::ok};
 }
 

@@ -43,10 +43,16 @@ public:
     double k_over_m() const { return km_; }
 
 private:
+    /// table::curve_state with the samples' accelerations computed once
+    /// (the same values, without the law's powers at every call).
+    table::CurveState state(std::size_t i, double t) const;
+    table::CurveState state(double t) const { return state(table::curve_segment(*c_, t), t); }
+
     std::shared_ptr<const table::Curve> c_;
     double km_;
     double alpha_;
     std::vector<double> phase_; // phase of every sample, increasing
+    std::vector<double> acc_;   // -force at every sample
 };
 
 } // namespace demlab::dem
