@@ -4,6 +4,7 @@
 // events.csv and summary.json (design.md contract) in DIR.
 #include "cli/budget_flags.hpp"
 #include "cli/commands.hpp"
+#include "cli/reference_many.hpp"
 #include "common/errors.hpp"
 #include "common/law_registry.hpp"
 #include "common/output.hpp"
@@ -34,6 +35,8 @@ struct Args {
     bool verify = false;
     std::string inaccuracy = "error";
     bool sample_given = false;
+    double skin = 0;
+    long max_events = reference::Options{}.max_events;
     BudgetFlags budget;
 };
 
@@ -145,7 +148,29 @@ void run(const Args& a) {
     if (a.sample > 0 && a.sample > scene.end_time)
         throw InputError(fmt::format("--sample: {} s exceeds the scene's end_time {} s", a.sample,
                                      scene.end_time));
+    if (!(a.max_events > 0))
+        throw InputError(fmt::format("--max-events: expected a count > 0, got {}", a.max_events));
+    if (!(a.skin >= 0 && std::isfinite(a.skin)))
+        throw InputError(fmt::format("--skin: expected a length >= 0 (m), got {}", a.skin));
+    opt.max_events = a.max_events;
     const std::string dir = a.dir.empty() ? "out/" + scene.name + "-reference" : a.dir;
+    if (scene.detected) {
+        if (opt.method == reference::Method::bdf)
+            throw InputError("--method bdf: the many-body reference integrates its clusters with "
+                             "Adams (a dense BDF Jacobian of a large cluster does not fit); give "
+                             "adams or auto");
+        if (a.verify)
+            throw InputError("--verify: not available for a many-body scene yet; compare two "
+                             "solves at different --rtol (docs/many-reference.md)");
+        const std::string loose = loose_rtol(opt);
+        if (!loose.empty() && opt.inaccuracy == reference::Inaccuracy::error)
+            throw InputError(loose + "; `--inaccuracy warn` accepts it with this as a warning");
+        reference::ManyOptions mo;
+        mo.base = opt;
+        mo.skin = a.skin;
+        reference_many_scene(scene, mo, dir, "adams");
+        return;
+    }
     check_output_folder(dir, "-o");
     // summary.json marks a complete folder: an old one must not survive a failed run.
     std::error_code ec;
@@ -210,6 +235,13 @@ void add_reference_command(CLI::App& app) {
     CLI::Option* sample = cmd->add_option("--sample", args->sample,
                                           "output sample interval, s (default: the scene's)");
     add_budget_flags(cmd, args->budget, false);
+    cmd->add_option("--max-events", args->max_events,
+                    "budget: at most this many contact events (onsets, maxima, separations); a "
+                    "scene that needs more stops with exit 2 naming this flag")
+        ->capture_default_str();
+    cmd->add_option("--skin", args->skin,
+                    "many-body scenes: the reach beyond contact within which pairs are watched, "
+                    "m (default 0.2 x the smallest radius)");
     cmd->add_flag("--verify", args->verify,
                   "also solve at 100x tighter tolerances and report \"estimated_error\"");
     cmd->add_option("--inaccuracy", args->inaccuracy,

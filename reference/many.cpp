@@ -1,0 +1,390 @@
+// reference::solve_many (many.hpp): the window loop of the many-body
+// reference. Each window: positions from the anchors (closed-form flight),
+// candidate pairs, components, the window length from the components'
+// energies, then one Cluster (many_cluster.hpp) per component that has or
+// may get a contact; everything else flies on. docs/many-reference.md.
+#include "reference/many.hpp"
+
+#include "common/errors.hpp"
+#include "common/sample_budget.hpp"
+#include "common/scene_builder.hpp"
+#include "reference/many_cluster.hpp"
+#include "reference/many_flight.hpp"
+
+#include <fmt/core.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <numeric>
+
+namespace demlab::reference {
+
+Scene calibrate_rules(const Scene& scene, const Options& opt) {
+    Scene s = scene;
+    for (ContactRule& rule : s.rules) {
+        if (!rule.target_restitution) continue;
+        const double speed = rule.calibration_speed.value_or(1.0);
+        Scene pair = SceneBuilder("rule-calibration")
+                         .end_time(1.0)
+                         .sample_dt(1.0)
+                         .body("a", 1.0, 1.0, Vec3(0, 2.5, 0), Vec3(0, -speed / 2, 0))
+                         .body("b", 1.0, 1.0, Vec3(0, 0, 0), Vec3(0, speed / 2, 0))
+                         .contact("a", "b", rule.law)
+                         .target(*rule.target_restitution, speed)
+                         .build();
+        rule.law = calibrate(pair, opt).contacts.front().law;
+        rule.target_restitution.reset();
+    }
+    return s;
+}
+
+namespace {
+using detail::Candidate;
+using detail::Cluster;
+using detail::ClusterPair;
+using detail::OpenContact;
+
+struct UnionFind {
+    std::vector<int> up;
+    explicit UnionFind(int n) : up(static_cast<std::size_t>(n)) {
+        std::iota(up.begin(), up.end(), 0);
+    }
+    int find(int i) {
+        while (up[i] != i)
+            i = up[i] = up[up[i]];
+        return i;
+    }
+    void join(int a, int b) { up[find(a)] = find(b); }
+};
+
+struct WallCandidate {
+    int body, wall, rule;
+};
+
+class ManyRun {
+public:
+    ManyRun(const Scene& scene, const ManyOptions& opt)
+        : scene_(scene), opt_(opt),
+          n_(static_cast<int>(scene.bodies.size())), shared_{scene, opt_.base, res_, counts_, 1.0} {
+        G_ = static_cast<int>(scene.groups.size()) + 1;
+        pair_rule_.assign(static_cast<std::size_t>(G_ * G_), -1);
+        wall_rule_.assign(scene.walls.size() * static_cast<std::size_t>(G_), -1);
+        for (int r = 0; r < static_cast<int>(scene.rules.size()); ++r) {
+            const ContactRule& rule = scene.rules[r];
+            if (rule.kind == ContactRule::Kind::body_pairs) {
+                for (int ga = -1; ga < G_ - 1; ++ga)
+                    for (int gb = -1; gb < G_ - 1; ++gb)
+                        if (rule.covers(ga, gb)) pair_rule_[(ga + 1) * G_ + gb + 1] = r;
+            } else {
+                for (int gr = -1; gr < G_ - 1; ++gr)
+                    if (rule.group_a < 0 || rule.group_a == gr)
+                        wall_rule_[rule.wall * G_ + gr + 1] = r;
+            }
+        }
+        double rmin = std::numeric_limits<double>::infinity(), rmax = 0, vmax = 0;
+        for (const Body& b : scene.bodies) {
+            rmin = std::min(rmin, b.radius);
+            rmax = std::max(rmax, b.radius);
+            vmax = std::max(vmax, b.v.norm());
+            xa_.push_back(b.x);
+            va_.push_back(b.fixed() ? Vec3::Zero() : b.v);
+            ga_.push_back(b.fixed() ? Vec3::Zero() : scene.gravity);
+        }
+        ta_.assign(static_cast<std::size_t>(n_), 0.0);
+        skin_ = opt.skin > 0 ? opt.skin : 0.2 * rmin;
+        counts_.skin = skin_;
+        // The velocity tolerance scale of the few-body reference (tolerance_scales).
+        shared_.speed_scale = std::max(vmax, std::sqrt(scene.gravity.norm() * 2 * rmax));
+        if (!(shared_.speed_scale > 0)) shared_.speed_scale = 1;
+    }
+
+    Result go(ManyReport* report);
+
+private:
+    int pair_rule(int i, int j) const {
+        return pair_rule_[(scene_.bodies[i].group + 1) * G_ + scene_.bodies[j].group + 1];
+    }
+    const Law& law_of(const PairKey& k) const {
+        const int g = scene_.bodies[k.a].group + 1;
+        const int r = k.wall ? wall_rule_[k.b * G_ + g] : pair_rule(k.a, k.b);
+        return scene_.rules[static_cast<std::size_t>(r)].law;
+    }
+    void positions(double T);
+    double window(double T, double t_next);
+    void sample(double t);
+
+    const Scene& scene_;
+    ManyOptions opt_;
+    int n_;
+    Result res_;
+    ManyCounts counts_;
+    detail::ManyShared shared_;
+    int G_ = 1;
+    std::vector<int> pair_rule_, wall_rule_;
+    double skin_ = 0;
+    // Anchors: body i flies in closed form from (ta, xa, va) under ga.
+    std::vector<double> ta_;
+    std::vector<Vec3> xa_, va_, ga_;
+    std::vector<Vec3> x_, v_; // the state at the current time
+    std::map<PairKey, OpenContact> open_;
+    std::vector<ManyEnergy> energy_;
+    double e0_ = std::numeric_limits<double>::quiet_NaN();
+};
+
+// The state of every body at T from its anchor; bodies outside a periodic
+// axis are moved in by whole box lengths, anchor included.
+void ManyRun::positions(double T) {
+    x_.resize(static_cast<std::size_t>(n_));
+    v_.resize(static_cast<std::size_t>(n_));
+    for (int i = 0; i < n_; ++i) {
+        const double dt = T - ta_[i];
+        x_[i] = detail::flight_x(xa_[i], va_[i], ga_[i], dt);
+        v_[i] = detail::flight_v(va_[i], ga_[i], dt);
+        if (!scene_.box) continue;
+        for (int k = 0; k < scene_.dimension; ++k) {
+            if (!scene_.box->periodic[k]) continue;
+            const double lo = scene_.box->min[k], L = scene_.box->max[k] - lo;
+            const double m = std::floor((x_[i][k] - lo) / L);
+            if (m != 0) x_[i][k] -= m * L, xa_[i][k] -= m * L;
+        }
+    }
+}
+
+void ManyRun::sample(double t) {
+    ManyEnergy e;
+    e.t = t;
+    for (int i = 0; i < n_; ++i) {
+        const Body& b = scene_.bodies[i];
+        if (b.fixed()) continue;
+        e.kinetic += 0.5 * b.mass * v_[i].squaredNorm();
+        e.gravity -= b.mass * scene_.gravity.dot(x_[i]);
+    }
+    for (const auto& [key, c] : open_) {
+        e.elastic += std::visit([&](const auto& l) { return l.energy(c.x0); }, law_of(key));
+        ++e.contacts;
+    }
+    const double total = e.kinetic + e.gravity + e.elastic;
+    if (std::isnan(e0_)) e0_ = total;
+    e.dissipated = e0_ - total;
+    energy_.push_back(e);
+    if (opt_.keep_trajectory) res_.trajectory.push(t, x_, v_);
+}
+
+// One window from T (the state in x_, v_) to at most t_next; returns its end.
+double ManyRun::window(double T, double t_next) {
+    ++counts_.windows;
+    std::vector<Candidate> cands;
+    for (const Candidate& c : detail::candidate_pairs(scene_, x_, skin_))
+        if (pair_rule(c.i, c.j) >= 0) cands.push_back(c);
+    std::vector<WallCandidate> walls;
+    for (int i = 0; i < n_; ++i) {
+        const Body& b = scene_.bodies[i];
+        if (b.fixed()) continue;
+        for (int w = 0; w < static_cast<int>(scene_.walls.size()); ++w) {
+            const int r = wall_rule_[w * G_ + b.group + 1];
+            if (r < 0) continue;
+            const Wall& wl = scene_.walls[w];
+            if ((x_[i] - wl.point).dot(wl.normal) < b.radius + skin_) walls.push_back({i, w, r});
+        }
+    }
+    UnionFind uf(n_);
+    for (const Candidate& c : cands)
+        uf.join(c.i, c.j);
+    // The window: no body moves more than skin / 2. Within a component
+    // the kinetic energy of a body is at most the component's kinetic
+    // and elastic energy plus the work of gravity over skin / 2 per body
+    // (walls do no work, damping only takes energy), which bounds its
+    // speed; components do not touch while every body stays within
+    // skin / 2 of where it started.
+    const double g = scene_.gravity.norm();
+    std::vector<double> E(static_cast<std::size_t>(n_), 0.0), M(E),
+        mmin(E.size(), std::numeric_limits<double>::infinity());
+    for (int i = 0; i < n_; ++i) {
+        const Body& b = scene_.bodies[i];
+        if (b.fixed()) continue;
+        const int r = uf.find(i);
+        E[r] += 0.5 * b.mass * v_[i].squaredNorm();
+        M[r] += b.mass;
+        mmin[r] = std::min(mmin[r], b.mass);
+    }
+    for (const auto& [key, c] : open_)
+        E[uf.find(key.a)] += std::visit([&](const auto& l) { return l.energy(c.x0); }, law_of(key));
+    double span = std::numeric_limits<double>::infinity();
+    for (int r = 0; r < n_; ++r) {
+        if (!(M[r] > 0)) continue;
+        const double u = std::sqrt(2 * (E[r] + M[r] * g * skin_ / 2) / mmin[r]);
+        if (u > 0) span = std::min(span, skin_ / (2 * u));
+    }
+    const double t1 = std::min(T + span, t_next);
+    if (!(t1 > T))
+        throw InputError(fmt::format("{}: the many-body reference cannot advance at t = {:.9g} "
+                                     "s (window {:.3g} s); give a larger --skin",
+                                     scene_.source, T, span));
+    if (counts_.windows > 20 * opt_.base.max_events)
+        throw InputError(fmt::format(
+            "--max-events: the reference of {} needed more than {} windows by t = {:.9g} s "
+            "(of end_time {} s; windows of {:.3g} s); give a larger --max-events or --skin, "
+            "or a shorter end_time (docs/many-reference.md)",
+            scene_.source, 20 * opt_.base.max_events, T, scene_.end_time, span));
+    const double W = t1 - T;
+    // Which components are integrated: an open contact, or a candidate pair
+    // whose closed-form flight touches within the window.
+    std::vector<char> active(static_cast<std::size_t>(n_), 0);
+    for (const auto& [key, c] : open_)
+        active[uf.find(key.a)] = 1;
+    for (const Candidate& c : cands) {
+        const int r = uf.find(c.i);
+        if (active[r]) continue;
+        const Vec3 d = x_[c.i] - (x_[c.j] + detail::image_offset(scene_, c));
+        const double R = scene_.bodies[c.i].radius + scene_.bodies[c.j].radius;
+        if (detail::pair_may_touch(d, v_[c.i] - v_[c.j], ga_[c.i] - ga_[c.j], R, W)) active[r] = 1;
+    }
+    for (const WallCandidate& w : walls) {
+        const int r = uf.find(w.body);
+        if (active[r]) continue;
+        const Wall& wl = scene_.walls[w.wall];
+        if (detail::wall_may_touch((x_[w.body] - wl.point).dot(wl.normal),
+                                   v_[w.body].dot(wl.normal), ga_[w.body].dot(wl.normal),
+                                   scene_.bodies[w.body].radius, W))
+            active[r] = 1;
+    }
+    // The members and pairs of each active component, in index order.
+    std::vector<int> comp(static_cast<std::size_t>(n_), -1), local(static_cast<std::size_t>(n_));
+    std::vector<std::vector<int>> members;
+    for (int i = 0; i < n_; ++i) {
+        const int r = uf.find(i);
+        if (!active[r]) continue;
+        if (comp[r] < 0) comp[r] = static_cast<int>(members.size()), members.emplace_back();
+        local[i] = static_cast<int>(members[comp[r]].size());
+        members[comp[r]].push_back(i);
+    }
+    std::vector<std::vector<ClusterPair>> pairs(members.size());
+    std::vector<std::vector<const Candidate*>> links(members.size());
+    for (const Candidate& c : cands) {
+        const int k = comp[uf.find(c.i)];
+        if (k < 0) continue;
+        const auto it = open_.find(PairKey{c.i, c.j, false});
+        pairs[k].push_back({local[c.i], local[c.j], false, pair_rule(c.i, c.j),
+                            it == open_.end() ? nullptr : &it->second});
+        links[k].push_back(&c);
+    }
+    for (const WallCandidate& w : walls) {
+        const int k = comp[uf.find(w.body)];
+        if (k < 0) continue;
+        const auto it = open_.find(PairKey{w.body, w.wall, true});
+        pairs[k].push_back(
+            {local[w.body], w.wall, true, w.rule, it == open_.end() ? nullptr : &it->second});
+    }
+    std::vector<OpenContact> opened;
+    for (std::size_t k = 0; k < members.size(); ++k) {
+        const std::vector<int>& m = members[k];
+        // One consistent image of the component (periodic axes): shifts
+        // propagated along its candidate pairs from its first body.
+        std::vector<std::array<int, 3>> img(m.size(), {0, 0, 0});
+        std::vector<char> seen(m.size(), 0);
+        seen[0] = 1;
+        for (bool grew = true; grew;) {
+            grew = false;
+            for (const Candidate* c : links[k]) {
+                const int a = local[c->i], b = local[c->j];
+                std::array<int, 3> want = img[a];
+                for (int q = 0; q < 3; ++q)
+                    want[q] += c->shift[q];
+                if (seen[a] && !seen[b]) {
+                    img[b] = want, seen[b] = 1, grew = true;
+                } else if (seen[b] && !seen[a]) {
+                    for (int q = 0; q < 3; ++q)
+                        img[a][q] = img[b][q] - c->shift[q];
+                    seen[a] = 1, grew = true;
+                } else if (seen[a] && seen[b] && img[b] != want) {
+                    throw InputError(fmt::format(
+                        "{}: key 'box': a cluster of {} bodies around {} reaches around the "
+                        "periodic box (the many-body reference needs a box longer than any "
+                        "cluster of bodies in contact or within the skin {:g} m)",
+                        scene_.source, m.size(), scene_.bodies[m[0]].id, skin_));
+                }
+            }
+        }
+        std::vector<Vec3> xs, vs;
+        for (std::size_t q = 0; q < m.size(); ++q) {
+            Vec3 x = x_[m[q]];
+            for (int a = 0; a < 3; ++a)
+                if (img[q][a] != 0) x[a] += img[q][a] * (scene_.box->max[a] - scene_.box->min[a]);
+            xs.push_back(x);
+            vs.push_back(v_[m[q]]);
+        }
+        Cluster cl(shared_, m, xs, vs, pairs[k]);
+        cl.run(T, t1);
+        ++counts_.clusters;
+        counts_.cluster_bodies += static_cast<long>(m.size());
+        counts_.largest_cluster = std::max(counts_.largest_cluster, static_cast<long>(m.size()));
+        for (std::size_t q = 0; q < m.size(); ++q) {
+            const int i = m[q];
+            ta_[i] = t1;
+            xa_[i] = cl.position(static_cast<int>(q));
+            va_[i] = cl.velocity(static_cast<int>(q));
+        }
+        for (const ClusterPair& p : pairs[k])
+            if (p.open) open_.erase(p.open->key);
+        for (const OpenContact& c : cl.open_contacts())
+            opened.push_back(c);
+    }
+    for (const OpenContact& c : opened)
+        open_[c.key] = c;
+    return t1;
+}
+
+Result ManyRun::go(ManyReport* report) {
+    const auto wall0 = std::chrono::steady_clock::now();
+    const double dt = opt_.base.sample_dt > 0 ? opt_.base.sample_dt : scene_.sample_dt;
+    check_sample_memory(scene_.end_time, opt_.keep_trajectory ? dt : scene_.end_time,
+                        opt_.keep_trajectory ? scene_.bodies.size() : 1, scene_.dimension,
+                        opt_.base.max_memory, fmt::format("{}: sample_interval", scene_.source));
+    const std::vector<double> samples = sample_times(scene_.end_time, dt);
+    res_.trajectory.dimension = scene_.dimension;
+    for (const Body& b : scene_.bodies)
+        res_.trajectory.ids.push_back(b.id);
+    double T = 0;
+    positions(T);
+    sample(T);
+    for (std::size_t s = 1; s < samples.size();) {
+        const double t1 = window(T, samples[s]);
+        T = t1;
+        positions(T);
+        if (T == samples[s]) sample(samples[s++]);
+    }
+    // Events in time order; episodes by onset (then by pair).
+    std::stable_sort(res_.events.begin(), res_.events.end(),
+                     [](const Event& a, const Event& b) { return a.t < b.t; });
+    std::stable_sort(res_.episodes.begin(), res_.episodes.end(),
+                     [](const Episode& a, const Episode& b) {
+                         return a.onset != b.onset ? a.onset < b.onset : a.pair < b.pair;
+                     });
+    res_.cost.wall_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+    if (report) {
+        report->energy = energy_;
+        report->counts = counts_;
+        report->open = static_cast<long>(open_.size());
+        report->episodes = static_cast<long>(res_.episodes.size()) - report->open;
+    }
+    if (!opt_.keep_episodes) res_.episodes.clear(), res_.events.clear();
+    return std::move(res_);
+}
+
+} // namespace
+
+Result solve_many(const Scene& scene, const ManyOptions& opt, ManyReport* report) {
+    if (scene.frictional())
+        throw InputError(fmt::format("{}: key 'mu': the many-body reference is frictionless "
+                                     "(docs/many-reference.md); `demlab run` runs friction",
+                                     scene.source));
+    const Scene s = calibrate_rules(scene, opt.base);
+    ManyRun run(s, opt);
+    return run.go(report);
+}
+
+} // namespace demlab::reference

@@ -1,0 +1,69 @@
+// The event-driven reference for many-body scenes (Scene::detected: [[fill]]
+// blocks, contacts by detection), frictionless. docs/many-reference.md.
+//
+// Time is cut into windows. At the start of each the bodies' candidate
+// pairs (centre distance < R + skin, and bodies within r + skin of a wall)
+// are found with a cell grid, and the bodies fall into components joined by
+// candidate pairs. The window is short enough that no body moves more than
+// skin / 2 in it (a bound from each component's energy), so a pair that is
+// not a candidate cannot touch before it ends and the components are
+// independent. A component with a contact, or with a candidate pair whose
+// closed-form free flight (relative motion of two free bodies under the same
+// gravity is linear; a body against a plane is a quadratic) touches in the
+// window, is a cluster: a sub-scene integrated by its own CVODE with the few-
+// body reference's model (reference/hybrid.hpp) and the same event handling
+// (roots, modes from the state, guards, refinement). Every other body flies
+// in closed form from its last anchor and costs nothing per window.
+#pragma once
+#include "common/scene.hpp"
+#include "common/trajectory.hpp"
+#include "reference/solver.hpp"
+
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace demlab::reference {
+
+struct ManyOptions {
+    Options base;    // rtol, atol, max_steps (per CVode call), max_events, sample_dt
+    double skin = 0; // m; 0: 0.2 x the smallest radius
+    bool keep_trajectory = true;
+    bool keep_episodes = true;
+};
+
+/// Energies of the whole scene at a sample (energy.csv, as the engine's).
+struct ManyEnergy {
+    double t = 0, kinetic = 0, gravity = 0, elastic = 0, dissipated = 0;
+    long contacts = 0;
+};
+
+struct ManyCounts {
+    long windows = 0;         // candidate searches (window starts)
+    long clusters = 0;        // cluster integrations (one CVODE each)
+    long cluster_bodies = 0;  // summed over cluster integrations
+    long largest_cluster = 0; // bodies
+    long events = 0;          // onsets, maxima, separations
+    long restarts = 0, root_returns = 0, zero_root_restarts = 0, guarded_boundaries = 0;
+    long refined_roots = 0;
+    double skin = 0;
+};
+
+struct ManyReport {
+    std::vector<ManyEnergy> energy;
+    ManyCounts counts;
+    long episodes = 0, open = 0; // completed and still open at the end
+};
+
+/// Solves a many-body scene (rules calibrated first: calibrate_rules).
+/// Throws InputError for friction (key 'mu'), a budget that would be
+/// exceeded (--max-events) or a cluster that spans a periodic box, and
+/// NumericalError (time, bodies) on a CVODE failure.
+Result solve_many(const Scene& scene, const ManyOptions& opt, ManyReport* report);
+
+/// The scene with every rule's target restitution turned into its damping,
+/// calibrated on one unit pair (tsuji, whose restitution depends on the
+/// damping alone, is the only law the reader allows targets for on rules).
+Scene calibrate_rules(const Scene& scene, const Options& opt);
+
+} // namespace demlab::reference
