@@ -72,6 +72,7 @@ void reference_many_scene(const Scene& scene, const reference::ManyOptions& opt0
         {"diagnostics",
          {{"windows", c.windows},
           {"clusters", c.clusters},
+          {"continued_clusters", c.continued},
           {"cluster_bodies", c.cluster_bodies},
           {"largest_cluster", c.largest_cluster},
           {"events", c.events},

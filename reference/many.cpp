@@ -18,6 +18,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <memory>
 #include <numeric>
 
 namespace demlab::reference {
@@ -130,6 +131,19 @@ private:
     std::vector<Vec3> xa_, va_, ga_;
     std::vector<Vec3> x_, v_; // the state at the current time
     std::map<PairKey, OpenContact> open_;
+    // The clusters of the last window, by their first body.
+    struct Live {
+        std::vector<int> bodies;
+        std::vector<ClusterPair> pairs;
+        std::unique_ptr<Cluster> cluster;
+    };
+    std::map<int, std::unique_ptr<Live>> live_;
+    static bool same_pairs(const std::vector<ClusterPair>& a, const std::vector<ClusterPair>& b) {
+        if (a.size() != b.size()) return false;
+        for (std::size_t k = 0; k < a.size(); ++k)
+            if (!a[k].same(b[k])) return false;
+        return true;
+    }
     std::vector<ManyEnergy> energy_;
     double e0_ = std::numeric_limits<double>::quiet_NaN();
 };
@@ -262,14 +276,13 @@ double ManyRun::window(double T, double t_next) {
         members[comp[r]].push_back(i);
     }
     std::vector<std::vector<ClusterPair>> pairs(members.size());
-    std::vector<std::vector<const Candidate*>> links(members.size());
     for (const Candidate& c : cands) {
         const int k = comp[uf.find(c.i)];
         if (k < 0) continue;
         const auto it = open_.find(PairKey{c.i, c.j, false});
         pairs[k].push_back({local[c.i], local[c.j], false, pair_rule(c.i, c.j),
-                            it == open_.end() ? nullptr : &it->second});
-        links[k].push_back(&c);
+                            it == open_.end() ? nullptr : &it->second,
+                            x_[c.i] - (x_[c.j] + detail::image_offset(scene_, c))});
     }
     for (const WallCandidate& w : walls) {
         const int k = comp[uf.find(w.body)];
@@ -279,45 +292,27 @@ double ManyRun::window(double T, double t_next) {
             {local[w.body], w.wall, true, w.rule, it == open_.end() ? nullptr : &it->second});
     }
     std::vector<OpenContact> opened;
+    std::map<int, std::unique_ptr<Live>> next;
     for (std::size_t k = 0; k < members.size(); ++k) {
         const std::vector<int>& m = members[k];
-        // One consistent image of the component (periodic axes): shifts
-        // propagated along its candidate pairs from its first body.
-        std::vector<std::array<int, 3>> img(m.size(), {0, 0, 0});
-        std::vector<char> seen(m.size(), 0);
-        seen[0] = 1;
-        for (bool grew = true; grew;) {
-            grew = false;
-            for (const Candidate* c : links[k]) {
-                const int a = local[c->i], b = local[c->j];
-                std::array<int, 3> want = img[a];
-                for (int q = 0; q < 3; ++q)
-                    want[q] += c->shift[q];
-                if (seen[a] && !seen[b]) {
-                    img[b] = want, seen[b] = 1, grew = true;
-                } else if (seen[b] && !seen[a]) {
-                    for (int q = 0; q < 3; ++q)
-                        img[a][q] = img[b][q] - c->shift[q];
-                    seen[a] = 1, grew = true;
-                } else if (seen[a] && seen[b] && img[b] != want) {
-                    throw InputError(fmt::format(
-                        "{}: key 'box': a cluster of {} bodies around {} reaches around the "
-                        "periodic box (the many-body reference needs a box longer than any "
-                        "cluster of bodies in contact or within the skin {:g} m)",
-                        scene_.source, m.size(), scene_.bodies[m[0]].id, skin_));
-                }
-            }
-        }
         std::vector<Vec3> xs, vs;
-        for (std::size_t q = 0; q < m.size(); ++q) {
-            Vec3 x = x_[m[q]];
-            for (int a = 0; a < 3; ++a)
-                if (img[q][a] != 0) x[a] += img[q][a] * (scene_.box->max[a] - scene_.box->min[a]);
-            xs.push_back(x);
-            vs.push_back(v_[m[q]]);
+        for (const int i : m)
+            xs.push_back(x_[i]), vs.push_back(v_[i]);
+        // The cluster of the last window goes on when it has the same
+        // bodies and pairs (its CVODE keeps its step size and order);
+        // otherwise a new one starts from the state at T.
+        std::unique_ptr<Live> keep;
+        if (const auto it = live_.find(m[0]); it != live_.end() && it->second->bodies == m &&
+                                              same_pairs(it->second->pairs, pairs[k])) {
+            keep = std::move(it->second);
+            ++counts_.continued;
+        } else {
+            keep = std::make_unique<Live>(
+                Live{m, pairs[k], std::make_unique<Cluster>(shared_, m, xs, vs, pairs[k])});
         }
-        Cluster cl(shared_, m, xs, vs, pairs[k]);
+        Cluster& cl = *keep->cluster;
         cl.run(T, t1);
+        next[m[0]] = std::move(keep);
         ++counts_.clusters;
         counts_.cluster_bodies += static_cast<long>(m.size());
         counts_.largest_cluster = std::max(counts_.largest_cluster, static_cast<long>(m.size()));
@@ -334,6 +329,7 @@ double ManyRun::window(double T, double t_next) {
     }
     for (const OpenContact& c : opened)
         open_[c.key] = c;
+    live_ = std::move(next);
     return t1;
 }
 

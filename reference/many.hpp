@@ -40,7 +40,8 @@ struct ManyEnergy {
 
 struct ManyCounts {
     long windows = 0;         // candidate searches (window starts)
-    long clusters = 0;        // cluster integrations (one CVODE each)
+    long clusters = 0;        // cluster integrations (window x cluster)
+    long continued = 0;       // of them, clusters continued from the last window (same CVODE)
     long cluster_bodies = 0;  // summed over cluster integrations
     long largest_cluster = 0; // bodies
     long events = 0;          // onsets, maxima, separations

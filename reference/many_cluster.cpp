@@ -63,6 +63,11 @@ struct Cluster::Impl {
         for (std::size_t i = 0; i < pairs.size(); ++i) {
             Pair& p = model.pairs[i];
             p.arm = Arm::closest;
+            if (!p.wall && !pairs[i].open) {
+                p.D = pairs[i].D;
+                p.Dn = p.D.norm();
+                p.x0 = p.R - p.Dn;
+            }
             if (const OpenContact* o = pairs[i].open) {
                 p.mode = Mode::contact;
                 p.x0 = o->x0;
@@ -130,6 +135,7 @@ struct Cluster::Impl {
 
     void on_roots(double tau);
     void run(double t0, double t1);
+    void advance_to(double t1);
 
     ManyShared& shared;
     std::vector<int> bodies;
@@ -143,6 +149,7 @@ struct Cluster::Impl {
     std::vector<int> info, dir;
     std::vector<double> g;
     std::vector<Mode> decided;
+    long rhs_seen = 0, force_seen = 0;
 };
 
 // Run::on_roots of the few-body reference (reference/run.cpp), with Adams
@@ -229,6 +236,10 @@ void Cluster::Impl::on_roots(double tau) {
 }
 
 void Cluster::Impl::run(double t0, double t1) {
+    if (integ) { // a cluster continued from the last window: same CVODE
+        advance_to(t1);
+        return;
+    }
     t_base = t0;
     model.initial_state(y.data());
     model.rhs(y.data(), yd.data());
@@ -245,6 +256,11 @@ void Cluster::Impl::run(double t0, double t1) {
                                          shared.opt.max_steps, ctx.get(), where);
     model.directions(dir.data());
     integ->set_directions(dir.data());
+    advance_to(t1);
+}
+
+// To t1 (absolute), every root on the way; y then holds the state at t1.
+void Cluster::Impl::advance_to(double t1) {
     for (;;) {
         const double tout = t1 - t_base;
         if (!(tout > 0)) break;
@@ -252,14 +268,15 @@ void Cluster::Impl::run(double t0, double t1) {
         if (integ->advance(tout, y, &tau) != CV_ROOT_RETURN) break;
         on_roots(tau);
     }
-    model.rebase(y.data()); // u = 0: positions and bases at t1
     for (int i = 0; i < model.bodies(); ++i)
         if (!model.position(y.data(), i).allFinite() || !model.velocity(y.data(), i).allFinite())
             sun::fail(NumericalKind::non_finite_state,
                       fmt::format("non-finite state of body {}", sub.bodies[i].id), where);
     shared.result.cost.steps += integ->harvest().steps;
-    shared.result.cost.rhs_evals += model.rhs_evals;
-    shared.result.cost.force_evals += model.force_evals;
+    shared.result.cost.rhs_evals += model.rhs_evals - rhs_seen;
+    shared.result.cost.force_evals += model.force_evals - force_seen;
+    rhs_seen = model.rhs_evals;
+    force_seen = model.force_evals;
 }
 
 Cluster::Cluster(ManyShared& shared, std::vector<int> bodies, const std::vector<Vec3>& x,
@@ -280,10 +297,18 @@ Vec3 Cluster::velocity(int k) const {
 std::vector<OpenContact> Cluster::open_contacts() const {
     std::vector<OpenContact> out;
     const Model& m = impl_->model;
+    const double* y = impl_->y.data();
     for (int i = 0; i < static_cast<int>(m.pairs.size()); ++i) {
         const Pair& p = m.pairs[i];
         if (p.mode != Mode::contact) continue;
-        out.push_back({impl_->global(i), p.D, p.x0, p.arm, p.episode, p.overlap_scale});
+        // The relative position and overlap now (the bases of the last
+        // restart moved by the displacements since, without cancellation).
+        const Kin k = m.kinematics(i, y);
+        const int dim = m.dimension();
+        Vec3 D = p.D;
+        for (int q = 0; q < dim && !p.wall; ++q)
+            D[q] += y[p.a * dim + q] - y[p.b * dim + q];
+        out.push_back({impl_->global(i), D, k.x, p.arm, p.episode, p.overlap_scale});
     }
     return out;
 }

@@ -39,19 +39,25 @@ struct ClusterPair {
     bool wall = false;
     int rule = 0;                      // Scene::rules index
     const OpenContact* open = nullptr; // its state when it is in contact
+    Vec3 D = Vec3::Zero(); // body pairs not in contact: x_a - x_b, b at its nearest image
+    bool same(const ClusterPair& o) const {
+        return a == o.a && b == o.b && wall == o.wall && rule == o.rule;
+    }
 };
 
 class Cluster {
 public:
-    /// bodies: scene indices; x, v: their state at t0 (x in one consistent
-    /// image: the component unwrapped); pairs in local indices.
+    /// bodies: scene indices; x, v: their state at t0; pairs in local
+    /// indices (a body pair's relative position is its own D, so bodies
+    /// meet through periodic faces without one image of the whole cluster).
     Cluster(ManyShared& shared, std::vector<int> bodies, const std::vector<Vec3>& x,
             const std::vector<Vec3>& v, const std::vector<ClusterPair>& pairs);
     ~Cluster();
     Cluster(const Cluster&) = delete;
     Cluster& operator=(const Cluster&) = delete;
 
-    /// Integrates from t0 (the state given) to t1, events on the way.
+    /// Integrates from t0 (the state given at construction, or where the
+    /// last run ended: the same CVODE continues) to t1, events on the way.
     void run(double t0, double t1);
     /// The state at t1 (after run), local body k.
     Vec3 position(int k) const;

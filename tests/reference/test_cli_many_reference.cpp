@@ -1,0 +1,92 @@
+// `demlab reference` on many-body scenes (cli/reference_many.cpp): the files
+// the many-body engine writes (trajectory.csv and events.csv up to 64
+// bodies, energy.csv, summary.json with "bodies" and "contact_statistics",
+// no "contacts" above 64 bodies), checked by shared/tools/check-output when
+// it is there; and the flags it refuses on such scenes.
+#include "../support.hpp"
+
+#include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
+
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+#include <unistd.h>
+
+namespace fs = std::filesystem;
+using demlab::test::run_demlab;
+using demlab::test::source_path;
+
+namespace {
+std::string fresh_dir(const std::string& tag) {
+    fs::path p = fs::temp_directory_path() /
+                 ("demlab-test-many-reference-" + tag + "-" + std::to_string(::getpid()));
+    fs::remove_all(p);
+    return p.string();
+}
+// shared/tools/check-output beside the repository, when it is there (0: kept).
+int check_output(const std::string& dir) {
+    const fs::path tool = fs::path(DEMLAB_SOURCE_DIR) / ".." / "shared" / "tools" / "check-output";
+    if (!fs::exists(tool)) return 0;
+    return std::system(("python3 " + tool.string() + " " + dir + " > /dev/null").c_str());
+}
+} // namespace
+
+TEST_CASE("demlab reference on a many-body scene writes the many-body files") {
+    SECTION("27 bodies: every episode, trajectory and events") {
+        const std::string dir = fresh_dir("box27");
+        const auto r =
+            run_demlab("reference " + source_path("tests/data/many/box27.toml") + " -o " + dir);
+        INFO(r.output);
+        REQUIRE(r.status == 0);
+        for (const char* f : {"trajectory.csv", "events.csv", "energy.csv", "summary.json"})
+            CHECK(fs::exists(fs::path(dir) / f));
+        const auto j = nlohmann::json::parse(demlab::test::slurp(dir + "/summary.json"));
+        CHECK(j["bodies"] == 27);
+        CHECK(j["contacts"].size() > 100);
+        CHECK(j["contact_statistics"]["count"].get<long>() +
+                  j["contact_statistics"]["open_at_end"].get<long>() ==
+              static_cast<long>(j["contacts"].size()));
+        CHECK(demlab::test::slurp(dir + "/energy.csv")
+                  .rfind("t,kinetic,gravity,elastic,dissipated,contacts\n", 0) == 0);
+        CHECK(check_output(dir) == 0);
+        fs::remove_all(dir);
+    }
+    SECTION("80 bodies: contact statistics, no trajectory") {
+        const std::string dir = fresh_dir("gas80");
+        const auto r =
+            run_demlab("reference " + source_path("tests/data/many/small_gas.toml") + " -o " + dir);
+        INFO(r.output);
+        REQUIRE(r.status == 0);
+        CHECK_FALSE(fs::exists(fs::path(dir) / "trajectory.csv"));
+        const auto j = nlohmann::json::parse(demlab::test::slurp(dir + "/summary.json"));
+        CHECK(j["bodies"] == 80);
+        CHECK_FALSE(j.contains("contacts"));
+        CHECK(j["contact_statistics"]["count"].get<long>() > 10);
+        CHECK(check_output(dir) == 0);
+        fs::remove_all(dir);
+    }
+}
+
+TEST_CASE("demlab reference refuses on a many-body scene what it cannot do and names the flag") {
+    const std::string gas = source_path("tests/data/many/small_gas.toml");
+    const std::string dir = fresh_dir("bad");
+    struct Case {
+        std::string args, want;
+    };
+    for (const Case& c :
+         {Case{"--method bdf", "--method bdf"}, Case{"--verify", "--verify"},
+          Case{"--max-events 20", "--max-events"}, Case{"--max-events 0", "--max-events"},
+          Case{"--skin -1", "--skin"}, Case{"--rtol 1e-9", "--rtol"}}) {
+        const auto r = run_demlab("reference " + gas + " -o " + dir + " " + c.args);
+        INFO(c.args << ": " << r.output);
+        CHECK(r.status == 2);
+        CHECK(r.output.find(c.want) != std::string::npos);
+        CHECK_FALSE(fs::exists(fs::path(dir) / "summary.json"));
+    }
+    const auto f = run_demlab(
+        "reference " + source_path("tests/data/many/small_gas_friction.toml") + " -o " + dir);
+    INFO(f.output);
+    CHECK(f.status == 2);
+    CHECK(f.output.find("'mu'") != std::string::npos);
+}
