@@ -19,8 +19,9 @@ namespace demlab::reference {
 
 Result solve(const Scene& scene, const Options& opt, Report* report) {
     if (scene.detected)
-        throw InputError(fmt::format("{}: a many-body scene ([[fill]], contacts by detection) has "
-                                     "no event-driven reference yet; `demlab run` runs it",
+        throw InputError(fmt::format("{}: a many-body scene ([[fill]], contacts by detection) is "
+                                     "solved by `demlab reference` (reference::solve_many, "
+                                     "docs/many-reference.md), not by this few-body solve",
                                      scene.source));
     if (scene.frictional())
         throw InputError(fmt::format("{}: key 'mu': the event-driven reference of a scene has no "
