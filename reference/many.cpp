@@ -116,6 +116,7 @@ private:
     void positions(double T);
     double window(double T, double t_next);
     void sample(double t);
+    void check_travel(int i, double T, double t1) const;
 
     const Scene& scene_;
     ManyOptions opt_;
@@ -159,12 +160,43 @@ void ManyRun::positions(double T) {
         v_[i] = detail::flight_v(va_[i], ga_[i], dt);
         if (!scene_.box) continue;
         for (int k = 0; k < scene_.dimension; ++k) {
-            if (!scene_.box->periodic[k]) continue;
+            if (!scene_.box->periodic[k]) {
+                const double lo = scene_.box->min[k], hi = scene_.box->max[k];
+                if (!(x_[i][k] >= lo && x_[i][k] <= hi))
+                    throw NumericalError(
+                        NumericalKind::left_domain,
+                        fmt::format("at t = {:.9g} s body {} left the box through its {} {} face "
+                                    "({} = {:.9g} m, the box spans [{:.9g}, {:.9g}] m; no wall "
+                                    "holds it in)",
+                                    T, scene_.bodies[i].id, "xyz"[k], x_[i][k] < lo ? "min" : "max",
+                                    "xyz"[k], x_[i][k], lo, hi));
+                continue;
+            }
             const double lo = scene_.box->min[k], L = scene_.box->max[k] - lo;
             const double m = std::floor((x_[i][k] - lo) / L);
             if (m != 0) x_[i][k] -= m * L, xa_[i][k] -= m * L;
         }
     }
+}
+
+// A safety net under the window's energy bound: a body of a cluster that
+// ended the window more than skin / 2 from where it started may have met a
+// body the window did not watch.
+void ManyRun::check_travel(int i, double T, double t1) const {
+    Vec3 d = xa_[i] - x_[i];
+    if (scene_.box)
+        for (int k = 0; k < scene_.dimension; ++k)
+            if (scene_.box->periodic[k]) {
+                const double L = scene_.box->max[k] - scene_.box->min[k];
+                d[k] -= L * std::round(d[k] / L);
+            }
+    if (!(d.norm() <= 0.5 * skin_))
+        throw NumericalError(
+            NumericalKind::energy_growth,
+            fmt::format("at t = {:.9g} s body {} moved {:.6g} m in the window from t = {:.9g} s, "
+                        "more than half the skin {:.6g} m: the window's energy bound did not "
+                        "hold (energy gained in a contact?)",
+                        t1, scene_.bodies[i].id, d.norm(), T, skin_));
 }
 
 void ManyRun::sample(double t) {
@@ -321,6 +353,7 @@ double ManyRun::window(double T, double t_next) {
             ta_[i] = t1;
             xa_[i] = cl.position(static_cast<int>(q));
             va_[i] = cl.velocity(static_cast<int>(q));
+            check_travel(i, T, t1);
         }
         for (const ClusterPair& p : pairs[k])
             if (p.open) open_.erase(p.open->key);

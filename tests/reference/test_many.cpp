@@ -281,3 +281,24 @@ TEST_CASE("many-body reference: friction and a budget it would exceed are refuse
         }
     }
 }
+
+TEST_CASE("many-body reference: a body leaving a closed box is a numerical failure naming it",
+          "[many]") {
+    const double m = 2500 * 4.0 / 3 * M_PI * 1e-9;
+    Scene s = SceneBuilder("leave")
+                  .end_time(0.02)
+                  .sample_dt(0.005)
+                  .body("a", m, 1e-3, Vec3(5e-3, 5e-3, 5e-3), Vec3(1, 0, 0))
+                  .body("b", m, 1e-3, Vec3(2e-3, 2e-3, 2e-3), Vec3(0, 0, 0))
+                  .build();
+    s.detected = true;
+    s.box = Box{Vec3::Zero(), Vec3::Constant(1e-2), {false, false, false}};
+    s.rules.push_back(body_rule(Hertz{.k = 8.2e5}));
+    try {
+        solve_many(s);
+        FAIL("no error");
+    } catch (const NumericalError& e) {
+        CHECK(e.kind() == NumericalKind::left_domain);
+        CHECK_THAT(e.what(), Catch::Contains("body a left the box through its x max face"));
+    }
+}
