@@ -238,7 +238,9 @@ def demlab_side(exe, d, lay, dt, total_steps, repeat, mu):
            "steps": total_steps, "dt": dt, "repeats": 0}
     psps = []
     for k in range(repeat):
-        cmd = [exe, "run", scene, "--method", "verlet", "--dt", repr(dt), "--threads", "1",
+        # the code runs inside its folder: a relative --demlab path is the caller's
+        cmd = [os.path.abspath(exe), "run", scene, "--method", "verlet", "--dt", repr(dt),
+               "--threads", "1",
                "--trajectory", "none", "-o", os.path.join(d, "demlab")]
         rc, out, rss, _ = run(cmd, d, "demlab-%d.out" % k)
         if rc != 0:
