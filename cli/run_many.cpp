@@ -15,9 +15,9 @@
 #include "common/output.hpp"
 #include "common/output_folder.hpp"
 #include "common/result_json.hpp"
-#include "common/scene_builder.hpp"
 #include "common/vtk.hpp"
 #include "dem/granular.hpp"
+#include "reference/many.hpp"
 #include "reference/solver.hpp"
 
 #include <fmt/format.h>
@@ -39,37 +39,19 @@ nlohmann::json spread_json(const dem::Spread& s) {
             {"max", json_number(s.max)}};
 }
 
-// A rule's target restitution, calibrated once on a unit pair: for the law
-// tsuji the restitution depends on the damping alone (not on the pair's mass,
-// stiffness or impact speed), which is why the reader allows a target on
-// detected rules for it only.
+// A rule's target restitution, calibrated once on a unit pair
+// (reference::calibrate_rules), with what was calibrated for summary.json.
 Scene calibrated_rules(const Scene& scene, nlohmann::json& record) {
     record = nlohmann::json::array();
-    Scene s = scene;
-    for (ContactRule& rule : s.rules) {
-        if (!rule.target_restitution) continue;
-        const double e = *rule.target_restitution;
-        const double speed = rule.calibration_speed.value_or(1.0);
-        Scene pair = SceneBuilder("rule-calibration")
-                         .end_time(1.0)
-                         .sample_dt(1.0)
-                         .body("a", 1.0, 1.0, Vec3(0, 2.5, 0), Vec3(0, -speed / 2, 0))
-                         .body("b", 1.0, 1.0, Vec3(0, 0, 0), Vec3(0, speed / 2, 0))
-                         .contact("a", "b", rule.law)
-                         .target(e, speed)
-                         .build();
-        std::vector<reference::Calibration> cals;
-        const Scene done = reference::calibrate(pair, reference::Options{}, &cals);
-        rule.law = done.contacts.front().law;
-        rule.target_restitution.reset();
-        for (const auto& c : cals)
-            record.push_back({{"rule", rule.where},
-                              {"value", c.damping},
-                              {"target_restitution", c.target_restitution},
-                              {"achieved_restitution", c.achieved_restitution},
-                              {"impact_speed", c.impact_speed},
-                              {"source", "calibrated by the reference solver on one pair"}});
-    }
+    std::vector<reference::RuleCalibration> cals;
+    Scene s = reference::calibrate_rules(scene, reference::Options{}, &cals);
+    for (const auto& [rule, c] : cals)
+        record.push_back({{"rule", rule},
+                          {"value", c.damping},
+                          {"target_restitution", c.target_restitution},
+                          {"achieved_restitution", c.achieved_restitution},
+                          {"impact_speed", c.impact_speed},
+                          {"source", "calibrated by the reference solver on one pair"}});
     return s;
 }
 

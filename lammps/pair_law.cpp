@@ -3,7 +3,7 @@
 
 #include "common/errors.hpp"
 #include "common/law_registry.hpp"
-#include "common/scene_builder.hpp"
+#include "reference/many.hpp"
 #include "reference/solver.hpp"
 
 #include <fmt/format.h>
@@ -47,21 +47,13 @@ std::string keywords(const LawInfo& info) {
 }
 
 // The damping for restitution e at impact speed v, as `demlab run` finds it
-// for a detected rule (cli/run_many.cpp): the reference solver's
-// calibration on a pair of unit spheres.
+// for a detected rule (reference::calibrate_unit_pair).
 Law calibrated(const Law& law, double e, double speed, double& achieved) {
-    Scene pair = SceneBuilder("pair_coeff-calibration")
-                     .end_time(1.0)
-                     .sample_dt(1.0)
-                     .body("a", 1.0, 1.0, Vec3(0, 2.5, 0), Vec3(0, -speed / 2, 0))
-                     .body("b", 1.0, 1.0, Vec3(0, 0, 0), Vec3(0, speed / 2, 0))
-                     .contact("a", "b", law)
-                     .target(e, speed)
-                     .build();
-    std::vector<reference::Calibration> cals;
-    const Scene done = reference::calibrate(pair, reference::Options{}, &cals);
-    achieved = cals.empty() ? e : cals.front().achieved_restitution;
-    return done.contacts.front().law;
+    reference::Calibration c;
+    c.achieved_restitution = e;
+    const Law out = reference::calibrate_unit_pair(law, e, speed, reference::Options{}, &c);
+    achieved = c.achieved_restitution;
+    return out;
 }
 
 } // namespace

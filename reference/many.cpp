@@ -23,21 +23,32 @@
 
 namespace demlab::reference {
 
-Scene calibrate_rules(const Scene& scene, const Options& opt) {
+Law calibrate_unit_pair(const Law& law, double e, double speed, const Options& opt,
+                        Calibration* out) {
+    const Scene pair = SceneBuilder("unit-pair-calibration")
+                           .end_time(1.0)
+                           .sample_dt(1.0)
+                           .body("a", 1.0, 1.0, Vec3(0, 2.5, 0), Vec3(0, -speed / 2, 0))
+                           .body("b", 1.0, 1.0, Vec3(0, 0, 0), Vec3(0, speed / 2, 0))
+                           .contact("a", "b", law)
+                           .target(e, speed)
+                           .build();
+    std::vector<Calibration> cals;
+    const Scene done = calibrate(pair, opt, &cals);
+    if (out && !cals.empty()) *out = cals.front();
+    return done.contacts.front().law;
+}
+
+Scene calibrate_rules(const Scene& scene, const Options& opt,
+                      std::vector<RuleCalibration>* record) {
     Scene s = scene;
     for (ContactRule& rule : s.rules) {
         if (!rule.target_restitution) continue;
-        const double speed = rule.calibration_speed.value_or(1.0);
-        Scene pair = SceneBuilder("rule-calibration")
-                         .end_time(1.0)
-                         .sample_dt(1.0)
-                         .body("a", 1.0, 1.0, Vec3(0, 2.5, 0), Vec3(0, -speed / 2, 0))
-                         .body("b", 1.0, 1.0, Vec3(0, 0, 0), Vec3(0, speed / 2, 0))
-                         .contact("a", "b", rule.law)
-                         .target(*rule.target_restitution, speed)
-                         .build();
-        rule.law = calibrate(pair, opt).contacts.front().law;
+        Calibration c;
+        rule.law = calibrate_unit_pair(rule.law, *rule.target_restitution,
+                                       rule.calibration_speed.value_or(1.0), opt, &c);
         rule.target_restitution.reset();
+        if (record) record->push_back({rule.where, c});
     }
     return s;
 }

@@ -62,9 +62,26 @@ struct ManyReport {
 /// NumericalError (time, bodies) on a CVODE failure.
 Result solve_many(const Scene& scene, const ManyOptions& opt, ManyReport* report);
 
+/// `law` with its damping calibrated to restitution e at impact speed
+/// `speed` on a head-on pair of unit spheres: how a detected rule's target
+/// and LAMMPS's `pair_coeff ... restitution` get their damping (for tsuji,
+/// the only law they allow it for, the restitution depends on the damping
+/// alone). What was found goes to `out` when given.
+Law calibrate_unit_pair(const Law& law, double e, double speed, const Options& opt,
+                        Calibration* out = nullptr);
+
+/// One rule's calibration (ContactRule::where names the rule).
+struct RuleCalibration {
+    std::string rule;
+    Calibration calibration;
+};
+
 /// The scene with every rule's target restitution turned into its damping,
 /// calibrated on one unit pair (tsuji, whose restitution depends on the
-/// damping alone, is the only law the reader allows targets for on rules).
-Scene calibrate_rules(const Scene& scene, const Options& opt);
+/// damping alone, is the only law the reader allows targets for on rules);
+/// what was calibrated goes to `record` when given. Both the many-body
+/// engine's run and the many-body reference calibrate through this.
+Scene calibrate_rules(const Scene& scene, const Options& opt,
+                      std::vector<RuleCalibration>* record = nullptr);
 
 } // namespace demlab::reference
