@@ -220,7 +220,8 @@ void ManyRun::sample(double t) {
         e.gravity -= b.mass * scene_.gravity.dot(x_[i]);
     }
     for (const auto& [key, c] : open_) {
-        e.elastic += std::visit([&](const auto& l) { return l.energy(c.x0); }, law_of(key));
+        const double x0 = c.x0; // clang 14 lambdas cannot capture structured bindings
+        e.elastic += std::visit([x0](const auto& l) { return l.energy(x0); }, law_of(key));
         ++e.contacts;
     }
     const double total = e.kinetic + e.gravity + e.elastic;
@@ -267,8 +268,10 @@ double ManyRun::window(double T, double t_next) {
         M[r] += b.mass;
         mmin[r] = std::min(mmin[r], b.mass);
     }
-    for (const auto& [key, c] : open_)
-        E[uf.find(key.a)] += std::visit([&](const auto& l) { return l.energy(c.x0); }, law_of(key));
+    for (const auto& [key, c] : open_) {
+        const double x0 = c.x0; // clang 14 lambdas cannot capture structured bindings
+        E[uf.find(key.a)] += std::visit([x0](const auto& l) { return l.energy(x0); }, law_of(key));
+    }
     double span = std::numeric_limits<double>::infinity();
     for (int r = 0; r < n_; ++r) {
         if (!(M[r] > 0)) continue;

@@ -8,12 +8,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 
 namespace demlab::reference::detail {
 
 namespace {
-constexpr double eps = std::numeric_limits<double>::epsilon();
 
 // The sub-scene of a cluster: its bodies (scene ids, state at t0), every
 // wall of the scene (so that wall indices stay the scene's), one declared
