@@ -108,6 +108,7 @@ def main():
     ap.add_argument("-o", "--output", default=os.path.join(ROOT, "out", "lammps-bed"))
     a = ap.parse_args()
     a.demlab, a.lammps = os.path.abspath(a.demlab), os.path.abspath(a.lammps)
+    a.output = os.path.abspath(a.output)  # the codes run inside its folders
     os.makedirs(a.output, exist_ok=True)
     dt = bed.time_step()
     rows = []
