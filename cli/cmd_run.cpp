@@ -32,6 +32,7 @@
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace demlab::cli {
@@ -180,13 +181,13 @@ void resume_run(const Args& a, int threads) {
         throw InputError(fmt::format("{}: the scene file has changed since {}/checkpoint.bin was "
                                      "written; a run continues only from the scene it started",
                                      ck.args.scene_path, a.resume));
-    const Scene scene = read_scene(ck.args.scene_path, ck.args.max_memory);
+    Scene scene = read_scene(ck.args.scene_path, ck.args.max_memory);
     if (threads > 0) ck.args.threads = threads;
-    run_many_scene(ck.args, scene, &ck);
+    run_many_scene(ck.args, std::move(scene), &ck);
 }
 
 void run(const Args& a) {
-    const Scene scene0 = read_scene(a.scene, a.budget.memory_bytes());
+    Scene scene0 = read_scene(a.scene, a.budget.memory_bytes());
     if (a.checkpoint_every != 0 && !scene0.detected)
         throw InputError(fmt::format("--checkpoint-every: only many-body scenes ([[fill]]) "
                                      "checkpoint, so far; {} declares its pairs",
@@ -212,7 +213,7 @@ void run(const Args& a) {
         run_many_scene({a.method, a.dir, a.dt, a.sample, a.skin, a.threads, a.vtk, a.trajectory,
                         a.budget.steps(), a.budget.memory_bytes(), o, a.checkpoint_every,
                         std::filesystem::absolute(a.scene).string(), a.sort_every},
-                       scene0);
+                       std::move(scene0));
         return;
     }
     if (a.threads != 1)

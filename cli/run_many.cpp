@@ -29,6 +29,7 @@
 #include <iterator>
 #include <memory>
 #include <optional>
+#include <utility>
 
 namespace demlab::cli {
 namespace {
@@ -41,10 +42,10 @@ nlohmann::json spread_json(const dem::Spread& s) {
 
 // A rule's target restitution, calibrated once on a unit pair
 // (reference::calibrate_rules), with what was calibrated for summary.json.
-Scene calibrated_rules(const Scene& scene, nlohmann::json& record) {
+Scene calibrated_rules(Scene scene, nlohmann::json& record) {
     record = nlohmann::json::array();
     std::vector<reference::RuleCalibration> cals;
-    Scene s = reference::calibrate_rules(scene, reference::Options{}, &cals);
+    Scene s = reference::calibrate_rules(std::move(scene), reference::Options{}, &cals);
     for (const auto& [rule, c] : cals)
         record.push_back({{"rule", rule},
                           {"value", c.damping},
@@ -71,7 +72,7 @@ std::vector<Event> events_of(const std::vector<Episode>& eps) {
 
 } // namespace
 
-void run_many_scene(const ManyArgs& a, const Scene& scene0, const RunCheckpoint* resume) {
+void run_many_scene(const ManyArgs& a, Scene scene0, const RunCheckpoint* resume) {
     const bool small = scene0.bodies.size() <= 64;
     const bool want_csv = a.trajectory == "csv" || (a.trajectory == "auto" && small);
     dem::ManyOptions opt;
@@ -95,7 +96,8 @@ void run_many_scene(const ManyArgs& a, const Scene& scene0, const RunCheckpoint*
     if (const std::string why = dem::friction_refusal(scene0, a.method); !why.empty())
         throw InputError(why);
     nlohmann::json calibration;
-    const Scene scene = calibrated_rules(scene0, calibration);
+    // the scene moves into its calibrated copy: one list of bodies, not two
+    const Scene scene = calibrated_rules(std::move(scene0), calibration);
     const std::string dir = a.dir.empty() ? "out/" + scene.name + "-run-" + a.method : a.dir;
     check_output_folder(dir, "-o");
 

@@ -35,7 +35,7 @@ struct RunCheckpoint {
 
 /// Runs a many-body scene; with `resume`, continues the run it was saved
 /// from in a.dir.
-void run_many_scene(const ManyArgs& a, const Scene& scene, const RunCheckpoint* resume = nullptr);
+void run_many_scene(const ManyArgs& a, Scene scene, const RunCheckpoint* resume = nullptr);
 
 std::string encode_checkpoint(const RunCheckpoint& c);
 /// The checkpoint in DIR/checkpoint.bin; InputError naming the file.

@@ -39,9 +39,7 @@ Law calibrate_unit_pair(const Law& law, double e, double speed, const Options& o
     return done.contacts.front().law;
 }
 
-Scene calibrate_rules(const Scene& scene, const Options& opt,
-                      std::vector<RuleCalibration>* record) {
-    Scene s = scene;
+Scene calibrate_rules(Scene s, const Options& opt, std::vector<RuleCalibration>* record) {
     for (ContactRule& rule : s.rules) {
         if (!rule.target_restitution) continue;
         Calibration c;

@@ -81,7 +81,7 @@ struct RuleCalibration {
 /// damping alone, is the only law the reader allows targets for on rules);
 /// what was calibrated goes to `record` when given. Both the many-body
 /// engine's run and the many-body reference calibrate through this.
-Scene calibrate_rules(const Scene& scene, const Options& opt,
+Scene calibrate_rules(Scene scene, const Options& opt,
                       std::vector<RuleCalibration>* record = nullptr);
 
 } // namespace demlab::reference
