@@ -99,6 +99,21 @@ struct CurveState {
 };
 CurveState curve_state(const Curve& c, double t);
 CurveState curve_state(const Curve& c, std::size_t seg, double t);
+/// The same with the samples' accelerations given by acc(i) (a lookup that
+/// stores them instead of evaluating the law at both ends).
+template <class Acc>
+CurveState curve_state(const Curve& c, std::size_t i, double t, Acc&& acc) {
+    if (t <= 0) return {t, 1.0};
+    if (t >= c.t.back()) return {c.x.back() + c.v.back() * (t - c.t.back()), c.v.back()};
+    const double h = c.t[i + 1] - c.t[i];
+    const double s = (t - c.t[i]) / h;
+    const double s2 = s * s, s3 = s2 * s;
+    const double h00 = 2 * s3 - 3 * s2 + 1, h10 = s3 - 2 * s2 + s;
+    const double h01 = -2 * s3 + 3 * s2, h11 = s3 - s2;
+    const double a0 = acc(i), a1 = acc(i + 1);
+    return {h00 * c.x[i] + h * (h10 * c.v[i] + h11 * c.v[i + 1]) + h01 * c.x[i + 1],
+            h00 * c.v[i] + h * (h10 * a0 + h11 * a1) + h01 * c.v[i + 1]};
+}
 /// Index i of the sample interval [t[i], t[i+1]] holding t (clamped).
 std::size_t curve_segment(const Curve& c, double t);
 

@@ -16,17 +16,7 @@ CurveLookup::CurveLookup(std::shared_ptr<const table::Curve> curve, double k_ove
 }
 
 table::CurveState CurveLookup::state(std::size_t i, double t) const {
-    const table::Curve& c = *c_;
-    if (t <= 0) return {t, 1.0};
-    if (t >= c.t.back()) return {c.x.back() + c.v.back() * (t - c.t.back()), c.v.back()};
-    const double h = c.t[i + 1] - c.t[i];
-    const double s = (t - c.t[i]) / h;
-    const double s2 = s * s, s3 = s2 * s;
-    const double h00 = 2 * s3 - 3 * s2 + 1, h10 = s3 - 2 * s2 + s;
-    const double h01 = -2 * s3 + 3 * s2, h11 = s3 - s2;
-    const double a0 = acc_[i], a1 = acc_[i + 1];
-    return {h00 * c.x[i] + h * (h10 * c.v[i] + h11 * c.v[i + 1]) + h01 * c.x[i + 1],
-            h00 * c.v[i] + h * (h10 * a0 + h11 * a1) + h01 * c.v[i + 1]};
+    return table::curve_state(*c_, i, t, [this](std::size_t k) { return acc_[k]; });
 }
 
 double CurveLookup::time_at_phase(double ph) const {
