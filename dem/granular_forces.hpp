@@ -86,7 +86,8 @@ template <class Key>
 [[gnu::noinline, gnu::cold]] void opens(PairSet<Key>& S, std::size_t k, TrackLog& log,
                                         const OpenEpisode& ep) {
     S.episode[k] = opening;
-    log.opened.push_back({k, ep, {}});
+    log.opened.push_back({k, ep});
+    if (S.springs) log.springs.emplace_back();
 }
 
 // A touching evaluation of pair k: opens its episode (onset interpolated

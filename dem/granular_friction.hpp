@@ -65,8 +65,8 @@ tangential(const EvalContext& e, PairSet<Key>& S, std::size_t k, TrackLog& log, 
         }
         s.x += e.dt * d[0], s.y += e.dt * d[1], s.z += e.dt * d[2];
     } else { // opened by this evaluation: the displacement since the onset
-        Opened& op = log.opened.back();
-        sp = &op.spring;
+        const Opened& op = log.opened.back();
+        sp = &log.springs.back();
         const double since = e.t - op.ep.onset;
         *sp = {since * d[0], since * d[1], since * d[2]};
     }

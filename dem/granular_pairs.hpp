@@ -17,6 +17,7 @@
 #pragma once
 #include "dem/neighbour.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -49,19 +50,31 @@ struct Spring {
     double x = 0, y = 0, z = 0;
 };
 
-/// An episode opened by an evaluation, waiting for `commit` (with its
-/// spring, in a frictional run).
+/// An episode opened by an evaluation, waiting for `commit`.
 struct Opened {
     std::size_t pair = 0;
     OpenEpisode ep;
-    Spring spring;
 };
 
-/// What one thread's evaluations of one pair kind report.
+/// What one thread's evaluations of one pair kind report. A frictional
+/// run's opened episodes have their springs in `springs` (same index); a
+/// frictionless run's log carries none.
 struct TrackLog {
     std::vector<Ended> ended;
     std::vector<Opened> opened;
+    std::vector<Spring> springs;
 };
+
+/// A log vector cleared after its step; its memory returned when it is
+/// much larger than the step needed (a lattice collapsing opens a third of
+/// its pairs in one step, which no later step comes near).
+template <class T>
+void clear_log(std::vector<T>& v, std::size_t used) {
+    if (v.capacity() > 4096 && v.capacity() > 8 * used)
+        std::vector<T>().swap(v);
+    else
+        v.clear();
+}
 
 inline std::uint64_t sort_key(const Candidate& c) {
     return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(c.i)) << 32) |
@@ -121,7 +134,13 @@ struct PairSet {
     void commit(TrackLog& log) {
         for (const Ended& x : log.ended)
             free_slots.push_back(x.slot);
-        for (const Opened& op : log.opened) {
+        const std::size_t n = log.opened.size();
+        if (n > free_slots.size()) { // grow by a quarter, not double: the pool is most of the state
+            const std::size_t need = pool.size() + n - free_slots.size();
+            if (need > pool.capacity()) pool.reserve(std::max(need, pool.capacity() / 4 * 5));
+        }
+        for (std::size_t q = 0; q < n; ++q) {
+            const Opened& op = log.opened[q];
             std::int32_t s;
             if (!free_slots.empty()) {
                 s = free_slots.back();
@@ -133,11 +152,12 @@ struct PairSet {
             pool[static_cast<std::size_t>(s)] = op.ep;
             if (springs) {
                 spring.resize(pool.size());
-                spring[static_cast<std::size_t>(s)] = op.spring;
+                spring[static_cast<std::size_t>(s)] = log.springs[q];
             }
             episode[op.pair] = s;
         }
-        log.opened.clear();
+        clear_log(log.opened, n);
+        clear_log(log.springs, n);
     }
 
     std::size_t bytes() const {

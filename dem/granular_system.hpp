@@ -196,7 +196,7 @@ struct ManySystem {
                 C.pairs.commit(log);
             else
                 C.walls.commit(log);
-            log.ended.clear();
+            clear_log(log.ended, log.ended.size());
         }
     }
 
