@@ -97,7 +97,8 @@ void run_many_scene(const ManyArgs& a, Scene scene0, const RunCheckpoint* resume
         throw InputError(why);
     nlohmann::json calibration;
     // the scene moves into its calibrated copy: one list of bodies, not two
-    const Scene scene = calibrated_rules(std::move(scene0), calibration);
+    Scene scene = calibrated_rules(std::move(scene0), calibration);
+    const std::size_t nbodies = scene.bodies.size();
     const std::string dir = a.dir.empty() ? "out/" + scene.name + "-run-" + a.method : a.dir;
     check_output_folder(dir, "-o");
 
@@ -167,14 +168,17 @@ void run_many_scene(const ManyArgs& a, Scene scene0, const RunCheckpoint* resume
         opt.resume = &resume->engine;
         opt.resume_source = path("checkpoint.bin");
     }
-    dem::ManyResult m = dem::run_many(scene, opt, sink);
+    // above 64 bodies nothing after the run needs the body list: the engine
+    // frees it once it has its own arrays
+    dem::ManyResult m =
+        small ? dem::run_many(scene, opt, sink) : dem::run_many(std::move(scene), opt, sink);
     Result& r = m.result;
     r.events = events_of(r.episodes);
 
     nlohmann::json summary = summary_json(scene, r);
     if (!small) summary.erase("contacts");
     summary["command"] = "run";
-    summary["bodies"] = scene.bodies.size();
+    summary["bodies"] = nbodies;
     const dem::SchemeInfo& info = *dem::find_scheme(a.method);
     summary["scheme"] = {{"method", a.method},
                          {"description", info.description},
@@ -199,7 +203,7 @@ void run_many_scene(const ManyArgs& a, Scene scene0, const RunCheckpoint* resume
     cost["neighbour_s"] = m.neighbour_s;
     cost["threads"] = m.threads;
     cost["bytes_per_body"] =
-        scene.bodies.empty() ? 0.0 : static_cast<double>(m.bytes) / scene.bodies.size();
+        nbodies == 0 ? 0.0 : static_cast<double>(m.bytes) / static_cast<double>(nbodies);
     const auto& st = m.statistics;
     summary["contact_statistics"] = {{"count", st.episodes},
                                      {"open_at_end", st.open},
@@ -219,7 +223,7 @@ void run_many_scene(const ManyArgs& a, Scene scene0, const RunCheckpoint* resume
     }
     fmt::print("{} with {} (dt = {:g} s): {} bodies, {} steps, {} completed contact episodes, "
                "{:.3g} particle-steps/s on {} thread{}, {} neighbour rebuilds, {:.3g} s -> {}\n",
-               scene.name, a.method, a.dt, scene.bodies.size(), r.cost.steps, st.episodes,
+               scene.name, a.method, a.dt, nbodies, r.cost.steps, st.episodes,
                m.particle_steps_per_s, m.threads, m.threads == 1 ? "" : "s", m.rebuilds,
                r.cost.wall_s, dir);
 }

@@ -119,7 +119,7 @@ ManyResult run_typed(const Scene& scene, const ManyOptions& opt, const SampleSin
 
 } // namespace
 
-std::string bodies_in_contact(const Scene& scene, const Bodies& B, const ContactLayer& C,
+std::string bodies_in_contact(const BodyNames& names, const Bodies& B, const ContactLayer& C,
                               std::size_t most) {
     std::vector<std::int32_t> ids;
     for (std::size_t k = 0; k < C.pairs.size(); ++k)
@@ -133,7 +133,7 @@ std::string bodies_in_contact(const Scene& scene, const Bodies& B, const Contact
     if (ids.empty()) return "none";
     std::string s;
     for (std::size_t k = 0; k < std::min(most, ids.size()); ++k)
-        s += (k ? ", " : "") + scene.bodies[static_cast<std::size_t>(ids[k])].id;
+        s += (k ? ", " : "") + names[static_cast<std::size_t>(ids[k])];
     if (ids.size() > most) s += fmt::format(" and {} more", ids.size() - most);
     return s;
 }
@@ -203,6 +203,12 @@ ManyResult run_many(const Scene& scene, const ManyOptions& opt, const SampleSink
                             : run_typed<W, false, false>(scene, opt, sink, rt, coef, n);
         },
         law);
+}
+
+ManyResult run_many(Scene&& scene, const ManyOptions& opt, const SampleSink& sink) {
+    ManyOptions own = opt;
+    own.release_bodies = &scene.bodies;
+    return run_many(static_cast<const Scene&>(scene), own, sink);
 }
 
 } // namespace demlab::dem

@@ -57,6 +57,9 @@ struct ManyOptions {
     std::function<void(long step, const std::string& state)> checkpoint;
     const std::string* resume = nullptr;
     std::string resume_source;
+    // Set by run_many(Scene&&), not by callers: the scene's body list, freed
+    // once the engine has the bodies in its own arrays.
+    std::vector<Body>* release_bodies = nullptr;
 };
 
 /// Energies at a sample (J). dissipated = E(0) - E(t): the work of the
@@ -111,5 +114,10 @@ std::string friction_refusal(const Scene& scene, const std::string& method);
 /// named) when a body leaves a closed box, a state turns non-finite or the
 /// energy grows past what the scene can supply.
 ManyResult run_many(const Scene& scene, const ManyOptions& opt, const SampleSink& sink = {});
+/// As run_many, for a scene the caller gives up: its body list is freed as
+/// soon as the engine holds the bodies (at 10^5 bodies about 13 MB, an
+/// eighth of the run's peak), and `scene.bodies` is empty afterwards; the
+/// rest of the scene stays.
+ManyResult run_many(Scene&& scene, const ManyOptions& opt, const SampleSink& sink = {});
 
 } // namespace demlab::dem

@@ -140,7 +140,7 @@ private:
 
 /// The scene ids of the bodies in contact at the last tracked state (for a
 /// Newton failure's message), at most `most` of them.
-std::string bodies_in_contact(const Scene& scene, const Bodies& B, const ContactLayer& C,
+std::string bodies_in_contact(const BodyNames& names, const Bodies& B, const ContactLayer& C,
                               std::size_t most = 8);
 
 /// The generic schemes' loop over a prepared run.
@@ -203,7 +203,7 @@ ManyResult run_generic(ManyRun<W, ForceEnd, Periodic>& run, St& stepper) {
                             "needed <= {:.3g} m/s (newton_tol = {:g}); bodies in contact at the "
                             "step's start: {}",
                             run.opt.method, n, t, dt, f.iterations, f.update, f.tolerance,
-                            run.opt.newton_tol, bodies_in_contact(run.scene, B, run.C)));
+                            run.opt.newton_tol, bodies_in_contact(run.names, B, run.C)));
         }
         v2max = 0;
         DEMLAB_OMP(parallel for num_threads(T) if (T > 1) schedule(static) reduction(max : v2max))

@@ -83,8 +83,8 @@ public:
     ManyRun(const Scene& sc, const ManyOptions& o, const SampleSink& sk, const RuleTables& rules,
             long steps)
         : scene(sc), opt(o), sink(sk), rt(rules), nsteps(steps), dt(o.dt),
-          clock0(std::chrono::steady_clock::now()), B(arrange_bodies(sc)), skin(skin_of(sc, o)),
-          search(granular_detail::search_settings(sc, o)) {
+          clock0(std::chrono::steady_clock::now()), B(arrange_bodies(sc)), names(sc.bodies),
+          skin(skin_of(sc, o)), search(granular_detail::search_settings(sc, o)) {
         out.threads = have_openmp ? opt.threads : 1;
         for (int r : rt.body_rules)
             sys.laws.push_back(many_law(std::get<W>(scene.rules[static_cast<std::size_t>(r)].law)));
@@ -132,7 +132,7 @@ public:
     /// permutation, for the state a loop keeps per body).
     bool rebuild(double t) {
         const auto c0 = std::chrono::steady_clock::now();
-        wrap_and_check(scene, B, t, true);
+        wrap_and_check(scene, names, B, t, true);
         bool sorted = false;
         if (opt.reorder_every > 0 && t - sorted_t >= static_cast<double>(opt.reorder_every) * dt) {
             order = reorder_bodies(scene, B, C);
@@ -173,6 +173,14 @@ public:
         while (next < times.size() && sample_step(next) == 0)
             ++next;
         emit(0, 0.0);
+        release_scene_bodies();
+    }
+
+    /// Once the engine's arrays hold the bodies (after start() or load()):
+    /// the scene's body list freed when its owner asked for it
+    /// (ManyOptions::release_bodies); only the ids stay, in `names`.
+    void release_scene_bodies() {
+        if (opt.release_bodies) std::vector<Body>().swap(*opt.release_bodies);
     }
 
     /// After step n (the tracks at its end drained): a sample if one is due.
@@ -181,7 +189,8 @@ public:
         if (next < times.size() && sample_step(next) == n) {
             while (next < times.size() && sample_step(next) == n)
                 ++next;
-            wrap_and_check(scene, B, t, false); // the sample's state is finite and in the box
+            wrap_and_check(scene, names, B, t,
+                           false); // the sample's state is finite and in the box
             emit(n, t);
         }
     }
@@ -226,7 +235,7 @@ public:
                                                    : 0;
         out.bytes = static_cast<std::size_t>(B.n) * (15 * sizeof(double) + sizeof(std::int32_t) +
                                                      sizeof(int) + 3 * sizeof(double)) +
-                    C.bytes() + search.bytes();
+                    C.bytes() + search.bytes() + names.bytes();
         return std::move(out);
     }
 
@@ -239,6 +248,7 @@ public:
     const std::chrono::steady_clock::time_point clock0;
     ManyResult out;
     Bodies B;
+    BodyNames names; // the scene ids, for messages (the scene's list may be freed)
     ManySystem<L, ForceEnd, Periodic, Fric> sys;
     const double skin;
     NeighbourSearch search;

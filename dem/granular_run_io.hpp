@@ -132,6 +132,7 @@ long ManyRun<W, ForceEnd, Periodic, Fric>::load(ByteReader& r) {
     e.b = &B;
     e.vx = B.vx.data(), e.vy = B.vy.data(), e.vz = B.vz.data();
     if constexpr (Fric) e.wx = B.wx.data(), e.wy = B.wy.data(), e.wz = B.wz.data();
+    release_scene_bodies();
     return static_cast<long>(step);
 }
 

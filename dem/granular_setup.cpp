@@ -172,7 +172,7 @@ double wrapped(double p, double lo, double hi) {
     return p >= hi ? lo : p; // rounding of the line above
 }
 
-void wrap_and_check(const Scene& scene, Bodies& B, double t, bool wrap) {
+void wrap_and_check(const Scene& scene, const BodyNames& names, Bodies& B, double t, bool wrap) {
     const Box* box = scene.box ? &*scene.box : nullptr;
     std::vector<double>* pos[3] = {&B.x, &B.y, &B.z};
     const char* axis[3] = {"x", "y", "z"};
@@ -184,7 +184,7 @@ void wrap_and_check(const Scene& scene, Bodies& B, double t, bool wrap) {
                 NumericalKind::blow_up,
                 fmt::format("at t = {:.9g} s the state of body {} is not finite (the step is too "
                             "large for its contacts)",
-                            t, scene.bodies[static_cast<std::size_t>(B.id[u])].id));
+                            t, names[static_cast<std::size_t>(B.id[u])]));
         if (!box) continue;
         for (int a = 0; a < scene.dimension; ++a) {
             double& p = (*pos[a])[u];
@@ -197,7 +197,7 @@ void wrap_and_check(const Scene& scene, Bodies& B, double t, bool wrap) {
                     fmt::format("at t = {:.9g} s body {} left the box through its {} {} face "
                                 "({} = {:.6g} m, the box spans [{:.6g}, {:.6g}] m; no wall holds "
                                 "it in)",
-                                t, scene.bodies[static_cast<std::size_t>(B.id[u])].id, axis[a],
+                                t, names[static_cast<std::size_t>(B.id[u])], axis[a],
                                 p < lo ? "min" : "max", axis[a], p, lo, hi));
             }
         }

@@ -4,6 +4,7 @@
 // the rebuild of the contact set from the neighbour search.
 #pragma once
 #include "common/scene.hpp"
+#include "dem/body_names.hpp"
 #include "dem/granular.hpp"
 #include "dem/granular_system.hpp"
 #include "dem/neighbour.hpp"
@@ -52,7 +53,7 @@ void rebuild_contacts(const Scene& scene, const RuleTables& rules, NeighbourSear
 /// has left a closed axis or its state is not finite; with `wrap`, also
 /// wraps positions into the box on periodic axes (only at a list rebuild:
 /// the list's periodic images refer to the positions it was built from).
-void wrap_and_check(const Scene& scene, Bodies& B, double t, bool wrap);
+void wrap_and_check(const Scene& scene, const BodyNames& names, Bodies& B, double t, bool wrap);
 
 /// p wrapped into [lo, hi) (a periodic axis), for output.
 double wrapped(double p, double lo, double hi);
