@@ -4,13 +4,13 @@
 // events.csv and summary.json (design.md contract) in DIR.
 #include "cli/budget_flags.hpp"
 #include "cli/commands.hpp"
-#include "cli/reference_many.hpp"
 #include "common/errors.hpp"
 #include "common/law_registry.hpp"
 #include "common/output.hpp"
 #include "common/output_folder.hpp"
 #include "common/scene.hpp"
 #include "reference/solver.hpp"
+#include "studies/many_reference_folder.hpp"
 
 #include <CLI/CLI.hpp>
 #include <fmt/core.h>
@@ -36,6 +36,7 @@ struct Args {
     std::string inaccuracy = "error";
     bool sample_given = false;
     double skin = 0;
+    std::string trajectory = "auto"; // many-body scenes: auto (up to 64 bodies), csv, none
     long max_events = reference::Options{}.max_events;
     BudgetFlags budget;
 };
@@ -168,9 +169,13 @@ void run(const Args& a) {
         reference::ManyOptions mo;
         mo.base = opt;
         mo.skin = a.skin;
-        reference_many_scene(scene, mo, dir, "adams");
+        studies::write_many_reference(scene, mo, dir, "adams", a.trajectory);
         return;
     }
+    if (a.trajectory != "auto")
+        throw InputError(fmt::format("--trajectory {}: only for many-body scenes ([[fill]]); {} "
+                                     "declares its pairs and always writes trajectory.csv",
+                                     a.trajectory, a.scene));
     check_output_folder(dir, "-o");
     // summary.json marks a complete folder: an old one must not survive a failed run.
     std::error_code ec;
@@ -242,6 +247,11 @@ void add_reference_command(CLI::App& app) {
     cmd->add_option("--skin", args->skin,
                     "many-body scenes: the reach beyond contact within which pairs are watched, "
                     "m (default 0.2 x the smallest radius)");
+    cmd->add_option("--trajectory", args->trajectory,
+                    "many-body scenes: trajectory.csv auto (up to 64 bodies), csv (always: "
+                    "`demlab run --reference` needs it), none")
+        ->check(CLI::IsMember({"auto", "csv", "none"}))
+        ->capture_default_str();
     cmd->add_flag("--verify", args->verify,
                   "also solve at 100x tighter tolerances and report \"estimated_error\"");
     cmd->add_option("--inaccuracy", args->inaccuracy,

@@ -193,9 +193,6 @@ void run(const Args& a) {
                                      "checkpoint, so far; {} declares its pairs",
                                      a.scene));
     if (scene0.detected) {
-        if (!a.reference.empty())
-            throw InputError("--reference: scoring a many-body scene against a reference is not "
-                             "available yet; run it without --reference");
         if (!a.tables.empty())
             throw InputError("--table: the table methods do not run many-body scenes yet");
         const dem::Options o = options(a, scene0);
@@ -212,7 +209,7 @@ void run(const Args& a) {
                                          a.dt, a.checkpoint_every));
         run_many_scene({a.method, a.dir, a.dt, a.sample, a.skin, a.threads, a.vtk, a.trajectory,
                         a.budget.steps(), a.budget.memory_bytes(), o, a.checkpoint_every,
-                        std::filesystem::absolute(a.scene).string(), a.sort_every},
+                        std::filesystem::absolute(a.scene).string(), a.sort_every, a.reference},
                        std::move(scene0));
         return;
     }

@@ -9,6 +9,8 @@
 // removed once the run is complete.
 #include "cli/run_many.hpp"
 
+#include "cli/run_many_score.hpp"
+
 #include "common/checkpoint.hpp"
 #include "common/errors.hpp"
 #include "common/law_registry.hpp"
@@ -19,6 +21,7 @@
 #include "dem/granular.hpp"
 #include "reference/many.hpp"
 #include "reference/solver.hpp"
+#include "studies/many_folder.hpp"
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -75,6 +78,13 @@ std::vector<Event> events_of(const std::vector<Episode>& eps) {
 void run_many_scene(const ManyArgs& a, Scene scene0, const RunCheckpoint* resume) {
     const bool small = scene0.bodies.size() <= 64;
     const bool want_csv = a.trajectory == "csv" || (a.trajectory == "auto" && small);
+    const bool scoring = !a.reference.empty();
+    if (scoring && (a.checkpoint_every > 0 || resume))
+        throw InputError("--reference: not with --checkpoint-every or --resume; score a run that "
+                         "is not checkpointed");
+    // read before the run: a wrong folder fails in a second, not after the run
+    std::optional<studies::ManyFolder> ref;
+    if (scoring) ref = read_many_reference(a.reference, scene0, a.dt, a.sample);
     dem::ManyOptions opt;
     opt.method = a.method;
     opt.dt = a.dt;
@@ -83,8 +93,8 @@ void run_many_scene(const ManyArgs& a, Scene scene0, const RunCheckpoint* resume
     opt.skin = a.skin;
     opt.max_steps = a.max_steps;
     opt.max_memory = a.max_memory;
-    opt.keep_trajectory = want_csv;
-    opt.keep_episodes = small;
+    opt.keep_trajectory = want_csv || scoring;
+    opt.keep_episodes = small || scoring;
     opt.progress = true;
     opt.startup = a.scheme.startup;
     opt.newton_tol = a.scheme.newton_tol;
@@ -129,6 +139,7 @@ void run_many_scene(const ManyArgs& a, Scene scene0, const RunCheckpoint* resume
                              : fmt::format("t,kinetic{}{}{},dissipated{}\n",
                                            rotation ? ",rotational" : "", gravity ? ",gravity" : "",
                                            contacts ? ",elastic" : "", contacts ? ",contacts" : "");
+    ManySeries series; // energy.csv's figures, for the score
     std::vector<Vec3> xs, vs, ws;
     std::vector<double> rs;
     const auto sink = [&](const dem::ManySample& s) {
@@ -141,6 +152,12 @@ void run_many_scene(const ManyArgs& a, Scene scene0, const RunCheckpoint* resume
         fmt::format_to(out, ",{}", e.dissipated);
         if (contacts) fmt::format_to(out, ",{}", e.contacts);
         energy += '\n';
+        if (scoring) {
+            series.t.push_back(s.t);
+            series.kinetic.push_back(e.kinetic);
+            series.dissipated.push_back(e.dissipated);
+            series.contacts.push_back(static_cast<double>(e.contacts));
+        }
         if (!vtk) return;
         const std::size_t n = s.id.size();
         xs.resize(n), vs.resize(n), rs.resize(n), ws.resize(s.wx.empty() ? 0 : n);
@@ -207,8 +224,17 @@ void run_many_scene(const ManyArgs& a, Scene scene0, const RunCheckpoint* resume
                                      {"restitution", spread_json(st.restitution)},
                                      {"max_overlap", spread_json(st.max_overlap)}};
     if (a.checkpoint_every > 0) summary["checkpoint_every"] = a.checkpoint_every;
+    std::string score_line;
+    if (scoring) {
+        ManyRecord rec{std::move(r), std::move(series)}; // moved back below: no copy
+        summary["error"] = write_many_score(scene, rec, *ref, stage->path(""), score_line);
+        r = std::move(rec.result);
+        summary["reference"] = a.reference;
+    }
     if (want_csv) write_file_atomic(path("trajectory.csv"), trajectory_csv(r.trajectory));
     if (small) write_file_atomic(path("events.csv"), events_csv(scene, r.events));
+    if (opt.keep_episodes)
+        write_file_atomic(path("episodes.csv"), studies::episodes_csv(scene, r.episodes));
     write_file_atomic(path("energy.csv"), energy);
     write_file_atomic(path("summary.json"), summary.dump(2) + "\n");
     if (in_place) {
@@ -218,10 +244,10 @@ void run_many_scene(const ManyArgs& a, Scene scene0, const RunCheckpoint* resume
         stage->commit();
     }
     fmt::print("{} with {} (dt = {:g} s): {} bodies, {} steps, {} completed contact episodes, "
-               "{:.3g} particle-steps/s on {} thread{}, {} neighbour rebuilds, {:.3g} s -> {}\n",
+               "{:.3g} particle-steps/s on {} thread{}, {} neighbour rebuilds, {:.3g} s{} -> {}\n",
                scene.name, a.method, a.dt, scene.bodies.size(), r.cost.steps, st.episodes,
                m.particle_steps_per_s, m.threads, m.threads == 1 ? "" : "s", m.rebuilds,
-               r.cost.wall_s, dir);
+               r.cost.wall_s, score_line, dir);
 }
 
 } // namespace demlab::cli

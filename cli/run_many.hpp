@@ -21,6 +21,7 @@ struct ManyArgs {
     double checkpoint_every = 0; // s of simulated time; 0: no checkpoints
     std::string scene_path;      // the scene file (recorded in checkpoints)
     long sort_every = 0;         // steps between memory sorts (ManyOptions::reorder_every)
+    std::string reference;       // --reference DIR: scored against it (cli/run_many_score.hpp)
 };
 
 /// What checkpoint.bin holds (cli/run_checkpoint.cpp): the command line,

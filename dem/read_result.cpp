@@ -36,7 +36,10 @@ std::vector<std::string> split(const std::string& line) {
     return f;
 }
 
-Trajectory read_trajectory(const fs::path& file, const Scene& scene) {
+} // namespace
+
+Trajectory read_trajectory(const std::string& path, const Scene& scene) {
+    const fs::path file(path);
     std::istringstream in(slurp(file));
     std::string line;
     if (!std::getline(in, line))
@@ -96,6 +99,8 @@ Trajectory read_trajectory(const fs::path& file, const Scene& scene) {
     return tr;
 }
 
+namespace {
+
 // The declared contact between the bodies (or body and wall) with these ids.
 int contact_of(const Scene& scene, const std::string& a, const std::string& b) {
     for (std::size_t i = 0; i < scene.contacts.size(); ++i) {
@@ -129,7 +134,7 @@ Result read_result(const std::string& dir, const Scene& scene) {
                                          sfile, h.get<std::string>(), scene.source, scene.hash));
     }
     Result r;
-    r.trajectory = read_trajectory(fs::path(dir) / "trajectory.csv", scene);
+    r.trajectory = read_trajectory((fs::path(dir) / "trajectory.csv").string(), scene);
     if (!summary.contains("contacts") || !summary["contacts"].is_array())
         throw InputError(fmt::format("{}: expected a \"contacts\" array", sfile));
     const auto& contacts = summary["contacts"];

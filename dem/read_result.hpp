@@ -16,6 +16,10 @@ namespace demlab::dem {
 /// summary written for a different scene file).
 Result read_result(const std::string& dir, const Scene& scene);
 
+/// A trajectory.csv whose header must name the scene's bodies in order
+/// (InputError naming the file, the row and the column otherwise).
+Trajectory read_trajectory(const std::string& file, const Scene& scene);
+
 /// The parsed summary.json of `dir` (InputError when absent or malformed).
 nlohmann::json read_summary(const std::string& dir);
 

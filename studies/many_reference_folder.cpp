@@ -1,7 +1,9 @@
-#include "cli/reference_many.hpp"
+// The many-body reference written as a folder (many_reference_folder.hpp).
+#include "studies/many_reference_folder.hpp"
 
 #include "common/output.hpp"
 #include "common/output_folder.hpp"
+#include "studies/many_folder.hpp"
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -10,7 +12,7 @@
 #include <cmath>
 #include <iterator>
 
-namespace demlab::cli {
+namespace demlab::studies {
 namespace {
 
 // min / median / max of the finite values (null when there are none).
@@ -26,11 +28,13 @@ nlohmann::json spread(std::vector<double> x) {
 
 } // namespace
 
-void reference_many_scene(const Scene& scene, const reference::ManyOptions& opt0,
-                          const std::string& dir, const std::string& method) {
+ManyReferenceRun write_many_reference(const Scene& scene, const reference::ManyOptions& opt0,
+                                      const std::string& dir, const std::string& method,
+                                      const std::string& trajectory, bool say) {
     const bool small = scene.bodies.size() <= 64;
+    const bool want_csv = trajectory == "csv" || (trajectory == "auto" && small);
     reference::ManyOptions opt = opt0;
-    opt.keep_trajectory = small;
+    opt.keep_trajectory = want_csv;
     opt.keep_episodes = true; // the statistics need them; summary lists them up to 64 bodies
     check_output_folder(dir, "-o");
     StagedFolder stage(dir);
@@ -88,17 +92,27 @@ void reference_many_scene(const Scene& scene, const reference::ManyOptions& opt0
                                      {"max_overlap", spread(xmax)}};
     summary["cost"]["events_per_s"] =
         r.cost.wall_s > 0 ? static_cast<double>(c.events) / r.cost.wall_s : 0.0;
-    if (small) {
-        write_file_atomic(stage.path("trajectory.csv"), trajectory_csv(r.trajectory));
-        write_file_atomic(stage.path("events.csv"), events_csv(scene, r.events));
-    }
+    if (want_csv) write_file_atomic(stage.path("trajectory.csv"), trajectory_csv(r.trajectory));
+    if (small) write_file_atomic(stage.path("events.csv"), events_csv(scene, r.events));
+    write_file_atomic(stage.path("episodes.csv"), episodes_csv(scene, r.episodes));
     write_file_atomic(stage.path("energy.csv"), energy);
     write_file_atomic(stage.path("summary.json"), summary.dump(2) + "\n");
     stage.commit();
-    fmt::print("{}: {} bodies, {} completed contact episodes ({} open), {} events, {} windows, "
-               "{} cluster integrations (largest {} bodies), {} steps, {:.3g} s -> {}\n",
-               scene.name, scene.bodies.size(), rep.episodes, rep.open, c.events, c.windows,
-               c.clusters, c.largest_cluster, r.cost.steps, r.cost.wall_s, dir);
+    ManyReferenceRun out;
+    for (const reference::ManyEnergy& e : rep.energy) {
+        out.record.energy.t.push_back(e.t);
+        out.record.energy.kinetic.push_back(e.kinetic);
+        out.record.energy.dissipated.push_back(e.dissipated);
+        out.record.energy.contacts.push_back(static_cast<double>(e.contacts));
+    }
+    if (say)
+        fmt::print("{}: {} bodies, {} completed contact episodes ({} open), {} events, {} windows, "
+                   "{} cluster integrations (largest {} bodies), {} steps, {:.3g} s -> {}\n",
+                   scene.name, scene.bodies.size(), rep.episodes, rep.open, c.events, c.windows,
+                   c.clusters, c.largest_cluster, r.cost.steps, r.cost.wall_s, dir);
+    out.record.result = std::move(r);
+    out.report = std::move(rep);
+    return out;
 }
 
-} // namespace demlab::cli
+} // namespace demlab::studies
