@@ -1,8 +1,10 @@
 // `demlab tradeoff SCENE [-o DIR] [--methods LIST] [--target-error E ...]
-//                  [--measure position|restitution|overlap] [--repeats N] [--quick]`
+//                  [--measure M] [--repeats N] [--quick] [--at T] [--sample DT]`
 // Error against cost for every method over a ladder of steps; the Pareto
-// front and the cheapest choice per target error (docs/tradeoff.md).
+// front and the cheapest choice per target error (docs/tradeoff.md). A
+// many-body scene goes to cli/tradeoff_many.cpp (its own measures).
 #include "cli/commands.hpp"
+#include "cli/tradeoff_many.hpp"
 #include "common/budget.hpp"
 #include "common/errors.hpp"
 #include "common/scene.hpp"
@@ -12,9 +14,11 @@
 #include <CLI/CLI.hpp>
 #include <fmt/core.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace demlab::cli {
@@ -31,7 +35,31 @@ struct Args {
     double table_accuracy = studies::TradeoffOptions{}.table_accuracy;
     bool quick = false;
     unsigned threads = 0;
+    double at = 0, sample = 0; // many-body scenes
+    bool table_accuracy_given = false, at_given = false, sample_given = false, rungs_given = false;
 };
+
+// A many-body scene: its measures, the reference as a point.
+void run_many_body(const Args& a, const Scene& scene) {
+    if (a.table_accuracy_given)
+        throw InputError("--table-accuracy: the table methods do not run many-body scenes");
+    studies::ManyTradeoffOptions opt;
+    opt.out_dir = a.dir.empty() ? "out/" + scene.name + "-tradeoff" : a.dir;
+    opt.methods = a.methods;
+    if (!a.targets.empty()) opt.targets = a.targets;
+    if (!a.measure.empty()) opt.measure = studies::parse_many_measure(a.measure, "--measure");
+    if (a.at_given && opt.measure != studies::ManyMeasure::position_at_t)
+        throw InputError(fmt::format("--at: only with --measure position-at-T, not {}", a.measure));
+    if (a.sample_given && !(std::isfinite(a.sample) && a.sample > 0 && a.sample <= scene.end_time))
+        throw InputError(fmt::format("--sample: expected an interval in (0, end_time {:g} s], "
+                                     "got {}",
+                                     scene.end_time, a.sample));
+    opt.at = a.at;
+    opt.sample = a.sample;
+    opt.repeats = a.quick ? 1 : a.repeats;
+    if (a.rungs_given || a.quick) opt.max_rungs = a.quick ? std::min(a.max_rungs, 5) : a.max_rungs;
+    tradeoff_many(scene, opt);
+}
 
 std::string point_text(const studies::TradeoffPoint& p) {
     return fmt::format("{} dt {:.3g} s ({:.3g} steps/collision), error {:.3g}, {:.4g} evals, "
@@ -49,6 +77,12 @@ void run(const Args& a) {
     if (a.max_rungs < 1 || a.max_rungs > 24)
         throw InputError(fmt::format("--max-rungs: expected 1 ... 24, got {}", a.max_rungs));
     const Scene scene = read_scene(a.scene);
+    if (scene.detected) return run_many_body(a, scene);
+    for (const auto& [given, flag] : {std::pair{a.at_given, "--at"}, {a.sample_given, "--sample"}})
+        if (given)
+            throw InputError(fmt::format("{}: only for many-body scenes ([[fill]]); {} declares "
+                                         "its pairs",
+                                         flag, a.scene));
     studies::TradeoffOptions opt;
     opt.out_dir = a.dir.empty() ? "out/" + scene.name + "-tradeoff" : a.dir;
     opt.methods = a.methods;
@@ -102,18 +136,33 @@ void add_tradeoff_command(CLI::App& app) {
         ->delimiter(',');
     cmd->add_option("--measure", args->measure,
                     "position, restitution or overlap (default: position for multi-bounce "
-                    "scenes, restitution or overlap for a single collision)")
-        ->check(CLI::IsMember({"position", "restitution", "overlap"}));
+                    "scenes, restitution or overlap for a single collision); many-body scenes: " +
+                        studies::many_measure_names() + " (default position-at-T)");
+    CLI::Option* at = cmd->add_option(
+        "--at", args->at,
+        "many-body scenes, --measure position-at-T: the time T, s (default: end_time)");
+    CLI::Option* sample = cmd->add_option("--sample", args->sample,
+                                          "many-body scenes: output interval of the reference and "
+                                          "every run, s (default: the scene's)");
     cmd->add_option("--repeats", args->repeats, "wall-time repeats per point (median)")
         ->capture_default_str();
-    cmd->add_option("--max-rungs", args->max_rungs,
-                    "steps t_c/2 ... t_c/2^N at most (t_c: collision time estimate)")
-        ->capture_default_str();
+    CLI::Option* rungs =
+        cmd->add_option("--max-rungs", args->max_rungs,
+                        "steps t_c/2 ... t_c/2^N at most (t_c: collision time estimate; many-body "
+                        "scenes: the reference's median episode duration, default 12)")
+            ->capture_default_str();
     cmd->add_option("--threads", args->threads, "accuracy sweep threads (0: all cores)");
-    cmd->add_option("--table-accuracy", args->table_accuracy,
-                    "motion tables (table, table-strang): requested accuracy (default 1e-4)");
+    CLI::Option* accuracy =
+        cmd->add_option("--table-accuracy", args->table_accuracy,
+                        "motion tables (table, table-strang): requested accuracy (default 1e-4)");
     cmd->add_flag("--quick", args->quick, "short ladder (at most 5 steps), one timing repeat");
-    cmd->callback([args] { run(*args); });
+    cmd->callback([args, at, sample, rungs, accuracy] {
+        args->at_given = at->count() > 0;
+        args->sample_given = sample->count() > 0;
+        args->rungs_given = rungs->count() > 0;
+        args->table_accuracy_given = accuracy->count() > 0;
+        run(*args);
+    });
 }
 
 } // namespace demlab::cli
