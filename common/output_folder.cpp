@@ -26,9 +26,12 @@ namespace {
 // too), and the temporary names of write_file_atomic: an existing folder
 // holding only these may be replaced.
 bool result_entry(const std::string& name) {
-    static const std::array<const char*, 6> files = {"trajectory.csv", "events.csv",
-                                                     "summary.json",   "energy.csv",
-                                                     "particles.pvd",  "checkpoint.bin"};
+    static const std::array<const char*, 14> files = {
+        "trajectory.csv", "events.csv", "summary.json", "energy.csv", "particles.pvd",
+        "checkpoint.bin",
+        // many-body folders: every episode, and a run's score (cli/run_many_score.cpp)
+        "episodes.csv", "error.csv", "error.png", "error.png.dat", "error.png.gp",
+        "observables.png", "observables.png.dat", "observables.png.gp"};
     for (const char* f : files)
         if (name == f) return true;
     return name.find(".tmp.") != std::string::npos;

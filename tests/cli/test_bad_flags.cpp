@@ -125,7 +125,29 @@ TEST_CASE("bad flags: tradeoff and demo") {
         {"demo --scenes {missing} -o {out}", {"{missing}"}},
         {"demo --scenes {scene} -o {out}", {"{scene}"}},
         {"demo --scenes {dir} -o {out} --max-rungs 0", {"--max-rungs", "1 ... 24"}},
+        {t + "--measure energy", {"--measure", "energy", "position"}},
+        {t + "--at 0.1", {"--at", "only for many-body scenes"}},
+        {t + "--sample 0.1", {"--sample", "only for many-body scenes"}},
     });
+}
+
+// The many-body trade-off's flags are checked before its reference is solved.
+TEST_CASE("bad flags: tradeoff on a many-body scene") {
+    const std::string t = "tradeoff {gas} -o {out} ";
+    expect_bad_input(
+        {
+            {t + "--measure nosuch",
+             {"--measure", "nosuch", "many-body measure", "position-at-T", "coordination"}},
+            {t + "--measure position", {"--measure", "position", "position-at-T"}},
+            {t + "--measure energy --at 0.001", {"--at", "only with --measure position-at-T"}},
+            {t + "--at 1", {"--at", "end_time", "got 1"}},
+            {t + "--sample 0", {"--sample", "got 0"}},
+            {t + "--sample 1", {"--sample", "end_time", "got 1"}},
+            {t + "--table-accuracy 1e-3", {"--table-accuracy", "many-body"}},
+            {t + "--methods table", {"--methods", "table methods"}},
+            {t + "--target-error -1", {"--target-error", "-1"}},
+        },
+        {{"{gas}", demlab::test::source_path("tests/data/many/score_gas8.toml")}});
 }
 
 TEST_CASE("bad flags: regress and scene check") {
