@@ -107,10 +107,12 @@ void energies(const Scene& scene, const ManySeries& a, const ManySeries& b, Many
     e.energy_scale = max_of(b.kinetic);
     double zr = 0, zf = 0;
     int m = 0;
+    auto it = e.series.begin(); // both by time: one sweep
     for (const auto& [i, j] : common(a.t, b.t)) {
-        const auto it = std::find_if(e.series.begin(), e.series.end(),
-                                     [&](const TimeError& te) { return same_time(te.t, b.t[j]); });
-        if (it == e.series.end()) continue;
+        while (it != e.series.end() && it->t < b.t[j] && !same_time(it->t, b.t[j]))
+            ++it;
+        if (it == e.series.end()) break;
+        if (!same_time(it->t, b.t[j])) continue;
         it->kinetic_run = a.kinetic[i], it->kinetic_ref = b.kinetic[j];
         it->dissipated_run = a.dissipated[i], it->dissipated_ref = b.dissipated[j];
         it->coordination_run = 2 * a.contacts[i] / n, it->coordination_ref = 2 * b.contacts[j] / n;

@@ -62,6 +62,8 @@ TEST_CASE("bad flags: reference") {
         {ref + "--sample nan", {"--sample", "nan"}},
         {ref + "--sample 10", {"--sample", "exceeds the scene's end_time"}},
         {"reference {missing} -o {out}", {"{missing}", "no such scene file"}},
+        {ref + "--trajectory csv", {"--trajectory", "only for many-body scenes"}},
+        {ref + "--trajectory bogus", {"--trajectory", "bogus"}},
         {"reference {dir} -o {out}", {"{dir}", "expected a TOML file"}},
     });
 }
@@ -248,6 +250,8 @@ TEST_CASE("bad flags: checkpoints and --resume") {
             {run + "--checkpoint-every -1", {"--checkpoint-every", "-1"}},
             {run + "--checkpoint-every nan", {"--checkpoint-every", "nan"}},
             {run + "--checkpoint-every abc", {"--checkpoint-every", "abc"}},
+            {run + "--checkpoint-every 1e-5 --reference {dir}",
+             {"--reference", "not with --checkpoint-every"}},
             {run + "--sort-every -1", {"--sort-every", "-1"}},
             {run + "--sort-every 2.5", {"--sort-every", "2.5"}},
             {"run --resume {dir}", {"{dir}/checkpoint.bin", "cannot open the checkpoint"}},

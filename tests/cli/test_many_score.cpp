@@ -60,12 +60,14 @@ std::string fmt_run(const std::string& ref, int steps_per_sample, const std::str
     return "run " + gas + " --method verlet --dt " + dt + " -o " + out + " --reference " + ref;
 }
 
-nlohmann::json scored_run(const std::string& ref, int steps_per_sample, const std::string& tag) {
+// check: also shared/tools/check-output on the folder (a python start, ~0.3 s)
+nlohmann::json scored_run(const std::string& ref, int steps_per_sample, const std::string& tag,
+                          bool check = false) {
     const std::string out = fresh_dir(tag);
     const auto r = run_demlab(fmt_run(ref, steps_per_sample, out));
     INFO(r.output);
     REQUIRE(r.status == 0);
-    CHECK(check_output(out) == 0);
+    if (check) CHECK(check_output(out) == 0);
     for (const char* f : {"error.csv", "episodes.csv", "summary.json"})
         CHECK(fs::exists(fs::path(out) / f));
     auto j = nlohmann::json::parse(slurp(out + "/summary.json"));
@@ -78,7 +80,7 @@ nlohmann::json scored_run(const std::string& ref, int steps_per_sample, const st
 
 TEST_CASE("many-body score: a run against its own reference has small errors that shrink at "
           "verlet's order") {
-    const nlohmann::json a = scored_run(reference_dir(), 100, "coarse")["error"];
+    const nlohmann::json a = scored_run(reference_dir(), 100, "coarse", true)["error"];
     const nlohmann::json b = scored_run(reference_dir(), 200, "fine")["error"];
     const double scale = a["against_time"]["overlap_scale"].get<double>();
     INFO(a.dump(1));
