@@ -11,6 +11,7 @@ void add_run_command(CLI::App& app);       // run
 void add_table_commands(CLI::App& app);    // table build|show
 void add_study_commands(CLI::App& app);    // study danby|zhang-whiten
 void add_tradeoff_command(CLI::App& app);  // tradeoff
+void add_advise_command(CLI::App& app);    // advise
 void add_demo_command(CLI::App& app);      // demo
 void add_regress_commands(CLI::App& app);  // regress record|check
 void add_stability_command(CLI::App& app); // stability

@@ -76,6 +76,7 @@ int main(int argc, char** argv) {
     add_table_commands(app);
     add_study_commands(app);
     add_tradeoff_command(app);
+    add_advise_command(app);
     add_demo_command(app);
     add_regress_commands(app);
     add_stability_command(app);
