@@ -41,8 +41,9 @@ struct MassPair {
 /// One kind of contact of the scene: a declared pair, or what one detected
 /// rule covers (body pairs, or bodies against one wall).
 struct ContactType {
-    std::string name;
-    Law law; // target restitutions calibrated
+    std::string name; // the declared pair "A-B", or "body pairs", "bodies-wall W"
+    std::string rule; // where the detected rule is (file:line), or empty
+    Law law;          // target restitutions calibrated
     bool wall = false;
     /// Gravity pressing A into B along the contact normal during a contact
     /// (walls and fixed bodies; 0 between two free bodies), m/s^2.

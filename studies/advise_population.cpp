@@ -135,7 +135,7 @@ std::vector<ContactType> rule_types(const Scene& s) {
                 t.pairs.push_back(
                     make_pair("heaviest", a.m_max, a.r_at_m_max, b.m_max, b.r_at_m_max, false));
         }
-        t.name += " (" + r.where + ")";
+        t.rule = r.where;
         t.estimate_how =
             fmt::format("free flight: the largest initial speeds plus a fall of {:.3g} "
                         "m/s over the bodies' extent, other contacts ignored",

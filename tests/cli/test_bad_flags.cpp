@@ -128,6 +128,39 @@ TEST_CASE("bad flags: tradeoff and demo") {
     });
 }
 
+// `advise`: the target must be a finite number > 0 and reachable within the
+// ladder (the message says the best reachable error and its cost); a scene
+// with no contacts has nothing to advise.
+TEST_CASE("bad flags: advise") {
+    const std::string a = "advise " + scene + " -o {out} --methods verlet,rk4 ";
+    expect_bad_input(
+        {
+            {a + "--target-error -1", {"--target-error", "> 0", "-1"}},
+            {a + "--target-error 0", {"--target-error", "> 0", "got 0"}},
+            {a + "--target-error nan", {"--target-error", "> 0", "nan"}},
+            {a + "--target-error inf", {"--target-error", "finite", "inf"}},
+            {a + "--target-error abc", {"--target-error", "abc", "a number"}},
+            {a + "--target-error 1e-12 --max-steps-per-contact 16",
+             {"--target-error 1e-12", "no method reaches it", "best reachable", "evaluations"}},
+            {a + "--measure speed", {"--measure", "speed", "contact"}},
+            {"advise " + scene + " -o {out} --methods nosuch", {"--methods", "nosuch"}},
+            {a + "--pilot-budget -1", {"--pilot-budget", ">= 0", "-1"}},
+            {a + "--pilot-budget nan", {"--pilot-budget", "nan"}},
+            {a + "--max-steps-per-contact 2", {"--max-steps-per-contact", "[4, 1e+06]", "2"}},
+            {a + "--rayleigh-fraction 0", {"--rayleigh-fraction", "(0, 1]", "0"}},
+            {a + "--hertz-fraction 2", {"--hertz-fraction", "(0, 1]", "2"}},
+            {a + "--poisson-ratio 0.7", {"--poisson-ratio", "(-1, 0.5)", "0.7"}},
+            {a + "--threads 5000", {"--threads", "5000", "1024"}},
+            {"advise {nocontacts} -o {out}", {"{nocontacts}", "[[contact]]", "no contacts"}},
+            {"advise {gas} -o {out} --methods table-curve",
+             {"--method table-curve", "declared pairs only"}},
+            {"advise {missing} -o {out}", {"{missing}", "no such scene file"}},
+            {"advise {dir} -o {out}", {"{dir}", "expected a TOML file"}},
+        },
+        {{"{nocontacts}", demlab::test::source_path("tests/data/no_contacts.toml")},
+         {"{gas}", demlab::test::source_path("tests/data/many/small_gas.toml")}});
+}
+
 TEST_CASE("bad flags: regress and scene check") {
     const std::string rec = "regress record " + scene + " -o {out} --no-cache ";
     expect_bad_input({
