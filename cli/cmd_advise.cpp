@@ -43,9 +43,10 @@ void run(Args a) {
     const studies::advise::AdviseResult r = studies::advise::run_advise(scene, a.opt);
     fmt::print("{}", studies::advise::text(r));
     if (!a.dir.empty()) {
-        studies::advise::write(r, a.dir);
-        fmt::print("  -> {}/advise.json, advise.csv, advise.txt{}\n", a.dir,
+        const std::string plotted = studies::advise::write(r, a.dir);
+        fmt::print("  -> {}/advise.json, advise.csv, advise.txt, advise.png{}\n", a.dir,
                    r.reference.available ? ", check/reference, check/run" : "");
+        if (!plotted.empty()) fmt::print("  plot: {}\n", plotted);
     }
 }
 
@@ -65,7 +66,7 @@ void add_advise_command(CLI::App& app) {
                     "contact (the larger of restitution and overlap), restitution or overlap");
     cmd->add_option("--methods", args->methods,
                     "methods, comma-separated (default: every classic scheme the scene's engine "
-                    "runs; table-curve and table-curve-strang may be added for declared pairs)")
+                    "runs, and table-curve, table-curve-strang for declared pairs)")
         ->delimiter(',');
     cmd->add_option("--pilot-budget", args->opt.pilot_budget,
                     "particle-steps of the pilot run (default 2e7; 0: no pilot, estimates only)");

@@ -25,6 +25,11 @@ std::vector<std::string> chosen_methods(const Scene& scene, const AdviseOptions&
     if (opt.methods.empty()) {
         for (const dem::SchemeInfo& s : dem::schemes())
             out.emplace_back(s.name);
+        // The curve methods build one curve per contact type (0.04 s); the
+        // motion tables, one table per step, take seconds each: asked for only.
+        if (!scene.detected)
+            for (const char* m : {"table-curve", "table-curve-strang"})
+                out.emplace_back(m);
     } else {
         for (const std::string& m : opt.methods)
             if (!dem::find_scheme(m))
@@ -89,6 +94,7 @@ MethodAdvice scan(const std::string& method, const std::vector<SingleContact>& c
                 worst = p.error, hardest = pop.quantiles[q].label;
             if (p.outcome.ok()) evals = std::max(evals, p.evals_per_step);
             const bool unsupported = p.outcome.status == PointStatus::unsupported;
+            if (unsupported) a.refused = p.outcome.message;
             points.push_back(std::move(p));
             if (unsupported) return a; // the method refuses the contact at every step
         }

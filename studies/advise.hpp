@@ -16,9 +16,16 @@
 #include "reference/solver.hpp"
 #include "studies/run_point.hpp"
 
+#include <map>
+#include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
+
+namespace demlab::table {
+struct TableSet;
+}
 
 namespace demlab::studies::advise {
 
@@ -116,6 +123,7 @@ struct MethodAdvice {
     double best_error = nan;     // the smallest worst-quantile error on the ladder
     double best_error_dt = nan, best_error_cost_rate = nan;
     std::string hardest; // the quantile with the largest error at dt (or at best_error_dt)
+    std::string refused; // why the method refused a contact (InputError), or empty
 };
 
 /// A usual rule's step with verlet, and the errors it gives.
@@ -191,6 +199,13 @@ struct SingleContact {
     Scene scene;    // phase 0
     Result reference;
     std::string failure; // why the reference could not give one separated episode
+    /// The curve methods' tables, built once per method: a normalised curve
+    /// depends on the law and the mass, not on the step or the phase.
+    struct Curves {
+        std::mutex lock;
+        std::map<std::string, std::shared_ptr<const table::TableSet>> sets;
+    };
+    std::shared_ptr<Curves> curves = std::make_shared<Curves>();
 };
 inline constexpr int onset_phases = 3;
 SingleContact single_contact(const ContactType& t, const MassPair& p, double speed, int dimension,
@@ -216,8 +231,11 @@ SceneCheck check_on_scene(const Scene& calibrated, const SceneReference& ref,
 /// message says the best reachable error, by which method, step and cost).
 AdviseResult run_advise(const Scene& scene, const AdviseOptions& opt);
 
-/// The printed table; the files advise.json, advise.csv, advise.txt.
+/// The printed table; the files advise.json, advise.csv, advise.txt and
+/// advise.png (plot: what happened to the image, e.g. no gnuplot).
 std::string text(const AdviseResult& r);
-void write(const AdviseResult& r, const std::string& dir);
+std::string plot(const AdviseResult& r, const std::string& image);
+/// Returns plot()'s message.
+std::string write(const AdviseResult& r, const std::string& dir);
 
 } // namespace demlab::studies::advise

@@ -8,8 +8,11 @@
 #include "common/closed_forms.hpp"
 #include "common/errors.hpp"
 #include "common/scene_builder.hpp"
+#include "dem/engine.hpp"
+#include "reference/table_cache.hpp"
 #include "studies/advise.hpp"
 #include "studies/stability.hpp"
+#include "studies/tables_for.hpp"
 
 #include <fmt/core.h>
 
@@ -86,6 +89,22 @@ Scene contact_scene(const ContactType& t, const MassPair& p, double speed, int d
     return s.build();
 }
 
+// The tables a run of `method` reads (nullptr for a classic scheme); curves
+// from the contact's memo, motion tables (which depend on the step) built.
+std::shared_ptr<const table::TableSet> tables(const SingleContact& sc, const Scene& scene,
+                                              const std::string& method, double dt) {
+    if (!is_table_method(method)) return nullptr;
+    reference::TablePlan plan;
+    plan.use_cache = false;
+    plan.verbose = false;
+    plan.accuracy = 1e-4; // motion tables: seconds per build (1e-5 by default)
+    if (method.find("curve") == std::string::npos) return tables_for(scene, method, dt, plan);
+    const std::lock_guard<std::mutex> hold(sc.curves->lock);
+    auto& set = sc.curves->sets[method];
+    if (!set) set = tables_for(scene, method, dt, plan);
+    return set;
+}
+
 } // namespace
 
 SingleContact single_contact(const ContactType& t, const MassPair& p, double speed, int dimension,
@@ -132,7 +151,16 @@ Point run_single(const SingleContact& sc, const std::string& method, double dt, 
             phase == 0 ? sc.scene
                        : contact_scene(sc.type, sc.pair, sc.speed, sc.dimension, sc.end, shift);
         Result r;
-        p.outcome = stability::run_scene(scene, method, dt, &r);
+        p.outcome = run_guarded([&](PointOutcome& o) {
+            dem::Options eo;
+            eo.method = method;
+            eo.dt = dt;
+            eo.blow_up = dem::BlowUpCheck::mark; // a point of the map, marked below
+            eo.tables = tables(sc, scene, method, dt);
+            r = dem::run(scene, eo);
+            if (!stability::outputs_finite(r))
+                o.fail(PointStatus::non_finite, "an output is NaN or infinite");
+        });
         if (!p.outcome.ok()) break;
         if (r.cost.steps > 0)
             p.evals_per_step =

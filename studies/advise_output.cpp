@@ -109,7 +109,8 @@ json result_json(const AdviseResult& r) {
                            {"evals_per_step", json_number(m.evals_per_step)},
                            {"cost_rate", json_number(m.cost_rate)},
                            {"best_error", json_number(m.best_error)},
-                           {"best_error_dt", json_number(m.best_error_dt)}});
+                           {"best_error_dt", json_number(m.best_error_dt)},
+                           {"refused", m.refused}});
     json rules = json::array();
     const MethodAdvice& b = r.methods[*r.best];
     for (const Rule& rule : r.rules) {
@@ -211,16 +212,18 @@ std::string text(const AdviseResult& r) {
             r.population.types[pop.quantiles[q].type].pairs[pop.quantiles[q].pair].r_eff,
             pop.quantiles[q].collision_time);
     s += fmt::format("methods: the coarsest step meeting {:g} on every quantile\n"
-                     "  {:<8} {:>11} {:>9} {:>11} {:>12} {:>8}  {}\n",
+                     "  {:<18} {:>11} {:>9} {:>11} {:>12} {:>8}  {}\n",
                      r.options.target, "method", "dt s", "t_c95/dt", "worst err", "evals/s",
                      "x best", "hardest quantile");
     for (const MethodAdvice& m : r.methods) {
         if (std::isfinite(m.dt))
-            s += fmt::format("  {:<8} {:>11.4g} {:>9.4g} {:>11.3g} {:>12.4g} {:>8.3g}  {}\n",
+            s += fmt::format("  {:<18} {:>11.4g} {:>9.4g} {:>11.3g} {:>12.4g} {:>8.3g}  {}\n",
                              m.method, m.dt, r.tc95 / m.dt, m.worst_error, m.cost_rate,
                              m.cost_rate / b.cost_rate, m.hardest);
+        else if (!m.refused.empty())
+            s += fmt::format("  {:<18} refused: {}\n", m.method, m.refused);
         else
-            s += fmt::format("  {:<8} never (best {} at dt {})\n", m.method, g(m.best_error),
+            s += fmt::format("  {:<18} never (best {} at dt {})\n", m.method, g(m.best_error),
                              g(m.best_error_dt, " s"));
     }
     s += fmt::format("advice: {} at dt = {:.4g} s ({:.4g} steps per t_c95 = {:.4g} s), worst "
@@ -251,7 +254,7 @@ std::string text(const AdviseResult& r) {
     return s;
 }
 
-void write(const AdviseResult& r, const std::string& dir) {
+std::string write(const AdviseResult& r, const std::string& dir) {
     namespace fs = std::filesystem;
     const fs::path d(dir);
     const FolderLock lock(dir, "-o", "advise.json"); // written last: the folder's marker
@@ -266,7 +269,9 @@ void write(const AdviseResult& r, const std::string& dir) {
     }
     write_file_atomic((d / "advise.csv").string(), points_csv(r));
     write_file_atomic((d / "advise.txt").string(), text(r));
+    const std::string message = plot(r, (d / "advise.png").string());
     write_file_atomic((d / "advise.json").string(), result_json(r).dump(2) + "\n");
+    return message;
 }
 
 } // namespace demlab::studies::advise
