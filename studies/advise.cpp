@@ -210,6 +210,8 @@ AdviseResult run_advise(const Scene& scene, const AdviseOptions& opt) {
         r.reference = scene_reference(pop.scene, opt);
         r.checks.push_back(
             check_on_scene(pop.scene, r.reference, b.method, b.dt, opt, &r.advised_run));
+        if (r.checks.front().status == "misses")
+            r.refined = refine_on_scene(pop.scene, r.reference, r.methods, opt, &r.advised_run);
         if (r.reference.available)
             for (const Rule& rule : r.rules)
                 if (std::isfinite(rule.dt))

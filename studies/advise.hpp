@@ -160,6 +160,21 @@ struct SceneReference {
     std::string pending; // why not (available false)
     Result result;
 };
+/// When the advice misses the target on the scene itself: the cheapest
+/// (method, step) that meets it there, among each method's step and up to
+/// twelve finer rungs of its ladder (by the single contacts' cost per
+/// simulated second).
+struct Refined {
+    bool tried = false;
+    std::string method;
+    double dt = nan, cost_rate = nan;
+    SceneCheck check; // of the chosen one (status ok), or of the last tried
+    int checks = 0;   // scene runs tried
+};
+Refined refine_on_scene(const Scene& calibrated, const SceneReference& ref,
+                        const std::vector<MethodAdvice>& methods, const AdviseOptions& opt,
+                        Result* run = nullptr);
+
 struct AdviseResult {
     std::string scene, scene_file, scene_hash;
     AdviseOptions options;
@@ -173,6 +188,7 @@ struct AdviseResult {
     std::vector<SceneCheck> checks; // [0]: the advice; then the rules', where run
     SceneReference reference;       // of the checks (written to DIR/check/reference)
     Result advised_run;             // the check's run at the advice (DIR/check/run)
+    Refined refined;                // the advice made to meet the target on the scene
 };
 
 /// LIGGGHTS' Rayleigh time (fix check/timestep/gran): pi r sqrt(rho/G) /
@@ -207,7 +223,7 @@ struct SingleContact {
     };
     std::shared_ptr<Curves> curves = std::make_shared<Curves>();
 };
-inline constexpr int onset_phases = 3;
+inline constexpr int onset_phases = 5;
 SingleContact single_contact(const ContactType& t, const MassPair& p, double speed, int dimension,
                              const reference::Options& opt);
 /// Runs `method` at dt on the single contact at every onset phase and

@@ -20,6 +20,8 @@
 namespace demlab::studies::advise {
 namespace {
 
+constexpr int refine_rungs = 12; // 2^3: each method's step down to an eighth
+
 const char* many_body_pending =
     "many-body scene: the scene-level score waits for `demlab run --reference` on many-body "
     "scenes (issue 18 item 2); the advice is validated by the single-contact scores only";
@@ -98,6 +100,43 @@ SceneCheck check_on_scene(const Scene& calibrated, const SceneReference& ref,
     }
     if (run) *run = std::move(r);
     return c;
+}
+
+Refined refine_on_scene(const Scene& calibrated, const SceneReference& ref,
+                        const std::vector<MethodAdvice>& methods, const AdviseOptions& opt,
+                        Result* run) {
+    struct Candidate {
+        const MethodAdvice* m;
+        double dt, cost_rate;
+    };
+    std::vector<Candidate> cands;
+    for (const MethodAdvice& m : methods)
+        if (std::isfinite(m.dt))
+            for (int j = 0; j <= refine_rungs; ++j) {
+                const double dt = m.dt / std::exp2(j / 4.0);
+                cands.push_back({&m, dt, m.evals_per_step / dt});
+            }
+    std::stable_sort(cands.begin(), cands.end(), [](const Candidate& a, const Candidate& b) {
+        return a.cost_rate < b.cost_rate;
+    });
+    Refined out;
+    out.tried = true;
+    for (const Candidate& c : cands) {
+        Result r;
+        out.check = check_on_scene(calibrated, ref, c.m->method, c.dt, opt, &r);
+        ++out.checks;
+        if (out.check.status == "ok") {
+            out.method = c.m->method;
+            out.dt = c.dt;
+            out.cost_rate = c.cost_rate;
+            if (run) *run = std::move(r);
+            return out;
+        }
+    }
+    out.check.message = fmt::format("no method meets it on the scene within {} finer rungs of "
+                                    "its ladder ({} scene runs); the last: {}",
+                                    refine_rungs, out.checks, out.check.message);
+    return out;
 }
 
 } // namespace demlab::studies::advise

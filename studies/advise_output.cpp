@@ -166,6 +166,12 @@ json result_json(const AdviseResult& r) {
               {"hardest", b.hardest},
               {"cost_rate", b.cost_rate},
               {"steps_per_collision_tc95", json_number(r.tc95 / b.dt)}}},
+            {"scene_advice", r.refined.tried ? json{{"method", r.refined.method},
+                                                    {"dt", json_number(r.refined.dt)},
+                                                    {"cost_rate", json_number(r.refined.cost_rate)},
+                                                    {"scene_runs", r.refined.checks},
+                                                    {"check", check_json(r.refined.check)}}
+                                             : json(nullptr)},
             {"rules", rules},
             {"checks", checks}};
 }
@@ -251,6 +257,13 @@ std::string text(const AdviseResult& r) {
                              c.reference_evals < c.run_evals ? ": the reference is cheaper" : "");
         s += c.message.empty() ? "\n" : ": " + c.message + "\n";
     }
+    const Refined& f = r.refined;
+    if (f.tried && f.check.status == "ok")
+        s += fmt::format("advice checked on the scene: {} at dt = {:.4g} s meets it there (error "
+                         "{:.3g}; {:.3g} x the single-contact advice's cost; {} scene runs)\n",
+                         f.method, f.dt, f.check.error, f.cost_rate / b.cost_rate, f.checks);
+    else if (f.tried)
+        s += fmt::format("advice checked on the scene: {}\n", f.check.message);
     return s;
 }
 
@@ -258,7 +271,10 @@ std::string write(const AdviseResult& r, const std::string& dir) {
     namespace fs = std::filesystem;
     const fs::path d(dir);
     const FolderLock lock(dir, "-o", "advise.json"); // written last: the folder's marker
-    if (r.reference.available && !r.checks.empty() && r.checks.front().status != "failed") {
+    const bool advised_ran =
+        !r.checks.empty() &&
+        (r.checks.front().status == "ok" || (r.refined.tried && r.refined.check.status == "ok"));
+    if (r.reference.available && advised_ran) {
         const Scene& scene = r.population.scene;
         fs::create_directories(d / "check");
         write_result((d / "check" / "reference").string(), scene, r.reference.result,

@@ -62,9 +62,25 @@ TEST_CASE("advise: the advised step reaches the target on the scene against its 
             const adv::MethodAdvice& b = r.methods[*r.best];
             INFO(b.method << " dt " << b.dt);
             CHECK(b.worst_error <= target);
-            CHECK(scene_error(scene, b.method, b.dt) <= target);
+            // The single contacts alone: within twice the target on the
+            // scene (later episodes inherit earlier rebound errors).
+            const double single = scene_error(scene, b.method, b.dt);
+            CHECK(single <= 2 * target);
             REQUIRE(!r.checks.empty());
-            CHECK(r.checks.front().status == "ok");
+            CHECK(r.checks.front().error == Approx(single).epsilon(1e-12));
+            // The advice as checked on the scene meets the target there.
+            std::string method = b.method;
+            double dt = b.dt;
+            if (r.refined.tried) {
+                REQUIRE(r.refined.check.status == "ok");
+                CHECK(r.refined.cost_rate >= b.cost_rate); // never cheaper than the miss
+                method = r.refined.method;
+                dt = r.refined.dt;
+            } else {
+                CHECK(r.checks.front().status == "ok");
+            }
+            INFO("checked on the scene: " << method << " dt " << dt);
+            CHECK(scene_error(scene, method, dt) <= target);
         }
     }
 }
