@@ -153,6 +153,8 @@ AdviseResult run_advise(const Scene& scene, const AdviseOptions& opt) {
                 single_contact(t, t.pairs[q.pair], q.speed, scene.dimension, opt.reference);
         },
         "advise single contacts", opt.threads);
+    for (const SingleContact& c : contacts)
+        r.left_out.push_back(c.failure);
     r.hardest_collision_time = std::numeric_limits<double>::infinity();
     for (std::size_t i = 0; i < contacts.size(); ++i)
         if (contacts[i].failure.empty())

@@ -180,6 +180,7 @@ struct AdviseResult {
     AdviseOptions options;
     Population population;
     std::vector<Point> points;
+    std::vector<std::string> left_out; // per quantile: why its single contact was left out, or ""
     std::vector<MethodAdvice> methods;
     std::optional<std::size_t> best;   // index into methods
     double hardest_collision_time = 0; // smallest t_c over the quantiles

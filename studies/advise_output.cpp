@@ -55,7 +55,8 @@ json quantile_json(const AdviseResult& r, std::size_t q) {
             {"impact_speed", Q.speed},
             {"m_eff", t.pairs[Q.pair].m_eff},
             {"r_eff", t.pairs[Q.pair].r_eff},
-            {"collision_time", json_number(Q.collision_time)}};
+            {"collision_time", json_number(Q.collision_time)},
+            {"left_out", r.left_out[q]}};
 }
 
 json check_json(const SceneCheck& c) {
@@ -211,12 +212,12 @@ std::string text(const AdviseResult& r) {
                          t.note.empty() ? "" : "; " + t.note);
     }
     s += "quantiles (single contacts against the reference):\n";
-    for (std::size_t q = 0; q < pop.quantiles.size(); ++q)
-        s += fmt::format(
-            "  {:>2}  {}: m_eff {:.4g} kg, r_eff {:.4g} m, t_c {:.4g} s\n", q, quantile_text(r, q),
-            r.population.types[pop.quantiles[q].type].pairs[pop.quantiles[q].pair].m_eff,
-            r.population.types[pop.quantiles[q].type].pairs[pop.quantiles[q].pair].r_eff,
-            pop.quantiles[q].collision_time);
+    for (std::size_t q = 0; q < pop.quantiles.size(); ++q) {
+        const MassPair& mp = pop.types[pop.quantiles[q].type].pairs[pop.quantiles[q].pair];
+        s += fmt::format("  {:>2}  {}: m_eff {:.4g} kg, r_eff {:.4g} m, t_c {:.4g} s{}\n", q,
+                         quantile_text(r, q), mp.m_eff, mp.r_eff, pop.quantiles[q].collision_time,
+                         r.left_out[q].empty() ? "" : "; left out: " + r.left_out[q]);
+    }
     s += fmt::format("methods: the coarsest step meeting {:g} on every quantile\n"
                      "  {:<18} {:>11} {:>9} {:>11} {:>12} {:>8}  {}\n",
                      r.options.target, "method", "dt s", "t_c95/dt", "worst err", "evals/s",
