@@ -261,8 +261,13 @@ std::string text(const AdviseResult& r) {
     const Refined& f = r.refined;
     if (f.tried && f.check.status == "ok")
         s += fmt::format("advice checked on the scene: {} at dt = {:.4g} s meets it there (error "
-                         "{:.3g}; {:.3g} x the single-contact advice's cost; {} scene runs)\n",
-                         f.method, f.dt, f.check.error, f.cost_rate / b.cost_rate, f.checks);
+                         "{:.3g}; {:.3g} x the single-contact advice's cost; {:.4g} evaluations, "
+                         "reference {:.4g}{}; {} scene runs)\n",
+                         f.method, f.dt, f.check.error, f.cost_rate / b.cost_rate,
+                         f.check.run_evals, f.check.reference_evals,
+                         f.check.reference_evals < f.check.run_evals ? ": the reference is cheaper"
+                                                                     : "",
+                         f.checks);
     else if (f.tried)
         s += fmt::format("advice checked on the scene: {}\n", f.check.message);
     return s;

@@ -8,6 +8,7 @@
 #include "common/errors.hpp"
 #include "common/geometry.hpp"
 #include "common/impact_estimate.hpp"
+#include "common/law_registry.hpp"
 #include "dem/engine.hpp"
 #include "dem/granular.hpp"
 #include "reference/many.hpp"
@@ -22,6 +23,8 @@
 
 namespace demlab::studies::advise {
 namespace {
+
+constexpr std::size_t no_type = static_cast<std::size_t>(-1); // a rule that covers no body
 
 // A movable body's mass and radius extremes over the bodies a side covers.
 struct Side {
@@ -58,9 +61,26 @@ void set_material(ContactType& t, const Scene& s, int material) {
     t.density = m.density;
 }
 
-// Declared pairs: one type each, the pair's own bodies.
-std::vector<ContactType> declared_types(const Scene& s) {
+// Two contacts of one kind: the same law, bodies and gravity along the normal
+// (their single contacts would be the same).
+bool same_law(const Law& a, const Law& b) {
+    const auto end = [](const Law& l) {
+        return std::visit([](const auto& x) { return x.end; }, l);
+    };
+    return law_name(a) == law_name(b) && law_params(a) == law_params(b) && end(a) == end(b);
+}
+
+bool same_kind(const ContactType& a, const ContactType& b) {
+    const MassPair &p = a.pairs.front(), &q = b.pairs.front();
+    return a.wall == b.wall && same_law(a.law, b.law) && a.gravity_normal == b.gravity_normal &&
+           p.m_a == q.m_a && p.r_a == q.r_a && p.m_b == q.m_b && p.r_b == q.r_b && a.note == b.note;
+}
+
+// Declared pairs: one type per kind of pair (named after its first pairs),
+// the pair's own bodies; `index` gets each contact's type.
+std::vector<ContactType> declared_types(const Scene& s, std::vector<std::size_t>& index) {
     std::vector<ContactType> out;
+    std::vector<int> named; // pairs named in each type's name so far
     for (const Contact& c : s.contacts) {
         ContactType t;
         t.name = s.pair_name(c.key());
@@ -84,14 +104,29 @@ std::vector<ContactType> declared_types(const Scene& s) {
         const ImpactEstimate e = estimate_impact(s, c);
         t.speed_estimate = e.speed;
         t.estimate_how = e.how;
-        out.push_back(std::move(t));
+        const auto same = std::find_if(out.begin(), out.end(),
+                                       [&](const ContactType& o) { return same_kind(o, t); });
+        if (same == out.end()) {
+            index.push_back(out.size());
+            named.push_back(1);
+            out.push_back(std::move(t));
+            continue;
+        }
+        const auto i = static_cast<std::size_t>(same - out.begin());
+        index.push_back(i);
+        if (++named[i] <= 3) same->name += ", " + t.name;
+        if (named[i] == 4) same->name += ", ...";
+        if (t.speed_estimate > same->speed_estimate) {
+            same->speed_estimate = t.speed_estimate;
+            same->estimate_how = t.estimate_how;
+        }
     }
     return out;
 }
 
 // Detected rules: the lightest and the heaviest pair each covers, the speed
 // bound of free flight (initial speeds plus the fall over the bodies' extent).
-std::vector<ContactType> rule_types(const Scene& s) {
+std::vector<ContactType> rule_types(const Scene& s, std::vector<std::size_t>& index) {
     const double g = s.gravity.norm();
     const Vec3 up = g > 0 ? Vec3(-s.gravity / g) : Vec3::UnitZ();
     std::vector<ContactType> out;
@@ -104,7 +139,8 @@ std::vector<ContactType> rule_types(const Scene& s) {
             if (in(r.group_a)) a.add(body, up), material = material < 0 ? body.material : material;
             if (!wall && in(r.group_b)) b.add(body, up);
         }
-        if (a.count == 0 || (!wall && b.count == 0)) continue;
+        index.push_back(a.count == 0 || (!wall && b.count == 0) ? no_type : out.size());
+        if (index.back() == no_type) continue;
         ContactType t;
         t.law = r.law;
         t.wall = wall;
@@ -145,24 +181,27 @@ std::vector<ContactType> rule_types(const Scene& s) {
     return out;
 }
 
-// Which type an episode of the pilot belongs to (the order of the types is
-// that of the contacts, or of the rules that cover some body).
-std::optional<std::size_t> type_of(const Scene& s, const PairKey& k) {
+// Which type an episode of the pilot belongs to: its contact's, or the
+// first rule's that covers it (index: per contact or rule, its type).
+std::optional<std::size_t> type_of(const Scene& s, const std::vector<std::size_t>& index,
+                                   const PairKey& k) {
+    std::size_t i = 0;
     if (!s.detected) {
-        for (std::size_t i = 0; i < s.contacts.size(); ++i)
-            if (s.contacts[i].key() == k) return i;
-        return std::nullopt;
+        while (i < s.contacts.size() && !(s.contacts[i].key() == k))
+            ++i;
+    } else {
+        const int ga = s.bodies[static_cast<std::size_t>(k.a)].group;
+        for (; i < s.rules.size(); ++i) {
+            const ContactRule& r = s.rules[i];
+            const bool wall = r.kind == ContactRule::Kind::bodies_with_wall;
+            if (wall == k.wall &&
+                (wall ? (r.wall == k.b && (r.group_a < 0 || r.group_a == ga))
+                      : r.covers(ga, s.bodies[static_cast<std::size_t>(k.b)].group)))
+                break;
+        }
     }
-    const int ga = s.bodies[static_cast<std::size_t>(k.a)].group;
-    for (std::size_t i = 0; i < s.rules.size(); ++i) {
-        const ContactRule& r = s.rules[i];
-        const bool wall = r.kind == ContactRule::Kind::bodies_with_wall;
-        if (wall != k.wall) continue;
-        if (wall ? (r.wall == k.b && (r.group_a < 0 || r.group_a == ga))
-                 : r.covers(ga, s.bodies[static_cast<std::size_t>(k.b)].group))
-            return i;
-    }
-    return std::nullopt;
+    if (i >= index.size() || index[i] == no_type) return std::nullopt;
+    return index[i];
 }
 
 double smallest_collision_time(const std::vector<ContactType>& types) {
@@ -176,7 +215,8 @@ double smallest_collision_time(const std::vector<ContactType>& types) {
 }
 
 // The pilot run: the scene itself with verlet at t_c/50, cut to the budget.
-Pilot pilot_run(const Scene& scene, std::vector<ContactType>& types, const AdviseOptions& opt) {
+Pilot pilot_run(const Scene& scene, std::vector<ContactType>& types,
+                const std::vector<std::size_t>& index, const AdviseOptions& opt) {
     Pilot p;
     const double tc = smallest_collision_time(types);
     long free = 0;
@@ -224,7 +264,7 @@ Pilot pilot_run(const Scene& scene, std::vector<ContactType>& types, const Advis
     p.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     for (const Episode& e : episodes) {
         if (!(e.impact_speed > 0) || !std::isfinite(e.impact_speed)) continue;
-        if (auto i = type_of(scene, e.pair); i && *i < types.size()) {
+        if (auto i = type_of(scene, index, e.pair)) {
             types[*i].speeds.push_back(e.impact_speed);
             ++p.episodes;
         }
@@ -257,12 +297,13 @@ Population collect_population(const Scene& input, const AdviseOptions& opt) {
     for (Contact& c : pop.scene.contacts)
         c.target_restitution.reset(); // calibrated: later solves need not calibrate again
     const Scene& scene = pop.scene;
-    pop.types = scene.detected ? rule_types(scene) : declared_types(scene);
+    std::vector<std::size_t> index; // per contact or rule, its type
+    pop.types = scene.detected ? rule_types(scene, index) : declared_types(scene, index);
     if (pop.types.empty())
         throw InputError(fmt::format("{}: [[contact]]: no rule covers any movable body: the "
                                      "scene has no contacts to advise a step for",
                                      input.source));
-    pop.pilot = pilot_run(scene, pop.types, opt);
+    pop.pilot = pilot_run(scene, pop.types, index, opt);
     for (std::size_t ti = 0; ti < pop.types.size(); ++ti) {
         const ContactType& t = pop.types[ti];
         std::vector<std::pair<std::string, double>> speeds;

@@ -12,6 +12,7 @@
 #include "support.hpp"
 
 #include <catch2/catch.hpp>
+#include <fmt/core.h>
 #include <nlohmann/json.hpp>
 
 #include <cmath>
@@ -163,4 +164,40 @@ TEST_CASE("advise on a many-body scene: the scene-level check is pending", "[adv
     CHECK(r.population.types[0].pairs.size() == 2);
     REQUIRE(r.checks.size() == 1);
     CHECK(r.checks[0].status == "pending");
+}
+
+TEST_CASE("advise: declared pairs of one kind are one contact type with both pairs' impacts",
+          "[advise]") {
+    // Two equal balls hit two equal fixed balls at 2 and 4 m/s; a third
+    // pair of another stiffness is a type of its own.
+    std::string text = R"([scene]
+name = "kinds"
+dimension = 3
+end_time = 0.01
+sample_interval = 0.001
+)";
+    const auto ball = [](const char* id, double y, double v, bool fixed) {
+        return fmt::format("[[body]]\nid = \"{}\"\n{}radius = 0.01\nposition = [{}, {}, 0.0]\n"
+                           "velocity = [{}, 0.0, 0.0]\n",
+                           id, fixed ? "fixed = true\n" : "density = 1000.0\n", fixed ? 0.03 : 0.0,
+                           y, v);
+    };
+    const auto pair = [](const char* a, const char* b, double k) {
+        return fmt::format("[[contact]]\npair = [\"{}\", \"{}\"]\nlaw = \"hertz\"\nk = {}\n", a, b,
+                           k);
+    };
+    text += ball("a", 0, 2, false) + ball("b", 0, 0, true) + ball("c", 0.1, 4, false) +
+            ball("d", 0.1, 0, true) + ball("e", 0.2, 3, false) + ball("f", 0.2, 0, true);
+    text += pair("a", "b", 1e6) + pair("c", "d", 1e6) + pair("e", "f", 2e6);
+    const demlab::Scene scene = demlab::parse_scene(text, "kinds.toml");
+    adv::AdviseOptions o = quick(1e-3);
+    const adv::Population pop = adv::collect_population(scene, o);
+    REQUIRE(pop.types.size() == 2);
+    CHECK(pop.types[0].name == "a-b, c-d");
+    REQUIRE(pop.types[0].speeds.size() == 2);
+    CHECK(pop.types[0].speeds.front() == Approx(2.0));
+    CHECK(pop.types[0].speeds.back() == Approx(4.0));
+    CHECK(pop.types[1].name == "e-f");
+    REQUIRE(pop.types[1].speeds.size() == 1);
+    CHECK(pop.types[1].speeds.front() == Approx(3.0));
 }
