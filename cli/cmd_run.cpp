@@ -197,8 +197,13 @@ void run(const Args& a) {
             throw InputError("--reference: scoring a many-body scene against a reference is not "
                              "available yet; run it without --reference");
         if (!a.tables.empty())
-            throw InputError("--table: the table methods do not run many-body scenes yet");
+            throw InputError("--table: a many-body scene reads its tables from the cache "
+                             "(--table-cache), one per law shape; table files are not taken");
         const dem::Options o = options(a, scene0);
+        if (a.checkpoint_every > 0 && studies::is_table_method(a.method))
+            throw InputError(fmt::format("--checkpoint-every: a many-body run of --method {} "
+                                         "does not checkpoint, so far",
+                                         a.method));
         if (o.restart != dem::Restart::never)
             throw InputError(fmt::format(
                 "--restart {}: a many-body scene ([[fill]]) has contacts starting and ending at "

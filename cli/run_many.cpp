@@ -19,6 +19,7 @@
 #include "dem/granular.hpp"
 #include "reference/many.hpp"
 #include "reference/solver.hpp"
+#include "studies/tables_for.hpp"
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -100,6 +101,17 @@ void run_many_scene(const ManyArgs& a, Scene scene0, const RunCheckpoint* resume
     const Scene scene = calibrated_rules(std::move(scene0), calibration);
     const std::string dir = a.dir.empty() ? "out/" + scene.name + "-run-" + a.method : a.dir;
     check_output_folder(dir, "-o");
+    // The table methods: one table per law shape, from (or built into) the cache.
+    nlohmann::json tables_json;
+    if (studies::is_table_method(a.method)) {
+        reference::TablePlan plan;
+        if (!a.scheme.table_cache.empty()) plan.cache_dir = a.scheme.table_cache;
+        opt.tables = studies::many_tables_for(scene, a.method, a.dt, plan);
+        tables_json = {{"count", opt.tables->sources.size()},
+                       {"files", opt.tables->sources},
+                       {"build_s", opt.tables->build_seconds},
+                       {"load_s", opt.tables->load_seconds}};
+    }
 
     // A checkpointed run writes in place (its checkpoints and frames must
     // outlive the process), locked, summary.json last; any other is staged.
@@ -207,6 +219,12 @@ void run_many_scene(const ManyArgs& a, Scene scene0, const RunCheckpoint* resume
                                      {"restitution", spread_json(st.restitution)},
                                      {"max_overlap", spread_json(st.max_overlap)}};
     if (a.checkpoint_every > 0) summary["checkpoint_every"] = a.checkpoint_every;
+    if (!tables_json.is_null()) {
+        tables_json["off_grid_contact_steps"] = m.table_outside;
+        summary["tables"] = tables_json;
+        for (const std::string& w : m.table_warnings)
+            fmt::print(stderr, "demlab: warning: {}\n", w);
+    }
     if (want_csv) write_file_atomic(path("trajectory.csv"), trajectory_csv(r.trajectory));
     if (small) write_file_atomic(path("events.csv"), events_csv(scene, r.events));
     write_file_atomic(path("energy.csv"), energy);

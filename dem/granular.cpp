@@ -9,6 +9,7 @@
 #include "dem/driver.hpp"
 #include "dem/granular_generic.hpp"
 #include "dem/granular_kernels.hpp"
+#include "dem/granular_table.hpp"
 #include "dem/omp.hpp"
 #include "dem/schemes.hpp"
 
@@ -111,6 +112,8 @@ ManyResult run_typed(const Scene& scene, const ManyOptions& opt, const SampleSin
                 return many_bdf(run, c);
             else if constexpr (std::is_same_v<C, const GearCoefficients*>)
                 return many_gear(run, *c);
+            else if constexpr (std::is_same_v<C, TableMethod>)
+                return many_table(run, c);
             else
                 throw InputError(many_body_refusal(opt.method)); // refused before
         },
@@ -141,6 +144,11 @@ std::string bodies_in_contact(const Scene& scene, const Bodies& B, const Contact
 std::string friction_refusal(const Scene& scene, const std::string& method) {
     if (!scene.frictional()) return {};
     const SchemeEntry* entry = find_entry(method);
+    if (entry && std::holds_alternative<TableMethod>(entry->coefficients))
+        return fmt::format("--method {}: a frictional many-body scene ({}) is not served by the "
+                           "table methods: a table holds the normal contact alone (run it with "
+                           "verlet or se)",
+                           method, scene.source);
     if (entry && !std::holds_alternative<const KickDriftKick*>(entry->coefficients))
         return fmt::format("--method {}: a frictional many-body scene ({}) runs with the "
                            "splitting schemes (verlet, se) so far: the tangential springs of the "
@@ -152,11 +160,6 @@ std::string friction_refusal(const Scene& scene, const std::string& method) {
 std::string many_body_refusal(const std::string& method) {
     const SchemeEntry* entry = find_entry(method);
     if (!entry) return fmt::format("--method {}: not a scheme of the registry", method);
-    if (std::holds_alternative<TableMethod>(entry->coefficients))
-        return fmt::format("--method {}: the table methods serve scenes with declared pairs only, "
-                           "so far; a many-body scene ([[fill]]) runs with the other schemes "
-                           "(docs/table-method.md, docs/many-body.md)",
-                           method);
     return {};
 }
 

@@ -9,7 +9,7 @@
 // evaluation per step; the other explicit, multistep and implicit schemes
 // run the few-body engine's generic steppers through an adapter
 // (granular_generic.hpp), the implicit ones with a sparse Newton solve.
-// The table methods serve declared pairs only.
+// The table methods have a kernel of their own (granular_table.hpp).
 //
 // Threads: the result is the same bit for bit whatever the thread count.
 // Each body sums its contact forces in one fixed order (the pairs in which
@@ -24,14 +24,19 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <span>
 #include <string>
 #include <vector>
 
+namespace demlab::table {
+struct TableSet;
+}
+
 namespace demlab::dem {
 
 struct ManyOptions {
-    std::string method = "verlet"; // any scheme of the registry but the table methods
+    std::string method = "verlet"; // any scheme of the registry
     double dt = 0;                 // s
     double sample_dt = 0;          // 0: the scene's sample interval
     int threads = 1;
@@ -57,6 +62,9 @@ struct ManyOptions {
     std::function<void(long step, const std::string& state)> checkpoint;
     const std::string* resume = nullptr;
     std::string resume_source;
+    // The table methods: one table (or curve) per law shape of the scene,
+    // in the order of many_table_plan (granular_table.hpp).
+    std::shared_ptr<const table::TableSet> tables;
 };
 
 /// Energies at a sample (J). dissipated = E(0) - E(t): the work of the
@@ -99,6 +107,8 @@ struct ManyResult {
     int threads = 1;
     std::size_t bytes = 0; // heap bytes of the engine's state at the end
     double particle_steps_per_s = 0;
+    long table_outside = 0;                  // table methods: contact-steps off the grid
+    std::vector<std::string> table_warnings; // table methods: step against table step
 };
 
 /// Why the scheme cannot serve a many-body scene, or empty.

@@ -22,4 +22,11 @@ bool is_table_method(const std::string& method);
 std::shared_ptr<const table::TableSet> tables_for(const Scene& scene, const std::string& method,
                                                   double dt, reference::TablePlan plan = {});
 
+/// The tables of a many-body scene (Scene::detected): one per law shape of
+/// dem::many_table_plan, in its order, each prepared by
+/// reference::prepare_tables for the group's law, reference mass and rate.
+std::shared_ptr<const table::TableSet> many_tables_for(const Scene& scene,
+                                                       const std::string& method, double dt,
+                                                       reference::TablePlan plan = {});
+
 } // namespace demlab::studies
