@@ -19,8 +19,13 @@
 //   as LIGGGHTS's `model hertz tangential history` derives them from the
 //   same material (kt = 8 G* sqrt(R*), damping 2 sqrt(5/6) |beta|), side
 //   by side with BM_bed: the price of friction and rotation.
+// BM_bed_table/N/M: the settled bed (one thread) with method M = 0 verlet,
+//   1 table, 2 table-strang, side by side (docs/table-method.md, "Many
+//   bodies"); the tables come from the cache build/tables (run from the
+//   source folder; a missing table is built before the timing).
 #include "common/fill.hpp"
 #include "dem/granular.hpp"
+#include "studies/tables_for.hpp"
 
 #include <benchmark/benchmark.h>
 
@@ -121,9 +126,10 @@ Scene settled(long long n, bool floor, double settle, int threads, bool fric) {
     return s;
 }
 
-void run_bed(benchmark::State& state, bool floor, bool fric = false) {
+void run_bed(benchmark::State& state, bool floor, bool fric = false, const std::string& method = "",
+             int one = 0) {
     const long long n = state.range(0);
-    const int threads = static_cast<int>(state.range(1));
+    const int threads = method.empty() ? static_cast<int>(state.range(1)) : one;
     const long steps = n >= 100000 ? 1000 : 5000;
     Scene s = settled(n, floor, floor ? 0.05 : dt, threads, fric);
     s.end_time = static_cast<double>(steps) * dt;
@@ -132,6 +138,12 @@ void run_bed(benchmark::State& state, bool floor, bool fric = false) {
     o.dt = dt;
     o.skin = 1e-4;
     o.threads = threads;
+    if (!method.empty()) {
+        o.method = method;
+        reference::TablePlan plan;
+        plan.verbose = false;
+        o.tables = studies::many_tables_for(s, method, dt, plan);
+    }
     dem::ManyResult r;
     long contacts = 0;
     for (auto _ : state) {
@@ -156,6 +168,11 @@ void BM_bed_no_walls(benchmark::State& state) {
 void BM_bed_friction(benchmark::State& state) {
     run_bed(state, true, true);
 }
+void BM_bed_table(benchmark::State& state) {
+    const char* methods[] = {"verlet", "table", "table-strang"};
+    state.SetLabel(methods[state.range(1)]);
+    run_bed(state, true, false, methods[state.range(1)], 1);
+}
 
 } // namespace
 
@@ -170,6 +187,11 @@ BENCHMARK(BM_bed)
 BENCHMARK(BM_bed_friction)
     ->ArgsProduct({{1000, 10000, 100000}, {1}})
     ->Args({10000, 2})
+    ->UseManualTime()
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(2);
+BENCHMARK(BM_bed_table)
+    ->ArgsProduct({{1000, 10000}, {0, 1, 2}})
     ->UseManualTime()
     ->Unit(benchmark::kMillisecond)
     ->Iterations(2);

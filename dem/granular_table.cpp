@@ -12,7 +12,8 @@
 //   3. X += V dt + dX_c + g dt^2/2, V += dV_c + g dt.
 // The "-strang" methods read each pair's table from the rate after half a
 // gravity kick (the positions are the same; docs/table-method.md, section
-// 6). One pass over the pairs per step, one thread. The classic schemes'
+// 6) and apply a body pair's increment along its normal at the step's
+// midpoint of free flight (docs/table-method.md, "Many bodies"). One pass over the pairs per step, one thread. The classic schemes'
 // loops are untouched: this file is their only user of the tables.
 #include "dem/granular_table.hpp"
 
@@ -99,7 +100,7 @@ public:
                 if (!(wd < 0) && (!Strang || (B.inv_m[i] > 0) == (B.inv_m[j] > 0))) continue;
             }
             const double dist = std::sqrt(d2), inv = 1 / dist;
-            const double nx = dx * inv, ny = dy * inv, nz = dz * inv;
+            const double n0x = dx * inv, n0y = dy * inv, n0z = dz * inv;
             const double ov = R - dist;
             double rate = -wd * inv;
             if (touching) {
@@ -108,7 +109,7 @@ public:
                 S.last[k] = d2;
             }
             if constexpr (Strang) // the free bodies' half kick, seen along n
-                rate -= kick * (g.x() * nx + g.y() * ny + g.z() * nz) *
+                rate -= kick * (g.x() * n0x + g.y() * n0y + g.z() * n0z) *
                         ((B.inv_m[i] > 0) - (B.inv_m[j] > 0));
             if (!touching && !(rate > 0 && ov + rate * h > 0)) continue;
             const Served<Lookup>& sv = pairs_[S.rule.empty() ? 0 : S.rule[k]];
@@ -117,6 +118,18 @@ public:
             if (!increment(sv, m, ov, rate, h, dv, dxc, t, i, j, false)) continue;
             const double fv = -m * dv, fx = -m * dxc;
             const double ai = B.inv_m[i], aj = B.inv_m[j];
+            double nx = n0x, ny = n0y, nz = n0z;
+            if constexpr (Strang) {
+                // along the normal at the step's midpoint (free flight from the
+                // kicked state): the normal of an oblique contact turns during
+                // the step, and the start's normal makes the impulse's
+                // direction lag by half a step (first order in dt)
+                const double f = kick * ((ai > 0) - (aj > 0));
+                const double mx = dx + kick * (wx + f * g.x()), my = dy + kick * (wy + f * g.y()),
+                             mz = dz + kick * (wz + f * g.z());
+                const double im = 1 / std::sqrt(mx * mx + my * my + mz * mz);
+                nx = mx * im, ny = my * im, nz = mz * im;
+            }
             s_.vx[i] += (fv * ai) * nx, s_.vy[i] += (fv * ai) * ny, s_.vz[i] += (fv * ai) * nz;
             s_.xx[i] += (fx * ai) * nx, s_.xy[i] += (fx * ai) * ny, s_.xz[i] += (fx * ai) * nz;
             s_.vx[j] -= (fv * aj) * nx, s_.vy[j] -= (fv * aj) * ny, s_.vz[j] -= (fv * aj) * nz;

@@ -237,3 +237,28 @@ TEST_CASE("bad flags: checkpoints and --resume") {
         },
         {{"{gas}", demlab::test::source_path("tests/data/many/small_gas.toml")}});
 }
+
+TEST_CASE("bad flags: the table methods on many-body scenes") {
+    const auto gas = [](const char* name) {
+        return demlab::test::source_path(std::string("tests/data/many/") + name);
+    };
+    expect_bad_input(
+        {
+            {"run {friction} -o {out} --method table --dt 1e-6",
+             {"--method table", "frictional", "not served by the table methods"}},
+            {"run {kk} -o {out} --method table --dt 1e-6",
+             {"[[contact]] rule", "kuwabara-kono", "impact speed"}},
+            {"run {kk} -o {out} --method table-curve --dt 1e-6",
+             {"--method table-curve", "kuwabara-kono"}},
+            {"run {linear} -o {out} --method table-strang --dt 1e-6",
+             {"[[contact]] rule", "'linear'", "effective mass", "polydisperse"}},
+            {"run {gas} -o {out} --method table --dt 1e-6 --checkpoint-every 1e-3",
+             {"--checkpoint-every", "--method table", "does not checkpoint"}},
+            {"run {gas} -o {out} --method table --dt 1e-6 --table {scene}",
+             {"--table", "many-body", "cache"}},
+        },
+        {{"{gas}", gas("small_gas.toml")},
+         {"{friction}", gas("small_gas_friction.toml")},
+         {"{kk}", gas("small_gas_kk.toml")},
+         {"{linear}", gas("small_gas_linear.toml")}});
+}

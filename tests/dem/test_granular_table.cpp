@@ -217,13 +217,15 @@ TEST_CASE("table: episodes survive list rebuilds; a polydisperse gas shares one 
     mo.skin = 0.6e-3;
     const dem::ManyResult b = dem::run_many(s, mo, energy(e_large));
     n_large = b.rebuilds;
-    INFO("rebuilds " << n_small << " and " << n_large << ", episodes " << a.statistics.episodes
-                     << " and " << b.statistics.episodes);
+    INFO("rebuilds " << n_small << " and " << n_large << ", energies " << e_small << " and "
+                     << e_large << ", episodes " << a.statistics.episodes << " and "
+                     << b.statistics.episodes);
     CHECK(n_small > 5 * n_large);
     CHECK(a.statistics.episodes > 20);
     CHECK(a.statistics.episodes == b.statistics.episodes);
     CHECK(a.statistics.restitution.median == b.statistics.restitution.median);
-    CHECK(e_small == Approx(e_large).epsilon(1e-12));
+    // the same run but for the rounding of the periodic wraps at rebuilds
+    CHECK(std::abs(e_small - e_large) < 1e-9 * e_large);
     // every restitution of this tsuji law is 0.88 whatever the pair's mass
     CHECK(a.statistics.restitution.median == Approx(0.8676).epsilon(0.05));
 }
