@@ -157,6 +157,8 @@ void run_bed(benchmark::State& state, bool floor, bool fric = false, const std::
     state.counters["contacts_per_body"] = static_cast<double>(contacts) / static_cast<double>(n);
     state.counters["neighbour_share"] = r.neighbour_s / r.result.cost.wall_s;
     state.counters["rebuilds"] = static_cast<double>(r.rebuilds);
+    if (!method.empty()) // the table methods' curve fallback, per particle-step
+        state.counters["curve_per_particle_step"] = static_cast<double>(r.table_curve) / ps;
 }
 
 void BM_bed(benchmark::State& state) {

@@ -221,6 +221,7 @@ void run_many_scene(const ManyArgs& a, Scene scene0, const RunCheckpoint* resume
     if (a.checkpoint_every > 0) summary["checkpoint_every"] = a.checkpoint_every;
     if (!tables_json.is_null()) {
         tables_json["off_grid_contact_steps"] = m.table_outside;
+        tables_json["curve_contact_steps"] = m.table_curve;
         summary["tables"] = tables_json;
         for (const std::string& w : m.table_warnings)
             fmt::print(stderr, "demlab: warning: {}\n", w);

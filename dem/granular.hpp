@@ -107,7 +107,9 @@ struct ManyResult {
     int threads = 1;
     std::size_t bytes = 0; // heap bytes of the engine's state at the end
     double particle_steps_per_s = 0;
-    long table_outside = 0;                  // table methods: contact-steps off the grid
+    long table_outside = 0; // table methods: contact-steps off the grid
+    long table_curve = 0;   // table methods: contact-steps the curve served (off the grid or
+                            // near the separation strip, docs/table-method.md section 3)
     std::vector<std::string> table_warnings; // table methods: step against table step
 };
 

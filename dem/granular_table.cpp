@@ -13,8 +13,8 @@
 // The "-strang" methods read each pair's table from the rate after half a
 // gravity kick (the positions are the same; docs/table-method.md, section
 // 6) and apply a body pair's increment along its normal at the step's
-// midpoint of free flight (docs/table-method.md, "Many bodies"). One pass over the pairs per step, one thread. The classic schemes'
-// loops are untouched: this file is their only user of the tables.
+// midpoint of free flight (docs/table-method.md, "Many bodies"). One pass over the pairs per step,
+// one thread. The classic schemes' loops are untouched: this file is their only user of the tables.
 #include "dem/granular_table.hpp"
 
 #include "common/errors.hpp"
@@ -289,7 +289,8 @@ ManyResult table_loop(ManyRun<W, ForceEnd, Periodic>& run, const ManyTablePlan& 
     run.out.threads = 1;
     ManyResult r = run.finish();
     for (const Lookup* l : lookups)
-        if constexpr (std::is_same_v<Lookup, MotionLookup>) r.table_outside += l->outside();
+        if constexpr (std::is_same_v<Lookup, MotionLookup>)
+            r.table_outside += l->outside(), r.table_curve += l->outside() + l->from_curve();
     return r;
 }
 
