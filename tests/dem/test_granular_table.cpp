@@ -255,3 +255,40 @@ TEST_CASE("table: what no table serves is refused naming the rule", "[granular][
     mo.dt = 1e-6;
     CHECK_THROWS_WITH(dem::run_many(s, mo), Catch::Contains("no tables"));
 }
+
+TEST_CASE("table: a pair of unequal spheres read from a table scaled onto another mass",
+          "[granular][table]") {
+    // masses m and 8 m: the rule's pairs range from m/2 to 4 m, the table is
+    // built for m_ref = sqrt(m/2 4 m) = sqrt(2) m and this pair (8/9 m) is
+    // scaled onto it by l = (8/9 / sqrt(2))^2
+    const double v0 = 1.0, dt = 1e-6;
+    Scene s = detected(SceneBuilder("unequal")
+                           .end_time(3e-4)
+                           .sample_dt(1e-5)
+                           .body("a", mass, 1e-3, Vec3(0, 0, 0), Vec3(v0, 0, 0))
+                           .body("b", 8 * mass, 2e-3, Vec3(3.05e-3, 0, 0), Vec3::Zero())
+                           .build());
+    const dem::ManyTablePlan plan = dem::many_table_plan(s, "table");
+    REQUIRE(plan.groups.size() == 1);
+    CHECK(plan.groups[0].m_ref == Approx(std::sqrt(2.0) * mass).epsilon(1e-12));
+    for (const std::string method : {"table", "table-strang"}) {
+        dem::ManyOptions mo;
+        mo.method = method;
+        mo.dt = dt;
+        mo.keep_trajectory = true;
+        mo.tables = tables_of(s, method, dt);
+        const double stated = mo.tables->motion[0]->accuracy();
+        const dem::ManyResult mr = dem::run_many(s, mo);
+        const Trajectory& t = mr.result.trajectory;
+        const std::size_t last = t.samples() - 1;
+        const double e = (t.vel(last, 1).x() - t.vel(last, 0).x()) / v0;
+        const double e_closed = std::exp(-M_PI * law.a / std::sqrt(5 - law.a * law.a));
+        const Vec3 p0 = mass * t.vel(0, 0) + 8 * mass * t.vel(0, 1);
+        const Vec3 p1 = mass * t.vel(last, 0) + 8 * mass * t.vel(last, 1);
+        INFO(method << ": restitution " << e << ", closed form " << e_closed << ", accuracy "
+                    << stated);
+        REQUIRE(mr.statistics.episodes == 1);
+        CHECK(std::abs(e - e_closed) <= 4 * stated);
+        CHECK((p1 - p0).norm() < 1e-15 * p0.norm());
+    }
+}
