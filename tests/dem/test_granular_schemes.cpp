@@ -209,14 +209,15 @@ TEST_CASE("a Newton failure on many bodies is a numerical error naming the step"
                                                Catch::Contains("bodies in contact"));
 }
 
-TEST_CASE("the table methods refuse many-body scenes before starting", "[granular]") {
+TEST_CASE("the table methods on many bodies refuse to start without their tables", "[granular]") {
+    // (their runs: tests/dem/test_granular_table.cpp)
     const Scene s = periodic_gas(20, 0.02, 1e-3);
     dem::ManyOptions o;
     o.dt = 1e-6;
     for (const char* m : {"table", "table-curve", "table-strang", "table-curve-strang"}) {
         o.method = m;
         CHECK_THROWS_AS(dem::run_many(s, o), InputError);
-        CHECK_THROWS_WITH(dem::run_many(s, o), Catch::Contains("declared pairs only"));
+        CHECK_THROWS_WITH(dem::run_many(s, o), Catch::Contains("no tables were given"));
     }
     o.method = "nonsense";
     CHECK_THROWS_WITH(dem::run_many(s, o), Catch::Contains("not a scheme"));
