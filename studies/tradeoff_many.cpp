@@ -11,6 +11,7 @@
 #include "studies/many_folder.hpp"
 #include "studies/many_reference_folder.hpp"
 #include "studies/stats.hpp"
+#include "studies/tables_for.hpp"
 #include "studies/tradeoff_many_detail.hpp"
 
 #include <fmt/format.h>
@@ -98,6 +99,9 @@ ManyTradeoffPoint measure_point(const Scene& scene, const ManyRecord& ref,
         mo.sample_dt = sample;
         mo.keep_trajectory = true;
         mo.keep_episodes = true;
+        // the table methods read one table per law shape (cached; its build
+        // is not part of the run's cost, as in the few-body trade-off)
+        if (is_table_method(method)) mo.tables = many_tables_for(scene, method, dt, {});
         std::vector<double> walls;
         ManyRecord run;
         for (int k = 0; k < opt.repeats; ++k) {

@@ -146,7 +146,6 @@ TEST_CASE("bad flags: tradeoff on a many-body scene") {
             {t + "--sample 0", {"--sample", "got 0"}},
             {t + "--sample 1", {"--sample", "end_time", "got 1"}},
             {t + "--table-accuracy 1e-3", {"--table-accuracy", "many-body"}},
-            {t + "--methods table", {"--methods", "table methods"}},
             {t + "--target-error -1", {"--target-error", "-1"}},
         },
         {{"{gas}", demlab::test::source_path("tests/data/many/score_gas8.toml")}});
@@ -176,8 +175,6 @@ TEST_CASE("bad flags: advise") {
             {a + "--poisson-ratio 0.7", {"--poisson-ratio", "(-1, 0.5)", "0.7"}},
             {a + "--threads 5000", {"--threads", "5000", "1024"}},
             {"advise {nocontacts} -o {out}", {"{nocontacts}", "[[contact]]", "no contacts"}},
-            {"advise {gas} -o {out} --methods table-curve",
-             {"--method table-curve", "declared pairs only"}},
             {"advise {missing} -o {out}", {"{missing}", "no such scene file"}},
             {"advise {dir} -o {out}", {"{dir}", "expected a TOML file"}},
         },
