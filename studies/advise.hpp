@@ -13,6 +13,7 @@
 #include "common/laws.hpp"
 #include "common/scene.hpp"
 #include "common/score.hpp"
+#include "common/score_many.hpp"
 #include "reference/solver.hpp"
 #include "studies/run_point.hpp"
 
@@ -153,12 +154,14 @@ struct SceneCheck {
 
 /// The scene's own reference, solved once for every check. The scene-level
 /// check lives in these two functions (advise_check.cpp): declared-pair
-/// scenes are solved and scored here; many-body scenes stay "pending"
-/// until a many-body score exists, and are plugged in there.
+/// scenes by the few-body reference and score, many-body scenes by the
+/// many-body reference (within a budget of events; "skipped" beyond it) and
+/// score_many.
 struct SceneReference {
     bool available = false;
     std::string pending; // why not (available false)
-    Result result;
+    Result result;       // a declared-pair scene's
+    ManyRecord many;     // a many-body scene's (its energy.csv too)
 };
 /// When the advice misses the target on the scene itself: the cheapest
 /// (method, step) that meets it there, among each method's step and up to

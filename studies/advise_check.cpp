@@ -1,13 +1,14 @@
 // The scene-level check of `demlab advise` (studies/advise.hpp): the advised
 // method and step, and each usual rule's step, run on the scene itself and
 // scored against the scene's reference with the same per-episode measure
-// as the single contacts. Declared-pair scenes only, so far: a many-body
-// scene's reference exists (reference/many.hpp) but its score (issue 18
-// item 2, `demlab run --reference` on many-body scenes) is not on main yet.
-// To plug it in: solve_many in scene_reference and the many-body score in
-// check_on_scene, in place of the two "pending" branches below.
+// as the single contacts. A many-body scene's reference (reference/many.hpp)
+// is solved within a budget of events, and its runs are scored by
+// score_many (common/score_many.hpp, as `demlab run --reference`): the
+// measure over the matched episodes.
 #include "common/errors.hpp"
 #include "dem/engine.hpp"
+#include "dem/granular.hpp"
+#include "reference/many.hpp"
 #include "reference/table_cache.hpp"
 #include "studies/advise.hpp"
 #include "studies/tables_for.hpp"
@@ -22,18 +23,93 @@ namespace {
 
 constexpr int refine_rungs = 12; // 2^3: each method's step down to an eighth
 
-const char* many_body_pending =
-    "many-body scene: the scene-level score waits for `demlab run --reference` on many-body "
-    "scenes (issue 18 item 2); the advice is validated by the single-contact scores only";
+// The many-body reference's budget for the check: about half a minute here
+// (docs/many-reference.md: some 3 ms an event). Beyond it the check is
+// skipped and says so: `demlab reference` solves such a scene without it.
+constexpr long many_event_budget = 10000;
+
+SceneReference many_reference(const Scene& calibrated, const AdviseOptions& opt) {
+    SceneReference ref;
+    reference::ManyOptions mo;
+    mo.base = opt.reference;
+    mo.base.max_events = std::min(mo.base.max_events, many_event_budget);
+    try {
+        reference::ManyReport rep;
+        ref.many.result = reference::solve_many(calibrated, mo, &rep);
+        for (const reference::ManyEnergy& e : rep.energy) {
+            ref.many.energy.t.push_back(e.t);
+            ref.many.energy.kinetic.push_back(e.kinetic);
+            ref.many.energy.dissipated.push_back(e.dissipated);
+            ref.many.energy.contacts.push_back(static_cast<double>(e.contacts));
+        }
+        ref.available = true;
+    } catch (const NumericalError& e) {
+        ref.pending = fmt::format("the scene's reference failed: {}", e.what());
+    } catch (const InputError& e) {
+        ref.pending = fmt::format("the scene's reference is not affordable within {} events or "
+                                  "refused it ({}); the advice stands on the single contacts",
+                                  many_event_budget, e.what());
+    }
+    return ref;
+}
+
+// A many-body run at (method, dt) scored against the scene's reference;
+// dt is rounded down to divide the sample interval, so that both have the
+// same output times.
+SceneCheck many_check(const Scene& calibrated, const SceneReference& ref, SceneCheck c,
+                      const AdviseOptions& opt) {
+    const double sample = calibrated.sample_dt;
+    const double dt = sample / std::ceil(sample / c.dt - 1e-9);
+    c.reference_evals = static_cast<double>(ref.many.result.cost.rhs_evals);
+    ManyRecord run;
+    const PointOutcome o = run_guarded([&](PointOutcome&) {
+        dem::ManyOptions mo;
+        mo.method = c.method;
+        mo.dt = dt;
+        mo.keep_trajectory = true;
+        mo.keep_episodes = true;
+        if (is_table_method(c.method)) mo.tables = many_tables_for(calibrated, c.method, dt, {});
+        const auto sink = [&](const dem::ManySample& s) {
+            run.energy.t.push_back(s.t);
+            run.energy.kinetic.push_back(s.energy.kinetic);
+            run.energy.dissipated.push_back(s.energy.dissipated);
+            run.energy.contacts.push_back(static_cast<double>(s.energy.contacts));
+        };
+        run.result = dem::run_many(calibrated, mo, sink).result;
+    });
+    if (!o.ok()) {
+        c.status = "failed";
+        c.message = fmt::format("{}: {}", status_name(o), o.message);
+        return c;
+    }
+    const ManyErrors e = score_many(calibrated, run, ref.many);
+    c.error = measure_of(e.summary, opt.measure);
+    c.position_error = e.overlap_scale > 0 ? e.summary.max_position / e.overlap_scale : nan;
+    c.episodes = e.summary.episodes_run;
+    c.episodes_reference = e.summary.episodes_reference;
+    c.run_evals = static_cast<double>(run.result.cost.force_evals);
+    const std::string unmatched =
+        e.summary.episodes_matched < e.summary.episodes_reference
+            ? fmt::format(" ({} of the reference's {} episodes matched: the trajectories part)",
+                          e.summary.episodes_matched, e.summary.episodes_reference)
+            : "";
+    if (!(c.error <= opt.target)) {
+        c.status = "misses";
+        c.message = fmt::format("misses the target on the matched episodes: {} error {:.3g} > "
+                                "{:g}{}",
+                                to_string(opt.measure), c.error, opt.target, unmatched);
+    } else {
+        c.status = "ok";
+        c.message = unmatched.empty() ? "" : unmatched.substr(1);
+    }
+    return c;
+}
 
 } // namespace
 
 SceneReference scene_reference(const Scene& calibrated, const AdviseOptions& opt) {
+    if (calibrated.detected) return many_reference(calibrated, opt);
     SceneReference ref;
-    if (calibrated.detected) {
-        ref.pending = many_body_pending;
-        return ref;
-    }
     try {
         ref.result = reference::solve(calibrated, opt.reference);
         ref.available = true;
@@ -52,10 +128,11 @@ SceneCheck check_on_scene(const Scene& calibrated, const SceneReference& ref,
     c.method = method;
     c.dt = dt;
     if (!ref.available) {
-        c.status = calibrated.detected ? "pending" : "skipped";
+        c.status = "skipped";
         c.message = ref.pending;
         return c;
     }
+    if (calibrated.detected) return many_check(calibrated, ref, c, opt);
     c.reference_evals = static_cast<double>(ref.result.cost.rhs_evals) *
                         static_cast<double>(std::max<std::size_t>(calibrated.contacts.size(), 1));
     Result r;

@@ -280,7 +280,7 @@ std::string write(const AdviseResult& r, const std::string& dir) {
     const bool advised_ran =
         !r.checks.empty() &&
         (r.checks.front().status == "ok" || (r.refined.tried && r.refined.check.status == "ok"));
-    if (r.reference.available && advised_ran) {
+    if (r.reference.available && advised_ran && !r.population.scene.detected) {
         const Scene& scene = r.population.scene;
         fs::create_directories(d / "check");
         write_result((d / "check" / "reference").string(), scene, r.reference.result,

@@ -152,7 +152,8 @@ TEST_CASE("advise -o writes advise.json, advise.csv and the check's contract fol
     fs::remove_all(dir);
 }
 
-TEST_CASE("advise on a many-body scene: the scene-level check is pending", "[advise]") {
+TEST_CASE("advise on a many-body scene: the scene-level check scores it against its reference",
+          "[advise]") {
     const demlab::Scene scene = demlab::read_scene(source_path("tests/data/many/small_gas.toml"));
     adv::AdviseOptions o = quick(1e-2);
     o.pilot_budget = 1e5;
@@ -162,8 +163,14 @@ TEST_CASE("advise on a many-body scene: the scene-level check is pending", "[adv
     // the polydisperse gas: lightest and heaviest pairs both served
     REQUIRE(r.population.types.size() == 1);
     CHECK(r.population.types[0].pairs.size() == 2);
-    REQUIRE(r.checks.size() == 1);
-    CHECK(r.checks[0].status == "pending");
+    REQUIRE(r.reference.available);
+    REQUIRE(r.checks.size() >= 2); // the advice, then each usual rule's step
+    for (const adv::SceneCheck& c : r.checks) {
+        INFO(c.method << " dt " << c.dt << ": " << c.status << " " << c.message);
+        CHECK((c.status == "ok" || c.status == "misses"));
+        CHECK(c.episodes_reference > 0);
+        CHECK(std::isfinite(c.error));
+    }
 }
 
 TEST_CASE("advise: declared pairs of one kind are one contact type with both pairs' impacts",
