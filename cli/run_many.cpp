@@ -165,12 +165,7 @@ void run_many_scene(const ManyArgs& a, Scene scene0, const RunCheckpoint* resume
         fmt::format_to(out, ",{}", e.dissipated);
         if (contacts) fmt::format_to(out, ",{}", e.contacts);
         energy += '\n';
-        if (scoring) {
-            series.t.push_back(s.t);
-            series.kinetic.push_back(e.kinetic);
-            series.dissipated.push_back(e.dissipated);
-            series.contacts.push_back(static_cast<double>(e.contacts));
-        }
+        if (scoring) series.add(s.t, e.kinetic, e.dissipated, e.contacts);
         if (!vtk) return;
         const std::size_t n = s.id.size();
         xs.resize(n), vs.resize(n), rs.resize(n), ws.resize(s.wx.empty() ? 0 : n);

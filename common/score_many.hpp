@@ -27,6 +27,10 @@ namespace demlab {
 struct ManySeries {
     std::vector<double> t, kinetic, dissipated;
     std::vector<double> contacts; // open contacts (pairs and body-wall pairs)
+    void add(double at, double k, double d, long open) {
+        t.push_back(at), kinetic.push_back(k), dissipated.push_back(d);
+        contacts.push_back(static_cast<double>(open));
+    }
 };
 
 /// What a many-body run or reference gives the score: samples, episodes

@@ -36,12 +36,8 @@ SceneReference many_reference(const Scene& calibrated, const AdviseOptions& opt)
     try {
         reference::ManyReport rep;
         ref.many.result = reference::solve_many(calibrated, mo, &rep);
-        for (const reference::ManyEnergy& e : rep.energy) {
-            ref.many.energy.t.push_back(e.t);
-            ref.many.energy.kinetic.push_back(e.kinetic);
-            ref.many.energy.dissipated.push_back(e.dissipated);
-            ref.many.energy.contacts.push_back(static_cast<double>(e.contacts));
-        }
+        for (const reference::ManyEnergy& e : rep.energy)
+            ref.many.energy.add(e.t, e.kinetic, e.dissipated, e.contacts);
         ref.available = true;
     } catch (const NumericalError& e) {
         ref.pending = fmt::format("the scene's reference failed: {}", e.what());
@@ -70,10 +66,7 @@ SceneCheck many_check(const Scene& calibrated, const SceneReference& ref, SceneC
         mo.keep_episodes = true;
         if (is_table_method(c.method)) mo.tables = many_tables_for(calibrated, c.method, dt, {});
         const auto sink = [&](const dem::ManySample& s) {
-            run.energy.t.push_back(s.t);
-            run.energy.kinetic.push_back(s.energy.kinetic);
-            run.energy.dissipated.push_back(s.energy.dissipated);
-            run.energy.contacts.push_back(static_cast<double>(s.energy.contacts));
+            run.energy.add(s.t, s.energy.kinetic, s.energy.dissipated, s.energy.contacts);
         };
         run.result = dem::run_many(calibrated, mo, sink).result;
     });

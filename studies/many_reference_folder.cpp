@@ -99,12 +99,8 @@ ManyReferenceRun write_many_reference(const Scene& scene, const reference::ManyO
     write_file_atomic(stage.path("summary.json"), summary.dump(2) + "\n");
     stage.commit();
     ManyReferenceRun out;
-    for (const reference::ManyEnergy& e : rep.energy) {
-        out.record.energy.t.push_back(e.t);
-        out.record.energy.kinetic.push_back(e.kinetic);
-        out.record.energy.dissipated.push_back(e.dissipated);
-        out.record.energy.contacts.push_back(static_cast<double>(e.contacts));
-    }
+    for (const reference::ManyEnergy& e : rep.energy)
+        out.record.energy.add(e.t, e.kinetic, e.dissipated, e.contacts);
     if (say)
         fmt::print("{}: {} bodies, {} completed contact episodes ({} open), {} events, {} windows, "
                    "{} cluster integrations (largest {} bodies), {} steps, {:.3g} s -> {}\n",

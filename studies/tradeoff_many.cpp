@@ -107,10 +107,7 @@ ManyTradeoffPoint measure_point(const Scene& scene, const ManyRecord& ref,
         for (int k = 0; k < opt.repeats; ++k) {
             ManySeries series;
             const auto sink = [&](const dem::ManySample& s) {
-                series.t.push_back(s.t);
-                series.kinetic.push_back(s.energy.kinetic);
-                series.dissipated.push_back(s.energy.dissipated);
-                series.contacts.push_back(static_cast<double>(s.energy.contacts));
+                series.add(s.t, s.energy.kinetic, s.energy.dissipated, s.energy.contacts);
             };
             dem::ManyResult m = dem::run_many(scene, mo, sink);
             walls.push_back(m.result.cost.wall_s);
