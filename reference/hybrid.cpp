@@ -171,7 +171,7 @@ double Model::engagement(const Pair& p, const L& law, const double* y) const {
 void Model::roots(const double* y, double* g) const {
     each([&](int i, const Pair& p, const auto& law) {
         g[2 * i] = engagement(p, law, y) - p.guard;
-        g[2 * i + 1] = p.arm == Arm::none ? 1.0 : kin(p, y).v;
+        g[2 * i + 1] = p.arm == Arm::none ? 1.0 : kin(p, y).v - p.rate_guard;
     });
 }
 
@@ -195,6 +195,30 @@ int Model::guard_boundaries(const double* y) {
                       : 0.0;
         n += p.guard != 0;
     });
+    return n;
+}
+
+int Model::guard_passed_approaches(const double* y, const double* yd) {
+    // A free pair restarted at its closest approach has an overlap rate of
+    // rounding noise (a dot product of speeds ~1 m/s), whose sign may flip
+    // within CVODE's first step. Its rate root, waiting for + to -, then
+    // fires again at a local time below the resolution of the absolute
+    // time, and the restart there starts from the same state: an endless
+    // loop (measured on granular_gas.toml, docs/many-reference.md). Offset
+    // below 0, the root cannot fire for the approach being passed; a later
+    // approach fires as before (its rate rises above 2x the noise).
+    int n = 0;
+    for (int i = 0; i < static_cast<int>(pairs.size()); ++i) {
+        Pair& p = pairs[i];
+        p.rate_guard = 0;
+        if (p.mode != Mode::free || p.arm != Arm::closest) continue;
+        const double speeds = load(v(y, p.a)).norm() + (p.wall ? 0.0 : load(v(y, p.b)).norm());
+        const double tol = 8 * eps * speeds;
+        if (std::abs(kin(p, y).v) <= tol && overlap_accel(i, y, yd) < 0) {
+            p.rate_guard = 2 * tol;
+            ++n;
+        }
+    }
     return n;
 }
 

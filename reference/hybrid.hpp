@@ -19,7 +19,9 @@
 //             distance) for a finite wall; > 0 exactly when in contact;
 //             minus the pair's guard (0 unless it restarted at its boundary);
 //   g[2i+1] = the overlap rate v while armed (closest approach of a free
-//             pair, maximum or minimum overlap of a contact), else 1.
+//             pair, maximum or minimum overlap of a contact), else 1;
+//             minus the pair's rate_guard (0 unless set: the many-body
+//             reference's restarts at a closest approach, many_cluster.cpp).
 #pragma once
 #include "common/laws.hpp"
 #include "common/scene.hpp"
@@ -87,6 +89,11 @@ struct Pair {
     // (CVODE deactivates it until it is non-zero at a step end, so the
     // crossing is lost) or on the side it is waiting to reach.
     double guard = 0;
+    // Offset of the rate root (g = v - rate_guard): 0, or for a free pair
+    // restarted at its closest approach with v at rounding level and
+    // falling, 2x that level, so that the rate root starts below 0 and the
+    // approach being passed does not fire again (see many_cluster.cpp).
+    double rate_guard = 0;
 };
 
 template <class L>
@@ -131,6 +138,10 @@ public:
     void rebase(double* y);
     /// Sets every pair's Pair::guard for a restart from y; the number set.
     int guard_boundaries(const double* y);
+    /// Sets every pair's Pair::rate_guard for a restart from y (ydot its
+    /// rhs): free pairs at their closest approach (rate within 8 eps of the
+    /// bodies' speeds, second derivative < 0); the number set.
+    int guard_passed_approaches(const double* y, const double* ydot);
 
     Vec3 position(const double* y, int body) const;
     Vec3 velocity(const double* y, int body) const;

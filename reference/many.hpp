@@ -46,6 +46,7 @@ struct ManyCounts {
     long largest_cluster = 0; // bodies
     long events = 0;          // onsets, maxima, separations
     long restarts = 0, root_returns = 0, zero_root_restarts = 0, guarded_boundaries = 0;
+    long guarded_rates = 0; // restarts of a free pair at its closest approach (Pair::rate_guard)
     long refined_roots = 0;
     double skin = 0;
 };

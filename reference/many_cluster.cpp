@@ -225,6 +225,7 @@ void Cluster::Impl::on_roots(double tau) {
         model.rebase(y.data());
         t_base = t;
         c.guarded_boundaries += model.guard_boundaries(y.data());
+        c.guarded_rates += model.guard_passed_approaches(y.data(), yd.data());
         integ->restart(y);
         set_tolerances();
         ++c.restarts;

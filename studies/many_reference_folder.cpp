@@ -84,6 +84,7 @@ ManyReferenceRun write_many_reference(const Scene& scene, const reference::ManyO
           {"root_returns", c.root_returns},
           {"zero_root_restarts", c.zero_root_restarts},
           {"guarded_boundaries", c.guarded_boundaries},
+          {"guarded_rates", c.guarded_rates},
           {"refined_roots", c.refined_roots}}}};
     summary["contact_statistics"] = {{"count", rep.episodes},
                                      {"open_at_end", rep.open},
