@@ -3,6 +3,7 @@
 
 usage: many_reference_scene.py gas N [--phi F] [--collisions C] [--restitution-a A]
        many_reference_scene.py bed N [--end T]
+       many_reference_scene.py dense N [--end T] [--spread S]
 
 gas: N spheres (R = 1 mm, 2500 kg/m^3) at random in a periodic cube at
 volume fraction F (default 0.15), velocity components uniform in +-1 m/s,
@@ -10,14 +11,21 @@ law hertz (elastic; `--restitution-a A` makes it tsuji with damping a),
 end_time long enough for C collisions per body (default 100) by Enskog's
 collision rate 4 sqrt(pi) n d^2 g(phi) sqrt(T/m) with T the granular
 temperature. bed: N spheres falling under gravity onto a floor in a box
-periodic in x and y (tsuji, e = 0.9), until --end (default 0.1 s)."""
+periodic in x and y (tsuji, e = 0.9), until --end (default 0.1 s).
+dense: N spheres stacked on a simple cubic lattice (k x k per layer, k the
+nearest integer to N^(1/3); spacing 2 R + 1 um: volume fraction 0.52) on a
+floor under gravity, box periodic in x and y with one lattice spacing per
+column, velocity components uniform in +-S (default 1e-3 m/s), tsuji
+e = 0.9, until --end (default 0.02 s): every sphere rests on the one below,
+its contacts enduring (kinetic energy of 1e-3 m/s below the elastic energy
+its weight stores)."""
 import math
 import sys
 
 
 def main():
     a = sys.argv[1:]
-    if len(a) < 2 or a[0] not in ("gas", "bed"):
+    if len(a) < 2 or a[0] not in ("gas", "bed", "dense"):
         print(__doc__)
         return 2
     kind, n = a[0], int(a[1])
@@ -58,6 +66,52 @@ seed = 7
 [[contact]]
 rule = "all-body-pairs"
 {law}""")
+    elif kind == "dense":
+        end = opt("--end", 0.02)
+        spread = opt("--spread", 1e-3)
+        k = max(3, round(n ** (1 / 3)))
+        layers = -(-n // (k * k))
+        h = 2 * R + 1e-6  # the lattice fill's spacing
+        side = k * h
+        top = layers * h + 0.002
+        print(f"""# generated: scripts/many_reference_scene.py {' '.join(a)}
+# {n} spheres on a {k} x {k} x {layers} simple cubic lattice resting on a floor
+[scene]
+name = "dense{n}"
+dimension = 3
+end_time = {end}
+sample_interval = {end / 10}
+gravity = [0.0, 0.0, -9.81]
+box = {{ min = [0.0, 0.0, 0.0], max = [{side!r}, {side!r}, {top!r}] }}
+periodic = [true, true, false]
+
+[[fill]]
+prefix = "g"
+count = {n}
+region = {{ min = [0.0, 0.0, 0.0], max = [{side!r}, {side!r}, {top!r}] }}
+arrangement = "lattice"
+radius = {R}
+density = {rho}
+velocity_spread = {spread}
+seed = 1
+
+[[wall]]
+id = "floor"
+point = [0.0, 0.0, 0.0]
+normal = [0.0, 0.0, 1.0]
+
+[[contact]]
+rule = "all-body-pairs"
+law = "tsuji"
+k = {k_pair}
+a = 0.07494953070065939
+
+[[contact]]
+rule = "bodies-with-wall"
+wall = "floor"
+law = "tsuji"
+k = {k_wall}
+a = 0.07494953070065939""")
     else:
         end = opt("--end", 0.1)
         side = 0.012 * (n / 100) ** (1 / 3) if n > 100 else 0.012

@@ -7,6 +7,7 @@
 #include "common/errors.hpp"
 #include "common/fill.hpp"
 #include "common/scene_builder.hpp"
+#include "reference/hybrid.hpp"
 #include "reference/many.hpp"
 #include "reference/solver.hpp"
 #include "support.hpp"
@@ -301,4 +302,59 @@ TEST_CASE("many-body reference: a body leaving a closed box is a numerical failu
         CHECK(e.kind() == NumericalKind::left_domain);
         CHECK_THAT(e.what(), Catch::Contains("body a left the box through its x max face"));
     }
+}
+
+TEST_CASE("many-body reference: a free pair restarted at its closest approach gets its rate root "
+          "below 0, others keep theirs",
+          "[many]") {
+    // granular_gas.toml looped at t = 0.02295 s: a free pair's rate root
+    // (closest approach) fired at a local time below the absolute time's
+    // resolution, where the rate is rounding noise, and every restart began
+    // from the same state. Pairs: 0 passing its closest approach (D normal
+    // to the relative velocity: rate exactly 0), 1 approaching, 2 in
+    // contact, 3 at rest relative to each other (rate 0, no acceleration).
+    const Law law = Hertz{1e6};
+    const Scene s = SceneBuilder("closest")
+                        .end_time(1.0)
+                        .sample_dt(1.0)
+                        .body("a", 1e-3, 1e-5, Vec3(0, 0, 0), Vec3(0, 0.3, 0))
+                        .body("b", 1e-3, 1e-5, Vec3(2.1e-3, 0, 0), Vec3(0, 0, 0))
+                        .body("c", 1e-3, 1e-5, Vec3(0, 0, 3e-3), Vec3(0, 0, -0.5))
+                        .body("d", 1e-3, 1e-5, Vec3(4.0e-3, 0, 0), Vec3(0, 0, 0))
+                        .body("e", 1e-3, 1e-5, Vec3(1e-2, 0, 0), Vec3(0, 0, 0))
+                        .body("f", 1e-3, 1e-5, Vec3(1.25e-2, 0, 0), Vec3(0, 0, 0))
+                        .contact("a", "b", law)
+                        .contact("c", "a", law)
+                        .contact("b", "d", law)
+                        .contact("e", "f", law)
+                        .build();
+    reference::detail::Model model(s);
+    using reference::detail::Arm;
+    using reference::detail::Mode;
+    for (auto& p : model.pairs)
+        p.arm = Arm::closest;
+    model.pairs[2].mode = Mode::contact; // b-d overlap 1e-4 m
+    model.pairs[2].arm = Arm::max;
+    std::vector<double> y(model.size()), yd(model.size()), g(2 * model.pairs.size());
+    model.initial_state(y.data());
+    model.rhs(y.data(), yd.data());
+    REQUIRE(model.kinematics(0, y.data()).v == 0);
+    REQUIRE(model.kinematics(1, y.data()).v > 0);
+    REQUIRE(model.kinematics(3, y.data()).v == 0);
+    model.roots(y.data(), g.data());
+    CHECK(g[1] == 0); // unguarded: the rate root of the passing pair sits at 0
+    CHECK(model.guard_passed_approaches(y.data(), yd.data()) == 1);
+    model.roots(y.data(), g.data());
+    CHECK(g[1] < 0);                                // past its closest approach
+    CHECK(g[1] >= -16 * 0.3 * 2.3e-16);             // by twice the rounding band only
+    CHECK(g[3] == model.kinematics(1, y.data()).v); // approaching: unchanged
+    CHECK(g[5] == model.kinematics(2, y.data()).v); // in contact: unchanged
+    CHECK(g[7] == 0);                               // no relative motion: no guard
+    for (const auto& p : model.pairs)
+        CHECK((&p == &model.pairs[0]) == (p.rate_guard > 0));
+    // Once the pair has moved on, the next restart clears the guard.
+    for (int k = 0; k < 3; ++k)
+        y[k] = 1e-4 * (k == 1); // a moved 0.1 mm along its velocity
+    CHECK(model.guard_passed_approaches(y.data(), yd.data()) == 0);
+    CHECK(model.pairs[0].rate_guard == 0);
 }
