@@ -3,7 +3,7 @@
 
 usage: many_reference_scene.py gas N [--phi F] [--collisions C] [--restitution-a A]
        many_reference_scene.py bed N [--end T]
-       many_reference_scene.py dense N [--end T] [--spread S]
+       many_reference_scene.py dense N [--end T] [--spread S] [--elastic]
 
 gas: N spheres (R = 1 mm, 2500 kg/m^3) at random in a periodic cube at
 volume fraction F (default 0.15), velocity components uniform in +-1 m/s,
@@ -18,7 +18,8 @@ floor under gravity, box periodic in x and y with one lattice spacing per
 column, velocity components uniform in +-S (default 1e-3 m/s), tsuji
 e = 0.9, until --end (default 0.02 s): every sphere rests on the one below,
 its contacts enduring (kinetic energy of 1e-3 m/s below the elastic energy
-its weight stores)."""
+its weight stores). --elastic: law hertz (no damping), for the energy
+balance."""
 import math
 import sys
 
@@ -74,6 +75,12 @@ rule = "all-body-pairs"
         h = 2 * R + 1e-6  # the lattice fill's spacing
         side = k * h
         top = layers * h + 0.002
+        if "--elastic" in a:
+            pair_law = f'law = "hertz"\nk = {k_pair}'
+            wall_law = f'law = "hertz"\nk = {k_wall}'
+        else:
+            pair_law = f'law = "tsuji"\nk = {k_pair}\na = 0.07494953070065939'
+            wall_law = f'law = "tsuji"\nk = {k_wall}\na = 0.07494953070065939'
         print(f"""# generated: scripts/many_reference_scene.py {' '.join(a)}
 # {n} spheres on a {k} x {k} x {layers} simple cubic lattice resting on a floor
 [scene]
@@ -102,16 +109,12 @@ normal = [0.0, 0.0, 1.0]
 
 [[contact]]
 rule = "all-body-pairs"
-law = "tsuji"
-k = {k_pair}
-a = 0.07494953070065939
+{pair_law}
 
 [[contact]]
 rule = "bodies-with-wall"
 wall = "floor"
-law = "tsuji"
-k = {k_wall}
-a = 0.07494953070065939""")
+{wall_law}""")
     else:
         end = opt("--end", 0.1)
         side = 0.012 * (n / 100) ** (1 / 3) if n > 100 else 0.012
