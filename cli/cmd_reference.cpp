@@ -246,7 +246,7 @@ void add_reference_command(CLI::App& app) {
         ->capture_default_str();
     cmd->add_option("--skin", args->skin,
                     "many-body scenes: the reach beyond contact within which pairs are watched, "
-                    "m (default 0.2 x the smallest radius)");
+                    "m (default 0.05 x the smallest radius)");
     cmd->add_option("--trajectory", args->trajectory,
                     "many-body scenes: trajectory.csv auto (up to 64 bodies), csv (always: "
                     "`demlab run --reference` needs it), none")

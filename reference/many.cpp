@@ -104,7 +104,10 @@ public:
             ga_.push_back(b.fixed() ? Vec3::Zero() : scene.gravity);
         }
         ta_.assign(static_cast<std::size_t>(n_), 0.0);
-        skin_ = opt.skin > 0 ? opt.skin : 0.2 * rmin;
+        // 0.05 r_min: the components of a bouncing bed are then the bodies
+        // that collide, not the ~all of a bed within 0.2 R of each other
+        // (5.6x on bed125; the gas costs the same: docs/many-reference.md).
+        skin_ = opt.skin > 0 ? opt.skin : 0.05 * rmin;
         counts_.skin = skin_;
         // The velocity tolerance scale of the few-body reference (tolerance_scales).
         shared_.speed_scale = std::max(vmax, std::sqrt(scene.gravity.norm() * 2 * rmax));

@@ -27,7 +27,7 @@ namespace demlab::reference {
 
 struct ManyOptions {
     Options base;    // rtol, atol, max_steps (per CVode call), max_events, sample_dt
-    double skin = 0; // m; 0: 0.2 x the smallest radius
+    double skin = 0; // m; 0: 0.05 x the smallest radius (docs/many-reference.md, "Skin")
     bool keep_trajectory = true;
     bool keep_episodes = true;
 };
