@@ -358,3 +358,38 @@ TEST_CASE("many-body reference: a free pair restarted at its closest approach ge
     CHECK(model.guard_passed_approaches(y.data(), yd.data()) == 0);
     CHECK(model.pairs[0].rate_guard == 0);
 }
+
+TEST_CASE("many-body reference: the default skin leaves a resting neighbour out of a collision's "
+          "cluster",
+          "[many]") {
+    // a hits b head-on; c rests beside b with a gap of 0.1 R, never
+    // touched. At the default skin (0.05 R) the cluster is a and b; at
+    // 0.2 R (the old default, which made a bouncing bed one cluster of ~120
+    // bodies: docs/many-reference.md, "Skin") c joins it as a bystander.
+    const double m = 2500 * 4.0 / 3 * M_PI * 1e-9, R = 1e-3;
+    const Law law = Hertz{.k = 8.2e5};
+    Scene s = detected(SceneBuilder("bystander")
+                           .end_time(4e-3)
+                           .sample_dt(1e-3)
+                           .body("a", m, R, Vec3(-3e-3, 0, 0), Vec3(0.7, 0, 0))
+                           .body("b", m, R, Vec3(0, 0, 0), Vec3(0, 0, 0))
+                           .body("c", m, R, Vec3(0, 2.1e-3, 0), Vec3(0, 0, 0))
+                           .build());
+    s.rules.push_back(body_rule(law));
+    reference::ManyReport def, wide;
+    reference::ManyOptions o;
+    o.base.rtol = 1e-13;
+    const Result r = reference::solve_many(s, o, &def);
+    o.skin = 0.2 * R;
+    const Result w = reference::solve_many(s, o, &wide);
+    CHECK(def.counts.skin == Approx(0.05 * R).epsilon(1e-15));
+    CHECK(def.counts.largest_cluster == 2);
+    CHECK(wide.counts.largest_cluster == 3);
+    REQUIRE(r.episodes.size() == 1);
+    REQUIRE(w.episodes.size() == 1);
+    CHECK(r.episodes[0].pair == PairKey{0, 1, false});
+    CHECK(std::abs(r.episodes[0].onset - 1e-3 / 0.7) < 1e-12 * 1e-3);
+    CHECK(std::abs(r.episodes[0].separation - w.episodes[0].separation) < 1e-15);
+    CHECK(std::abs(r.episodes[0].restitution - 1) < 1e-10);
+    check_events(r);
+}
