@@ -31,6 +31,7 @@ struct BuildArgs {
     std::map<std::string, std::optional<double>> params{{"k", {}},     {"c", {}},    {"a", {}},
                                                         {"alpha", {}}, {"beta", {}}, {"gamma", {}}};
     double mass = 0, dt = 0, v_max = 0, accuracy = 1e-5, grid_dx = 0, grid_dv = 0;
+    int lambda_nodes = reference::default_lambda_nodes;
     bool curve = false;
 };
 
@@ -72,6 +73,11 @@ Resolved from_flags(const BuildArgs& a) {
     if (!a.curve && !(a.v_max > 0))
         throw InputError("--vmax: the largest overlap rate the table covers (m/s) is needed "
                          "when the table is not built from a scene");
+    if (a.curve && !(a.v_max > 0) && !table::normalise_family(law, a.mass).speed_free())
+        throw InputError(fmt::format(
+            "--vmax: law {}'s normalised damping depends on the impact speed, so its curve is "
+            "a family over the impact speeds up to --vmax (m/s), which is needed",
+            a.law));
     return {law, a.mass, a.v_max};
 }
 
@@ -160,6 +166,19 @@ void build(const BuildArgs& a) {
     check_numbers(a);
     const Resolved r = a.scene.empty() ? from_flags(a) : from_scene(a);
     if (!a.curve) check_scales(a, r); // every flag checked before any CVODE call
+    if (a.curve && !table::normalise_family(r.law, r.m_eff).speed_free()) {
+        const table::CurveFamily f =
+            reference::build_curve_family(r.law, r.m_eff, r.v_max, a.lambda_nodes);
+        table::write_curve(a.out, f.curves.back(), &f);
+        double seconds = 0;
+        for (const table::Curve& c : f.curves)
+            seconds += c.build_seconds;
+        fmt::print("{}: family of {} normalised curves of {} (impact speeds up to {} m/s, "
+                   "lambda 0 ... {:.6g}; restitution {:.12g} at {} m/s, built in {:.3f} s)\n",
+                   a.out, f.curves.size(), law_name(r.law), f.v_max, f.lambda_max(),
+                   f.curves.back().restitution(), f.v_max, seconds);
+        return;
+    }
     if (a.curve) {
         const table::Curve c = reference::build_curve(r.law, r.m_eff);
         table::write_curve(a.out, c);
@@ -174,6 +193,7 @@ void build(const BuildArgs& a) {
     spec.accuracy = a.accuracy;
     spec.grid_dx = a.grid_dx;
     spec.grid_dv = a.grid_dv;
+    spec.lambda_nodes = a.lambda_nodes;
     const table::MotionTable t = reference::build_motion_table(spec);
     table::write_motion_table(a.out, t);
     fmt::print("{}: motion table of {} (m_eff {} kg, step {} s, |v| <= {} m/s, x <= {} m): "
@@ -212,6 +232,10 @@ void add_table_commands(CLI::App& app) {
     b->add_option("--grid-dx", args->grid_dx, "fixed overlap spacing instead (paper: 0.05)");
     b->add_option("--grid-dv", args->grid_dv, "fixed rate spacing instead (paper: 1)");
     b->add_flag("--curve", args->curve, "write the normalised curve only (table-curve)");
+    b->add_option("--lambda-nodes", args->lambda_nodes,
+                  "speed-dependent laws (kuwabara-kono): curves in the family over lambda "
+                  "(default " +
+                      std::to_string(reference::default_lambda_nodes) + ")");
     b->add_option("-o,--output", args->out, "table file to write")->required();
     b->callback([args] {
         if (args->law.empty() == args->scene.empty())

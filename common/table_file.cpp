@@ -31,11 +31,17 @@ const char* to_string(EndRule e) {
     return e == EndRule::force ? "force" : "overlap";
 }
 
-Normalisation normalise(const Law& law, double m) {
+Normalisation normalise_family(const Law& law, double m) {
     const std::string_view law_name = demlab::law_name(law);
     require(std::isfinite(m) && m > 0, law_name,
             fmt::format("the table method needs a finite effective mass > 0 (got {})", m));
     Normalisation n;
+    // F = k x^alpha + c x^beta v^gamma: lambda at v0 = 1 m/s and its exponent.
+    auto damped = [&](double k, double alpha, double c, double beta, double gamma, EndRule end) {
+        const double e = speed_exponent(alpha, beta, gamma);
+        n.exponent = std::abs(e) > 1e-12 ? e : 0.0;
+        n.form = {alpha, beta, gamma, c / m * std::pow(m / k, (beta + 1) / (alpha + 1)), end};
+    };
     std::visit(
         [&](const auto& l) {
             using L = std::decay_t<decltype(l)>;
@@ -49,34 +55,39 @@ Normalisation normalise(const Law& law, double m) {
             } else if constexpr (std::is_same_v<L, Tsuji>) {
                 n.form = {1.5, 0.25, 1.0, l.a, l.end};
             } else if constexpr (std::is_same_v<L, KuwabaraKono>) {
-                throw InputError(fmt::format(
-                    "contact law '{}' is not supported by the table method: its normalised "
-                    "damping lambda = c v0^(1/5) / (m^(2/5) k^(3/5)) depends on the impact "
-                    "speed v0, so no single normalised curve serves every impact (use tsuji, "
-                    "linear, hertz or power)",
-                    law_name));
+                damped(l.k, 1.5, l.c, 0.5, 1.0, l.end); // e = 1/5
             } else {
                 static_assert(std::is_same_v<L, General>);
                 if (l.c == 0) {
                     n.form = {l.alpha, 0.0, 1.0, 0.0, l.end};
                     return;
                 }
-                const double e = speed_exponent(l.alpha, l.beta, l.gamma);
-                if (std::abs(e) > 1e-12)
+                damped(l.k, l.alpha, l.c, l.beta, l.gamma, l.end);
+                if (n.exponent < 0)
                     throw InputError(fmt::format(
                         "contact law '{}' (alpha = {}, beta = {}, gamma = {}) is not supported "
                         "by the table method: its normalised damping is proportional to v0^{:.6g}"
-                        " (impact speed), so no single normalised curve serves every impact; it "
-                        "is speed-free only when gamma + beta - 1 = (beta + 1)(alpha - 1)/(alpha "
-                        "+ 1), as for tsuji (1.5, 0.25, 1) or linear (1, 0, 1)",
-                        law_name, l.alpha, l.beta, l.gamma, e));
-                const double lambda = l.c / m * std::pow(m / l.k, (l.beta + 1) / (l.alpha + 1));
-                n.form = {l.alpha, l.beta, l.gamma, lambda, l.end};
+                        " (impact speed), a negative power, so lambda grows without bound as "
+                        "the impact speed falls and no finite family of normalised curves "
+                        "covers slow impacts (the family serves gamma + beta - 1 >= (beta + "
+                        "1)(alpha - 1)/(alpha + 1), as kuwabara-kono (1.5, 0.5, 1))",
+                        law_name, l.alpha, l.beta, l.gamma, n.exponent));
             }
         },
         law);
     require(n.form.alpha > 0, law_name, "elastic exponent alpha must be > 0");
     require(n.form.lambda >= 0, law_name, "damping must be >= 0");
+    return n;
+}
+
+Normalisation normalise(const Law& law, double m) {
+    const Normalisation n = normalise_family(law, m);
+    if (!n.speed_free())
+        throw InputError(fmt::format(
+            "contact law '{}' is not supported here by the table method: its normalised "
+            "damping lambda = {:.6g} v0^{:.6g} depends on the impact speed v0, so no single "
+            "normalised curve serves every impact (a family of curves over lambda is needed)",
+            demlab::law_name(law), n.form.lambda, n.exponent));
     return n;
 }
 

@@ -22,11 +22,20 @@
 
 namespace demlab::table {
 
-/// The file format version this build reads and writes. Older files are
-/// refused with the command that rebuilds them.
+/// The file format version this build writes. Files of version
+/// oldest_read_version .. format_version are read; older ones are refused
+/// with the command that rebuilds them.
 /// 2: the data checksum is FNV-1a 64 with its published offset basis
 ///    (version 1 used a wrong one, 1469598103934665603).
-inline constexpr int format_version = 2;
+/// 3: optional header key "family": the curves of a law whose normalised
+///    damping depends on the impact speed, one per lambda node (a version 2
+///    file is a version 3 file without it).
+inline constexpr int format_version = 3;
+inline constexpr int oldest_read_version = 2;
+/// The generation of the tables' content that cache keys name: it changes
+/// when what a table holds for a given law changes, not when the format
+/// gains a key that older files lack (a version 2 table is still valid).
+inline constexpr int cache_generation = 2;
 /// What changed since the previous version, for the refusal message.
 inline constexpr std::string_view old_format_note =
     "version 1's data checksum used a wrong FNV-1a offset basis";
@@ -55,12 +64,20 @@ struct NormalForm {
     double z(double x, double v) const { return std::cos(phase(x, v)); }
 };
 
-/// A law's normal form together with its dimensional scale k/m. Throws
-/// InputError naming the law when its normal form keeps the impact speed
-/// (kuwabara-kono; general unless its exponents cancel the speed).
+/// A law's normal form together with its dimensional scale k/m. For a law
+/// whose normalised damping keeps the impact speed v0 (kuwabara-kono;
+/// general unless its exponents cancel the speed), lambda = lambda_1 v0^e:
+/// `exponent` is e and form.lambda is lambda_1, its value at v0 = 1 m/s.
 struct Normalisation {
     NormalForm form;
     double k_over_m = 0; // k / m_eff
+    double exponent = 0; // e; 0: speed-free (form.lambda serves every impact)
+
+    bool speed_free() const { return exponent == 0; }
+    /// The normalised damping of an impact at v0 (form.lambda when speed-free).
+    double lambda_at(double v0) const {
+        return exponent == 0 ? form.lambda : form.lambda * std::pow(v0, exponent);
+    }
 
     /// L(v0) = (v0^2 m / k)^(1/(alpha+1)) and its inverse.
     double length(double v0) const { return std::pow(v0 * v0 / k_over_m, 1 / (form.alpha + 1)); }
@@ -72,7 +89,14 @@ struct Normalisation {
         return std::atan2(std::sqrt(k_over_m * std::pow(std::max(x, 0.0), form.alpha + 1)), v);
     }
 };
+/// Throws InputError naming the law when its normal form keeps the impact
+/// speed (the callers that need one curve for every impact).
 Normalisation normalise(const Law& law, double m_eff);
+/// Any law the table methods serve, speed-dependent ones included (served
+/// by a CurveFamily). Throws InputError naming the law for what stays
+/// refused: a damping exponent e < 0 (lambda grows without bound as the
+/// impact speed falls, so no finite family covers slow impacts).
+Normalisation normalise_family(const Law& law, double m_eff);
 
 /// The normalised single-contact solution, sampled at t[i] from onset
 /// (t = 0, x = 0, v = 1) to the end of the contact (x = 0, or zero force for
@@ -116,6 +140,29 @@ CurveState curve_state(const Curve& c, std::size_t i, double t, Acc&& acc) {
 }
 /// Index i of the sample interval [t[i], t[i+1]] holding t (clamped).
 std::size_t curve_segment(const Curve& c, double t);
+
+/// The curves of a speed-dependent law (Normalisation::exponent != 0), one
+/// per node of a lambda grid uniform on [0, lambda(v_max)]: curves[j] has
+/// lambda_j = j lambda(v_max) / (n - 1) (curve 0: the elastic curve). A
+/// contact's impact speed v0 fixes its lambda; its step is the Catmull-Rom
+/// combination (table::stencil) of the steps on the 4 curves around it.
+/// Uniform in lambda rather than in log lambda because lambda -> 0 as v0 ->
+/// 0 (slow and resting contacts), which a log grid cannot reach, and the
+/// curves are smooth in lambda down to 0 (docs/table-method.md section 8).
+struct CurveFamily {
+    double exponent = 0;    // lambda = lambda_unit v0^exponent, exponent > 0
+    double lambda_unit = 0; // lambda at v0 = 1 m/s
+    double v_max = 0;       // largest impact speed covered, m/s
+    std::vector<Curve> curves;
+
+    bool empty() const { return curves.empty(); }
+    double lambda_max() const { return lambda_unit * std::pow(v_max, exponent); }
+    /// lambda(v0) in node units of the grid (curves.size() - 1 at v_max).
+    double node_of(double v0) const {
+        return lambda_unit * std::pow(v0, exponent) / lambda_max() *
+               static_cast<double>(curves.size() - 1);
+    }
+};
 
 /// A uniform axis lo, lo + step, ..., lo + (n-1) step.
 struct Axis {
@@ -250,6 +297,10 @@ struct MotionTable {
     double build_seconds = 0;
     long integrations = 0; // one-step integrations done to build and check it
     Curve curve;           // for states outside the grid (dem/table_motion.hpp)
+    // Speed-dependent laws: the curves the fallback reads instead of `curve`
+    // (which is then the family's member at v_max, for `table show`); empty
+    // for speed-free laws.
+    CurveFamily family;
     // The constant-time lookup structure derived from the grids, strip and
     // margin when the table is read or built (table::index_table); not in
     // the file. Null: the lookup builds its own.
@@ -284,6 +335,9 @@ struct TableSet {
     double table_dt = 0; // motion tables: the table step the run asked for
     std::vector<std::shared_ptr<const MotionTable>> motion; // kind motion
     std::vector<std::shared_ptr<const Curve>> curves;       // kind curve
+    // kind curve, per contact: the family of a speed-dependent law (null for
+    // the others; `curves` then holds its member at v_max).
+    std::vector<std::shared_ptr<const CurveFamily>> families;
     std::vector<std::string> sources; // per contact: the file it came from, for messages
     // What getting them cost (reported apart from the run).
     double build_seconds = 0; // building the tables that were missing
@@ -296,9 +350,12 @@ struct TableSet {
 /// checksum of the data), then the arrays as little-endian doubles. Written
 /// atomically. Readers check every part and throw InputError naming the file
 /// and what was expected.
-void write_curve(const std::string& path, const Curve& c);
+/// A curve file holds a family when `family` is given and not empty (c is
+/// then its member at v_max).
+void write_curve(const std::string& path, const Curve& c, const CurveFamily* family = nullptr);
 void write_motion_table(const std::string& path, const MotionTable& t);
-Curve read_curve(const std::string& path);
+/// `family` (if given) receives the file's family, empty when it has none.
+Curve read_curve(const std::string& path, CurveFamily* family = nullptr);
 MotionTable read_motion_table(const std::string& path);
 /// The header of any table file, as indented JSON text (for `table show`).
 std::string describe(const std::string& path);

@@ -144,11 +144,11 @@ public:
                              file_magic));
         std::uint32_t version = 0;
         std::memcpy(&version, bytes.data() + 8, 4);
-        if (version < static_cast<std::uint32_t>(format_version))
+        if (version < static_cast<std::uint32_t>(oldest_read_version))
             fail(fmt::format("format version {}, expected {}: an older format ({}); rebuild it "
                              "with {}",
                              version, format_version, old_format_note, rebuild_hint(path, bytes)));
-        if (version != static_cast<std::uint32_t>(format_version))
+        if (version > static_cast<std::uint32_t>(format_version))
             fail(fmt::format("format version {}, expected {}: written by a newer demlab (rebuild "
                              "it with this one's `demlab table build`)",
                              version, format_version));
@@ -168,10 +168,11 @@ public:
         if (kind.empty() ? (k != "curve" && k != "motion") : k != kind)
             fail(fmt::format("holds a '{}' table, expected a '{}' table", k,
                              kind.empty() ? "curve' or 'motion" : kind));
-        if (const double hv = number("format_version"); hv != format_version)
+        if (const double hv = number("format_version"); hv != version)
             fail(fmt::format("header key 'format_version' = {}, expected {} like the version "
                              "field (file edited or corrupted)",
-                             hv, format_version));
+                             hv, version));
+        version_ = static_cast<int>(version);
         const char* data = bytes.data() + prefix_bytes + hl;
         const std::size_t have = bytes.size() - prefix_bytes - hl;
         const std::size_t expect = whole("data_bytes");
@@ -260,6 +261,7 @@ public:
         fail(fmt::format("array '{}' missing", name));
     }
     const json& header() const { return header_; }
+    int version() const { return version_; }
 
     NormalForm form(const json& j, std::string_view where) const {
         NormalForm f;
@@ -324,23 +326,69 @@ public:
 private:
     std::string path_;
     json header_;
+    int version_ = 0;
     std::vector<std::pair<std::string, std::vector<double>>> arrays_;
 };
 
+// The family's header ("family": exponent, lambda_unit, v_max, one curve
+// header per member) and its arrays "family.J.t" ... added to `a`.
+json family_json(const CurveFamily& f, Arrays& a) {
+    json curves = json::array();
+    for (std::size_t j = 0; j < f.curves.size(); ++j) {
+        const Curve& c = f.curves[j];
+        curves.push_back(curve_json(c));
+        const std::string p = fmt::format("family.{}.", j);
+        a.add(p + "t", c.t), a.add(p + "x", c.x), a.add(p + "v", c.v), a.add(p + "z", c.z);
+    }
+    return {{"exponent", f.exponent},
+            {"lambda_unit", f.lambda_unit},
+            {"v_max", f.v_max},
+            {"lambda_note", "curve j has lambda = j lambda_unit v_max^exponent / (n - 1); a "
+                            "contact's lambda = lambda_unit v0^exponent, v0 its impact speed"},
+            {"curves", curves}};
+}
+
+// The family of a version 3 file, if its header has one (else empty).
+CurveFamily read_family(Reader& r) {
+    CurveFamily f;
+    if (r.version() < 3 || !r.header().contains("family")) return f;
+    const json& h = r.node(r.header(), "family", "");
+    f.exponent = r.positive("exponent", &h, "family.");
+    f.lambda_unit = r.positive("lambda_unit", &h, "family.");
+    f.v_max = r.positive("v_max", &h, "family.");
+    const json& cs = r.node(h, "curves", "family.");
+    if (!cs.is_array() || cs.size() < 4)
+        r.fail("header key 'family.curves' is not a list of at least 4 curves");
+    for (std::size_t j = 0; j < cs.size(); ++j) {
+        const std::string p = fmt::format("family.{}.", j);
+        f.curves.push_back(r.curve(cs[j], "family.curves[" + std::to_string(j) + "].", p));
+        const double want =
+            f.lambda_max() * static_cast<double>(j) / static_cast<double>(cs.size() - 1);
+        const double have = f.curves.back().form.lambda;
+        if (!(std::abs(have - want) <= 1e-12 * f.lambda_max()))
+            r.fail(
+                fmt::format("family curve {} has lambda {}, the grid's node is {}", j, have, want));
+    }
+    return f;
+}
+
 } // namespace
 
-void write_curve(const std::string& path, const Curve& c) {
+void write_curve(const std::string& path, const Curve& c, const CurveFamily* family) {
     json h = curve_json(c);
     h["kind"] = "curve";
     h["format_version"] = format_version;
     Arrays a;
     a.add("t", c.t), a.add("x", c.x), a.add("v", c.v), a.add("z", c.z);
+    if (family && !family->empty()) h["family"] = family_json(*family, a);
     write_file(path, h, a);
 }
 
-Curve read_curve(const std::string& path) {
+Curve read_curve(const std::string& path, CurveFamily* family) {
     Reader r(path, "curve");
-    return r.curve(r.header(), "", "");
+    Curve c = r.curve(r.header(), "", "");
+    if (family) *family = read_family(r);
+    return c;
 }
 
 void write_motion_table(const std::string& path, const MotionTable& t) {
@@ -374,6 +422,7 @@ void write_motion_table(const std::string& path, const MotionTable& t) {
     a.add("onset.dv", t.onset.dv), a.add("onset.dx", t.onset.dx);
     a.add("curve.t", t.curve.t), a.add("curve.x", t.curve.x), a.add("curve.v", t.curve.v);
     a.add("curve.z", t.curve.z);
+    if (!t.family.empty()) h["family"] = family_json(t.family, a);
     write_file(path, h, a);
 }
 
@@ -402,6 +451,7 @@ MotionTable read_motion_table(const std::string& path) {
     t.build_seconds = r.number("build_seconds");
     t.integrations = static_cast<long>(r.whole("integrations"));
     t.curve = r.curve(r.node(h, "curve", ""), "curve.", "curve.");
+    t.family = read_family(r);
     const double m = r.number("margin");
     if (m < 0 || m > 64 || m != std::floor(m))
         r.fail(fmt::format("header key 'margin' = {}, expected an integer in [0, 64]", m));

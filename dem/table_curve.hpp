@@ -27,7 +27,9 @@ namespace demlab::dem {
 /// Outcome of one contact step.
 struct TableStep {
     table::Increment inc;
-    enum Status { ok, free_motion, off_curve } status = ok;
+    // off_family: a speed-dependent law's impact speed beyond its curve
+    // family (table_family.hpp).
+    enum Status { ok, free_motion, off_curve, off_family } status = ok;
 };
 
 class CurveLookup {

@@ -11,8 +11,25 @@
 
 #include <cstdio>
 #include <map>
+#include <type_traits>
 
 namespace demlab::dem {
+
+namespace {
+
+template <class Sys, class Lookup, bool Strang, bool Speed = false>
+Result drive_table(const Sys& sys, std::vector<const Lookup*> ptrs, State& s, const RunSetup& rs) {
+    TableStepper<Sys, Lookup, Strang, Speed> stepper(sys, std::move(ptrs), rs.dt);
+    return drive(sys, stepper, s, rs);
+}
+
+/// Whether the pack holds a law whose normal form can depend on the impact
+/// speed: only those packs instantiate the Speed steppers.
+template <class... Ls>
+constexpr bool may_depend_on_speed = (std::is_same_v<Ls, KuwabaraKono> || ...) ||
+                                     (std::is_same_v<Ls, General> || ...);
+
+} // namespace
 
 template <class... Ls>
 Result kernel_table(const RunSetup& rs, TableMethod m) {
@@ -34,37 +51,54 @@ Result kernel_table(const RunSetup& rs, TableMethod m) {
     using Sys = System<Ls...>;
     if (m.curve) {
         std::vector<CurveLookup> lookups;
+        std::vector<std::unique_ptr<FamilyLookup>> families(scene.contacts.size());
         lookups.reserve(scene.contacts.size());
+        bool speed = false;
         for (std::size_t i = 0; i < scene.contacts.size(); ++i) {
             const Contact& c = scene.contacts[i];
-            lookups.emplace_back(ts.curves[i], table::normalise(c.law, c.m_eff).k_over_m);
+            const double km = table::normalise_family(c.law, c.m_eff).k_over_m;
+            lookups.emplace_back(ts.curves[i], km);
+            if (i < ts.families.size() && ts.families[i]) {
+                families[i] = std::make_unique<FamilyLookup>(ts.families[i], km);
+                speed = true;
+            }
+        }
+        if constexpr (may_depend_on_speed<Ls...>) {
+            if (speed) {
+                std::vector<SpeedCurveLookup> both(lookups.size());
+                std::vector<const SpeedCurveLookup*> ptrs;
+                for (std::size_t i = 0; i < lookups.size(); ++i) {
+                    both[i] = {&lookups[i], families[i].get()};
+                    ptrs.push_back(&both[i]);
+                }
+                return m.strang ? drive_table<Sys, SpeedCurveLookup, true, true>(sys, ptrs, s, rs)
+                                : drive_table<Sys, SpeedCurveLookup, false, true>(sys, ptrs, s, rs);
+            }
         }
         std::vector<const CurveLookup*> ptrs;
         for (const auto& l : lookups)
             ptrs.push_back(&l);
-        if (m.strang) {
-            TableStepper<Sys, CurveLookup, true> stepper(sys, ptrs, rs.dt);
-            return drive(sys, stepper, s, rs);
-        }
-        TableStepper<Sys, CurveLookup> stepper(sys, ptrs, rs.dt);
-        return drive(sys, stepper, s, rs);
+        return m.strang ? drive_table<Sys, CurveLookup, true>(sys, ptrs, s, rs)
+                        : drive_table<Sys, CurveLookup, false>(sys, ptrs, s, rs);
     }
     // Contacts of one type share a table and its lookup.
     std::map<const table::MotionTable*, std::unique_ptr<MotionLookup>> unique;
     std::vector<const MotionLookup*> ptrs;
+    bool speed = false;
     for (const auto& t : ts.motion) {
         auto& l = unique[t.get()];
         if (!l) l = std::make_unique<MotionLookup>(t, rs.dt);
         ptrs.push_back(l.get());
+        speed = speed || !t->family.empty();
     }
     Result r;
-    if (m.strang) {
-        TableStepper<Sys, MotionLookup, true> stepper(sys, ptrs, rs.dt);
-        r = drive(sys, stepper, s, rs);
-    } else {
-        TableStepper<Sys, MotionLookup> stepper(sys, ptrs, rs.dt);
-        r = drive(sys, stepper, s, rs);
-    }
+    if constexpr (may_depend_on_speed<Ls...>)
+        if (speed)
+            r = m.strang ? drive_table<Sys, MotionLookup, true, true>(sys, ptrs, s, rs)
+                         : drive_table<Sys, MotionLookup, false, true>(sys, ptrs, s, rs);
+    if (!speed || !may_depend_on_speed<Ls...>)
+        r = m.strang ? drive_table<Sys, MotionLookup, true>(sys, ptrs, s, rs)
+                     : drive_table<Sys, MotionLookup, false>(sys, ptrs, s, rs);
     for (const auto& [t, l] : unique)
         if (l->outside() > 0)
             fmt::print(stderr,

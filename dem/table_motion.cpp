@@ -14,7 +14,7 @@ double table_k_over_m(const table::MotionTable& t) {
     const LawInfo* info = find_law(t.id.law);
     if (!info) throw InputError("table for unknown law '" + t.id.law + "'");
     std::map<std::string, double> p(t.id.params.begin(), t.id.params.end());
-    return table::normalise(info->make(p, t.id.end), t.id.m_eff).k_over_m;
+    return table::normalise_family(info->make(p, t.id.end), t.id.m_eff).k_over_m;
 }
 } // namespace
 
@@ -33,6 +33,9 @@ MotionLookup::MotionLookup(std::shared_ptr<const table::MotionTable> t, double h
     : t_(std::move(t)),
       index_(t_->index ? t_->index : std::make_shared<const table::MotionIndex>(*t_)),
       curve_(std::shared_ptr<const table::Curve>(t_, &t_->curve), table_k_over_m(*t_)) {
+    if (!t_->family.empty())
+        family_ = std::make_unique<const FamilyLookup>(
+            std::shared_ptr<const table::CurveFamily>(t_, &t_->family), curve_.k_over_m());
     h_ = h > 0 ? h : t_->dt;
     const auto [n, f] = repeats_of(h_, t_->dt);
     repeats_ = n;
@@ -69,6 +72,55 @@ TableStep MotionLookup::repeated(double x, double v, long n, double f, double h)
     if (f > 0) {
         const TableStep s = table_step(xs, vs);
         if (s.status == TableStep::off_curve) return s;
+        any = any || s.status == TableStep::ok;
+        xs += vs * f * dt + s.inc.dx * f * f;
+        vs += s.inc.dv * f;
+    }
+    if (!any) return {{}, TableStep::free_motion};
+    return {{vs - v, xs - x - v * h}, TableStep::ok};
+}
+
+TableStep MotionLookup::from_family(double x, double v, double v_imp) const {
+    const table::MotionTable& t = *t_;
+    if (x <= 0 || x > t.x_max || std::abs(v) > t.v_max)
+        ++outside_;
+    else
+        ++from_curve_;
+    return family_->step_at(x, v, t.dt, v_imp);
+}
+
+// table_step with the impact speed kept (track_impact) and the family as
+// the fallback; the grids are dimensional and serve any law as they are.
+TableStep MotionLookup::speed_table_step(double x, double v, double& v_imp) const {
+    const double h = t_->dt;
+    if (!track_impact(x, v, h, family_->k_over_m(), family_->alpha(), v_imp))
+        return {{}, TableStep::free_motion};
+    if (x <= 0) {
+        if (v > t_->v_max) return from_family(x, v, v_imp);
+        return {index_->onset().interpolate(1 + x / (v * h), v), TableStep::ok};
+    }
+    if (index_->inside(x, v)) {
+        const table::GridCell c = index_->contact().cell(x, v);
+        if (index_->covered(c)) return {index_->contact().interpolate(c), TableStep::ok};
+    }
+    return from_family(x, v, v_imp);
+}
+
+TableStep MotionLookup::speed_repeated(double x, double v, long n, double f, double h,
+                                       double& v_imp) const {
+    const double dt = t_->dt;
+    double xs = x, vs = v;
+    bool any = false;
+    for (long k = 0; k < n; ++k) {
+        const TableStep s = speed_table_step(xs, vs, v_imp);
+        if (s.status == TableStep::off_curve || s.status == TableStep::off_family) return s;
+        any = any || s.status == TableStep::ok;
+        xs += vs * dt + s.inc.dx;
+        vs += s.inc.dv;
+    }
+    if (f > 0) {
+        const TableStep s = speed_table_step(xs, vs, v_imp);
+        if (s.status == TableStep::off_curve || s.status == TableStep::off_family) return s;
         any = any || s.status == TableStep::ok;
         xs += vs * f * dt + s.inc.dx * f * f;
         vs += s.inc.dv * f;

@@ -20,6 +20,7 @@
 #pragma once
 #include "common/table_index.hpp"
 #include "dem/table_curve.hpp"
+#include "dem/table_family.hpp"
 
 #include <memory>
 
@@ -49,6 +50,15 @@ public:
     TableStep step(double x, double v) const {
         return single_ ? table_step(x, v) : repeated(x, v, repeats_, rest_, h_);
     }
+    /// A run with a speed-dependent law (TableStepper with Speed = true): the
+    /// same steps, with the contact's impact speed v_imp kept by
+    /// track_impact and the family (table_family.hpp) for the fallback. A
+    /// speed-free table's contact steps as step(x, v). h: as for step(x, v).
+    TableStep speed_step(double x, double v, double /*h*/, double& v_imp) const {
+        if (!family_) return step(x, v);
+        return single_ ? speed_table_step(x, v, v_imp)
+                       : speed_repeated(x, v, repeats_, rest_, h_, v_imp);
+    }
     const table::MotionTable& table() const { return *t_; }
     long outside() const { return outside_; }
     long from_curve() const { return from_curve_; }
@@ -56,10 +66,14 @@ public:
 private:
     TableStep from_curve(double x, double v) const;
     TableStep repeated(double x, double v, long n, double f, double h) const;
+    TableStep speed_table_step(double x, double v, double& v_imp) const;
+    TableStep speed_repeated(double x, double v, long n, double f, double h, double& v_imp) const;
+    TableStep from_family(double x, double v, double v_imp) const;
 
     std::shared_ptr<const table::MotionTable> t_;
     std::shared_ptr<const table::MotionIndex> index_;
     CurveLookup curve_;
+    std::unique_ptr<const FamilyLookup> family_; // speed-dependent laws only
     long repeats_ = 1;
     double rest_ = 0, h_ = 0;
     bool single_ = true;

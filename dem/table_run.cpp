@@ -57,9 +57,44 @@ std::vector<std::string> check_tables(const Scene& scene, double dt, const table
         const std::string who = contact_name(scene, c);
         const std::string from =
             i < ts.sources.size() ? fmt::format(" ({})", ts.sources[i]) : std::string();
+        table::Normalisation norm;
+        try {
+            norm = table::normalise_family(c.law, c.m_eff); // unsupported laws: named error
+        } catch (const InputError& e) {
+            throw InputError(fmt::format("contact {}{}: {}", who, from, e.what()));
+        }
         if (curve) {
             if (!ts.curves[i]) throw InputError("--method table-curve: no curve for " + who);
-            const table::NormalForm want = table::normalise(c.law, c.m_eff).form;
+            const table::CurveFamily* family =
+                i < ts.families.size() ? ts.families[i].get() : nullptr;
+            if (!norm.speed_free()) {
+                if (!family)
+                    throw InputError(fmt::format(
+                        "the curve for contact {}{} is a single normalised curve, but law '{}' "
+                        "of the scene {} has a damping that depends on the impact speed (lambda "
+                        "= {:.6g} v0^{:.6g}) and needs a family of curves (`demlab table build "
+                        "--curve --vmax V` builds one)",
+                        who, from, law_name(c.law), scene.source, norm.form.lambda, norm.exponent));
+                std::string m =
+                    form_mismatch(family->curves.front().form,
+                                  table::NormalForm{norm.form.alpha, norm.form.beta,
+                                                    norm.form.gamma, 0.0, norm.form.end});
+                if (!near(family->lambda_unit, norm.form.lambda) ||
+                    !near(family->exponent, norm.exponent))
+                    m += fmt::format("{}lambda: family {} v0^{}, scene {} v0^{}",
+                                     m.empty() ? "" : "; ", family->lambda_unit, family->exponent,
+                                     norm.form.lambda, norm.exponent);
+                if (!m.empty())
+                    throw InputError(fmt::format("the curve family for contact {}{} does not "
+                                                 "match the scene {}: {}",
+                                                 who, from, scene.source, m));
+                continue;
+            }
+            if (family)
+                throw InputError(fmt::format("the curve for contact {}{} holds a family of "
+                                             "curves, but law '{}' of the scene {} is speed-free",
+                                             who, from, law_name(c.law), scene.source));
+            const table::NormalForm want = norm.form;
             const std::string m = form_mismatch(ts.curves[i]->form, want);
             if (!m.empty())
                 throw InputError(fmt::format("the curve for contact {}{} does not match the "
@@ -69,12 +104,11 @@ std::vector<std::string> check_tables(const Scene& scene, double dt, const table
         }
         if (!ts.motion[i]) throw InputError("--method table: no table for " + who);
         const table::MotionTable& t = *ts.motion[i];
-        try {
-            table::normalise(c.law, c.m_eff); // unsupported laws: named error
-        } catch (const InputError& e) {
-            throw InputError(fmt::format("contact {}{}: {}", who, from, e.what()));
-        }
         std::string m = table::mismatch(t.id, table::identify(c.law, c.m_eff));
+        if (m.empty() && norm.speed_free() != t.family.empty())
+            m = norm.speed_free() ? "the table holds a curve family, the law is speed-free"
+                                  : "the table has no curve family, which the law's "
+                                    "speed-dependent damping needs";
         if (!(ts.table_dt > 0) || !near(t.dt, ts.table_dt))
             m += fmt::format("{}step: table {} s, the run asked for a table step of {} s",
                              m.empty() ? "" : "; ", t.dt, ts.table_dt);

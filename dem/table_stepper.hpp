@@ -17,6 +17,10 @@
 // gravity acts during a contact: the tables assume the contact acts alone).
 // Each pair's increment is computed as if it acted alone from the state at
 // the start of the step, as in the paper.
+// With Speed = true (a run with a law whose normalised damping depends on
+// the impact speed, table_family.hpp) each contact also keeps its impact
+// speed, which the lookup's speed_step reads and updates; the runs of the
+// other laws instantiate Speed = false and carry none of it.
 #pragma once
 #include "common/errors.hpp"
 #include "dem/system.hpp"
@@ -29,13 +33,15 @@
 
 namespace demlab::dem {
 
-template <class Sys, class Lookup, bool Strang = false>
+template <class Sys, class Lookup, bool Strang = false, bool Speed = false>
 class TableStepper {
 public:
     /// lookups[c]: the lookup of scene contact c.
     TableStepper(const Sys& sys, std::vector<const Lookup*> lookups, double dt)
         : lookups_(std::move(lookups)), dt_(dt), dV_(static_cast<std::size_t>(sys.n)),
-          dX_(static_cast<std::size_t>(sys.n)) {}
+          dX_(static_cast<std::size_t>(sys.n)) {
+        if constexpr (Speed) impact_.assign(lookups_.size(), 0.0);
+    }
 
     void reset(const Sys&, const State&) {} // no history
     DEMLAB_HOT void step(const Sys& sys, State& s, double dt) {
@@ -50,14 +56,23 @@ public:
         sys.each_list([&](const auto& list) {
             for (const auto& p : list.items) {
                 const PairKin k = p.g.kin(s.x.data(), s.v.data());
-                if (!k.in_range) continue;
-                const TableStep r =
-                    lookup_step(*lookups_[static_cast<std::size_t>(p.slot)], k.overlap, k.rate, dt);
+                const auto slot = static_cast<std::size_t>(p.slot);
+                if (!k.in_range) {
+                    if constexpr (Speed) impact_[slot] = 0;
+                    continue;
+                }
+                TableStep r;
+                if constexpr (Speed)
+                    r = lookups_[slot]->speed_step(k.overlap, k.rate, dt, impact_[slot]);
+                else
+                    r = lookup_step(*lookups_[slot], k.overlap, k.rate, dt);
                 if (r.status == TableStep::ok) {
                     p.g.apply(dV_.data(), -p.m * r.inc.dv, k.n);
                     p.g.apply(dX_.data(), -p.m * r.inc.dx, k.n);
                 } else if (r.status == TableStep::off_curve) {
                     off_curve(sys, p.g, t, k);
+                } else if constexpr (Speed) {
+                    if (r.status == TableStep::off_family) off_family(sys, p.g, t, impact_[slot]);
                 }
             }
         });
@@ -82,12 +97,27 @@ private:
             return l.step(x, v, h);
     }
     template <class G>
-    [[noreturn]] static void off_curve(const Sys& sys, const G& g, double t, const PairKin& k) {
-        std::string who = sys.ids[g.a];
+    static std::string who(const Sys& sys, const G& g) {
+        std::string w = sys.ids[g.a];
         if constexpr (std::is_same_v<G, SphereGeometry>)
-            who += ", " + sys.ids[g.b];
+            w += ", " + sys.ids[g.b];
         else
-            who += " (with a wall)";
+            w += " (with a wall)";
+        return w;
+    }
+    template <class G>
+    [[noreturn]] static void off_family(const Sys& sys, const G& g, double t, double v_imp) {
+        throw NumericalError(
+            NumericalKind::table_out_of_range,
+            fmt::format("table method at t = {} s, bodies {}: impact speed {} m/s is beyond the "
+                        "impact speeds the contact's family of normalised curves covers (its "
+                        "damping depends on the impact speed; rebuild the tables with a larger "
+                        "--vmax)",
+                        t, who(sys, g), v_imp));
+    }
+    template <class G>
+    [[noreturn]] static void off_curve(const Sys& sys, const G& g, double t, const PairKin& k) {
+        const std::string who = TableStepper::who(sys, g);
         throw NumericalError(
             NumericalKind::table_out_of_range,
             fmt::format(
@@ -100,6 +130,7 @@ private:
     double dt_;
     long steps_ = 0;
     std::vector<Vec3> dV_, dX_;
+    std::vector<double> impact_; // Speed: each contact's impact speed (0: apart)
 };
 
 } // namespace demlab::dem

@@ -27,6 +27,19 @@ table::Curve build_curve(const table::NormalForm& form, const CurveOptions& opt 
 /// The curve of a scene contact's law (normalise + build_curve).
 table::Curve build_curve(const Law& law, double m_eff, const CurveOptions& opt = {});
 
+/// The default number of lambda nodes of a family (docs/table-method.md
+/// section 8: the restitution's interpolation error against the spacing).
+inline constexpr int default_lambda_nodes = 17;
+
+/// The family of normalised curves of a speed-dependent law (kuwabara-kono,
+/// general with damping exponent e > 0) for impact speeds up to v_max:
+/// `nodes` curves, lambda uniform on [0, lambda(v_max)]. InputError for a
+/// speed-free law (one curve serves it), fewer than 4 nodes, v_max <= 0, or
+/// a member whose z is not monotonic (named with its lambda and speed).
+table::CurveFamily build_curve_family(const Law& law, double m_eff, double v_max,
+                                      int nodes = default_lambda_nodes,
+                                      const CurveOptions& opt = {});
+
 /// Largest |interpolant - CVODE solution| of x* and v* over `probes` times
 /// spread over the contact (an independent check of the stored figure).
 double check_curve(const table::Curve& c, int probes, double rtol = 1e-12);
@@ -43,6 +56,9 @@ struct MotionSpec {
     // A fixed grid instead of refinement (e.g. the paper's dx 0.05, dv 1):
     // spacing of the contact grid's overlap and rate axes (0: refine).
     double grid_dx = 0, grid_dv = 0;
+    // Speed-dependent laws: curves of the fallback's family, which covers
+    // impact speeds up to 2 v_max (states outside the grid included).
+    int lambda_nodes = default_lambda_nodes;
 };
 
 /// The 2-D "new motion table" for one contact type and step: grids refined

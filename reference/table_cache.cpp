@@ -63,12 +63,17 @@ double speed_bound(const Scene& scene, const Contact& c) {
 std::string cache_file(const TablePlan& plan, const Law& law, double m_eff, double v_max) {
     const table::Identity id = table::identify(law, m_eff);
     const double tdt = plan.table_dt > 0 ? plan.table_dt : plan.dt;
+    // A speed-dependent law's tables hold a family: its speeds and nodes.
+    const std::string family = table::normalise_family(law, m_eff).speed_free()
+                                   ? std::string()
+                                   : fmt::format("|family{}", plan.lambda_nodes) +
+                                         (plan.curve ? fmt::format("|{}", v_max) : std::string());
     const std::string key =
-        plan.curve ? fmt::format("curve|v{}|{}|{}|{}|{}", table::format_version, id.law,
-                                 params_text(id), table::to_string(id.end), m_eff)
-                   : fmt::format("motion|v{}|{}|{}|{}|{}|{}|{}|{}", table::format_version, id.law,
-                                 params_text(id), table::to_string(id.end), m_eff, tdt, v_max,
-                                 plan.accuracy);
+        plan.curve ? fmt::format("curve|v{}|{}|{}|{}|{}{}", table::cache_generation, id.law,
+                                 params_text(id), table::to_string(id.end), m_eff, family)
+                   : fmt::format("motion|v{}|{}|{}|{}|{}|{}|{}|{}{}", table::cache_generation,
+                                 id.law, params_text(id), table::to_string(id.end), m_eff, tdt,
+                                 v_max, plan.accuracy, family);
     const std::string dir = plan.cache_dir.empty() ? default_cache_dir() : plan.cache_dir;
     return (fs::path(dir) /
             fmt::format("{}-{}-{:016x}.dlt", plan.curve ? "curve" : "motion", id.law, fnv1a64(key)))
@@ -89,7 +94,8 @@ table::TableSet prepare_tables(const Scene& scene, const TablePlan& plan) {
     std::map<std::string, std::size_t> done; // file -> first contact using it
     for (std::size_t i = 0; i < n; ++i) {
         const Contact& c = scene.contacts[i];
-        table::normalise(c.law, c.m_eff); // unsupported law: named error
+        const bool speed_free =
+            table::normalise_family(c.law, c.m_eff).speed_free(); // unsupported law: named error
         const bool given = !plan.files.empty();
         const double v_max = plan.v_max > 0 ? plan.v_max : speed_bound(scene, c);
         const std::string file = given            ? plan.files[plan.files.size() == 1 ? 0 : i]
@@ -101,6 +107,7 @@ table::TableSet prepare_tables(const Scene& scene, const TablePlan& plan) {
             if (it != done.end()) {
                 ts.motion.push_back(plan.curve ? nullptr : ts.motion[it->second]);
                 ts.curves.push_back(plan.curve ? ts.curves[it->second] : nullptr);
+                ts.families.push_back(plan.curve ? ts.families[it->second] : nullptr);
                 continue;
             }
             done.emplace(file, i);
@@ -111,17 +118,24 @@ table::TableSet prepare_tables(const Scene& scene, const TablePlan& plan) {
             throw InputError(fmt::format("--table: file '{}' does not exist", file));
         if (plan.curve) {
             std::shared_ptr<const table::Curve> curve;
+            auto family = std::make_shared<table::CurveFamily>();
             if (exists) {
-                curve = std::make_shared<const table::Curve>(table::read_curve(file));
+                curve = std::make_shared<const table::Curve>(table::read_curve(file, family.get()));
                 ts.load_seconds += seconds_since(t0), ++ts.loaded;
             } else {
-                curve = std::make_shared<const table::Curve>(build_curve(c.law, c.m_eff));
+                if (speed_free) {
+                    curve = std::make_shared<const table::Curve>(build_curve(c.law, c.m_eff));
+                } else {
+                    *family = build_curve_family(c.law, c.m_eff, v_max, plan.lambda_nodes);
+                    curve = std::make_shared<const table::Curve>(family->curves.back());
+                }
                 if (!file.empty()) {
                     fs::create_directories(fs::path(file).parent_path());
-                    table::write_curve(file, *curve);
+                    table::write_curve(file, *curve, family.get());
                 }
                 ts.build_seconds += seconds_since(t0), ++ts.built;
             }
+            ts.families.push_back(family->empty() ? nullptr : std::move(family));
             if (plan.verbose)
                 fmt::print(stderr, "demlab: table-curve {} for {}-{}: {}\n",
                            exists ? "read" : "built", scene.bodies[c.a].id, scene.id_b(c),
@@ -137,6 +151,7 @@ table::TableSet prepare_tables(const Scene& scene, const TablePlan& plan) {
         } else {
             MotionSpec spec{c.law, c.m_eff, tdt, v_max};
             spec.accuracy = plan.accuracy;
+            spec.lambda_nodes = plan.lambda_nodes;
             t = std::make_shared<const table::MotionTable>(build_motion_table(spec));
             if (!file.empty()) {
                 fs::create_directories(fs::path(file).parent_path());
@@ -153,6 +168,7 @@ table::TableSet prepare_tables(const Scene& scene, const TablePlan& plan) {
                        t->accuracy(), t->requested_accuracy, file.empty() ? "(in memory)" : file);
         ts.motion.push_back(std::move(t));
         ts.curves.push_back(nullptr);
+        ts.families.push_back(nullptr);
     }
     return ts;
 }

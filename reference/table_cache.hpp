@@ -5,6 +5,7 @@
 #pragma once
 #include "common/scene.hpp"
 #include "common/table_file.hpp"
+#include "reference/table_builder.hpp"
 
 #include <string>
 #include <vector>
@@ -16,9 +17,11 @@ struct TablePlan {
     double dt = 0;          // the run's step, s
     double table_dt = 0;    // the tables' step (0: dt)
     double accuracy = 1e-5; // motion tables: requested accuracy (MotionSpec::accuracy)
-    double v_max = 0;       // motion tables: rate covered (0: speed_bound per contact)
-    std::string cache_dir;  // "" : default_cache_dir()
-    bool use_cache = true;  // false: build in memory, read and write nothing
+    double v_max = 0;       // rate covered (0: speed_bound per contact); the impact speeds of
+                            // a speed-dependent law's curve family (motion tables: 2 v_max)
+    int lambda_nodes = default_lambda_nodes; // speed-dependent laws: curves of their family
+    std::string cache_dir;                   // "" : default_cache_dir()
+    bool use_cache = true;                   // false: build in memory, read and write nothing
     /// Table files to use instead of building: one for every contact, or a
     /// single file for all of them. Each is checked against its contact.
     std::vector<std::string> files;

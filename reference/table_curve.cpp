@@ -176,6 +176,42 @@ Curve build_curve(const Law& law, double m_eff, const CurveOptions& opt) {
     return build_curve(n.form, o);
 }
 
+table::CurveFamily build_curve_family(const Law& law, double m_eff, double v_max, int nodes,
+                                      const CurveOptions& opt) {
+    const table::Normalisation n = table::normalise_family(law, m_eff);
+    const std::string_view name = law_name(law);
+    if (n.speed_free())
+        throw InputError(fmt::format("contact law '{}': its normalised curve does not depend on "
+                                     "the impact speed; one curve serves it, not a family",
+                                     name));
+    if (!(v_max > 0) || !std::isfinite(v_max))
+        throw InputError(fmt::format("contact law '{}': a family of curves needs the largest "
+                                     "impact speed it covers (--vmax), got {}",
+                                     name, v_max));
+    if (nodes < 4 || nodes > 4097)
+        throw InputError(fmt::format("--lambda-nodes = {}: expected 4 to 4097 curves", nodes));
+    table::CurveFamily f;
+    f.exponent = n.exponent;
+    f.lambda_unit = n.form.lambda;
+    f.v_max = v_max;
+    std::string params;
+    for (const auto& [pn, value] : table::identify(law, m_eff).params)
+        params += fmt::format("{}{} = {}", params.empty() ? "" : ", ", pn, value);
+    for (int j = 0; j < nodes; ++j) {
+        table::NormalForm form = n.form;
+        form.lambda = f.lambda_max() * j / (nodes - 1);
+        CurveOptions o = opt;
+        if (o.label.empty())
+            o.label = fmt::format("law '{}' ({}, m_eff = {} kg), family curve {} of {}: lambda = "
+                                  "{:.6g}, an impact at {:.6g} m/s ({})",
+                                  name, params, m_eff, j, nodes, form.lambda,
+                                  std::pow(form.lambda / f.lambda_unit, 1 / f.exponent),
+                                  describe_form(form));
+        f.curves.push_back(build_curve(form, o));
+    }
+    return f;
+}
+
 double check_curve(const Curve& c, int probes, double rtol) {
     tables::Ode2 ode([f = c.form](double, double x, double v) { return -f.force(x, v); }, {}, rtol,
                      1e-15, 1e-15, "curve check");

@@ -183,13 +183,18 @@ table::MotionTable build_motion_table(const MotionSpec& s) {
         throw InputError(fmt::format("table v_max = {}: expected > 0", s.v_max));
     if (!(s.accuracy > 0))
         throw InputError(fmt::format("table accuracy = {}: expected > 0", s.accuracy));
-    const table::Normalisation n = table::normalise(s.law, s.m_eff);
+    const table::Normalisation n = table::normalise_family(s.law, s.m_eff);
     table::MotionTable t;
     t.id = table::identify(s.law, s.m_eff);
     t.dt = s.dt;
     t.v_max = s.v_max;
     t.requested_accuracy = s.accuracy;
-    t.curve = build_curve(s.law, s.m_eff);
+    if (n.speed_free()) {
+        t.curve = build_curve(s.law, s.m_eff);
+    } else {
+        t.family = build_curve_family(s.law, s.m_eff, 2 * s.v_max, s.lambda_nodes);
+        t.curve = t.family.curves.back();
+    }
     const double alpha = n.form.alpha;
     t.x_max = s.x_max > 0 ? s.x_max
                           : n.length(1.1 * s.v_max) * std::pow((alpha + 1) / 2, 1 / (alpha + 1));
