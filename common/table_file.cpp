@@ -39,7 +39,7 @@ Normalisation normalise_family(const Law& law, double m) {
     // F = k x^alpha + c x^beta v^gamma: lambda at v0 = 1 m/s and its exponent.
     auto damped = [&](double k, double alpha, double c, double beta, double gamma, EndRule end) {
         const double e = speed_exponent(alpha, beta, gamma);
-        n.exponent = std::abs(e) > 1e-12 ? e : 0.0;
+        n.exponent = std::abs(e) > 1e-12 && c != 0 ? e : 0.0; // undamped: speed-free
         n.form = {alpha, beta, gamma, c / m * std::pow(m / k, (beta + 1) / (alpha + 1)), end};
     };
     std::visit(

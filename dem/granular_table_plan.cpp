@@ -105,7 +105,22 @@ ManyTablePlan many_table_plan(const Scene& scene, const std::string& method) {
         try {
             (void)table::normalise(rule.law, 1.0); // a law without a table: its own message
         } catch (const InputError& e) {
-            throw InputError(fmt::format("{}: --method {}: {}", rule.where, method, e.what()));
+            // A speed-dependent law: the few-body table methods serve it
+            // (its contacts' impact speeds kept by their stepper); this
+            // kernel keeps none per pair and reads one curve per law shape.
+            const bool family = [&] {
+                try {
+                    return !table::normalise_family(rule.law, 1.0).speed_free();
+                } catch (const InputError&) {
+                    return false;
+                }
+            }();
+            throw InputError(fmt::format(
+                "{}: --method {}: {}{}", rule.where, method, e.what(),
+                family ? "; the many-body table kernel does not serve it yet (it keeps no impact "
+                         "speed per pair; the few-body table methods do, docs/table-method.md "
+                         "section 8)"
+                       : ""));
         }
         Range ra, rb;
         bool fa = false, fb = false;

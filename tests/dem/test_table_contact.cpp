@@ -176,10 +176,10 @@ TEST_CASE("table: mismatched tables refused naming the mismatch; a smaller step 
     table::TableSet step = ts;
     step.table_dt = 0.01;
     refused(scene, step, "step: table 0.02 s, the run asked for a table step of 0.01 s");
-    // Kuwabara-Kono cannot use the table method at all.
+    // Kuwabara-Kono is served (by a table of its own, with its curve family).
     other = scene;
     other.contacts[0].law = KuwabaraKono{k, 10};
-    refused(other, ts, "not supported by the table method");
+    refused(other, ts, "law: table 'tsuji', scene 'kuwabara-kono'");
 }
 
 TEST_CASE("table: an impact faster than the table covers is stepped by the curve and counted") {

@@ -91,11 +91,19 @@ TEST_CASE("normal forms: general with tsuji's exponents is tsuji; speed-dependen
         }
         return std::string("accepted");
     };
+    // One curve cannot serve a law whose normalised damping keeps the
+    // impact speed (a family does: normalise_family, test_table_speed.cpp).
     const std::string kk = message(KuwabaraKono{k, 10});
-    CHECK(kk.find("'kuwabara-kono' is not supported by the table method") != std::string::npos);
+    CHECK(kk.find("'kuwabara-kono' is not supported here by the table method") !=
+          std::string::npos);
+    CHECK(kk.find("v0^0.2") != std::string::npos);
     const std::string gen = message(General{k, 1.5, 10, 0.5, 1});
     CHECK(gen.find("'general'") != std::string::npos);
-    CHECK(gen.find("not supported by the table method") != std::string::npos);
+    CHECK(gen.find("depends on the impact speed") != std::string::npos);
+    const table::Normalisation f = table::normalise_family(KuwabaraKono{k, 10}, m);
+    CHECK(f.exponent == Approx(0.2));
+    CHECK(f.form.lambda == Approx(10 / (std::pow(m, 0.4) * std::pow(k, 0.6))));
+    CHECK(f.lambda_at(32.0) == Approx(2 * f.form.lambda));
     CHECK(message(PowerLaw{k, 1.5}) == "accepted");
     CHECK(message(Hertz{k}) == "accepted");
 }

@@ -129,14 +129,14 @@ TEST_CASE("corrupt table files are refused naming the file and what was expected
     require_refused(magic, "expected magic 'DEMLABTB'", "magic");
     std::string version = good;
     version[8] = 1; // the format before the checksum fix
-    require_refused(version, "format version 1, expected 2", "version");
+    require_refused(version, "format version 1, expected 3", "version");
     require_refused(version, "wrong FNV-1a offset basis", "version_why");
     // the refusal gives the command that rebuilds this table
     require_refused(version, "`demlab table build --law tsuji --a 0.4 --k 2000", "version_cmd");
     require_refused(version, "--dt 0.02", "version_dt");
     std::string newer = good;
-    newer[8] = 3;
-    require_refused(newer, "format version 3, expected 2: written by a newer demlab", "newer");
+    newer[8] = 4;
+    require_refused(newer, "format version 4, expected 3: written by a newer demlab", "newer");
     std::string hlen = good;
     const std::uint64_t huge = good.size();
     std::memcpy(hlen.data() + 16, &huge, 8);
@@ -170,4 +170,54 @@ TEST_CASE("corrupt table files are refused naming the file and what was expected
     } catch (const InputError& e) {
         CHECK(std::string(e.what()).find("expected a 'curve' table") != std::string::npos);
     }
+}
+
+TEST_CASE("a curve family round-trips through curve and motion table files (format 3)") {
+    // Kuwabara-Kono (lambda ∝ v0^(1/5)): a family of 4 curves to 2 m/s.
+    const Law kk = KuwabaraKono{1e5, 16.7};
+    const double m = 4.18879e-3;
+    const table::CurveFamily f = reference::build_curve_family(kk, m, 2.0, 4);
+    REQUIRE(f.curves.size() == 4);
+    CHECK(f.curves.front().form.lambda == 0);
+    CHECK(f.curves.back().form.lambda == Approx(f.lambda_max()));
+    CHECK(f.node_of(2.0) == Approx(3));
+    CHECK(f.curves.front().restitution() > f.curves.back().restitution());
+    const std::string path = temp_path("family.dlt");
+    table::write_curve(path, f.curves.back(), &f);
+    table::CurveFamily back;
+    const table::Curve c = table::read_curve(path, &back);
+    CHECK(c.t == f.curves.back().t);
+    REQUIRE(back.curves.size() == 4);
+    CHECK(back.exponent == f.exponent);
+    CHECK(back.lambda_unit == f.lambda_unit);
+    CHECK(back.v_max == 2.0);
+    for (std::size_t j = 0; j < 4; ++j) {
+        CHECK(back.curves[j].form.lambda == f.curves[j].form.lambda);
+        CHECK(back.curves[j].v == f.curves[j].v);
+    }
+    // A single curve's file has no family.
+    const std::string one = temp_path("one.dlt");
+    table::write_curve(one, small_table().curve);
+    table::CurveFamily none;
+    table::read_curve(one, &none);
+    CHECK(none.empty());
+    // A member whose lambda is off the grid is refused.
+    spit(temp_path("bad_family.dlt"), edit_header(slurp(path), [](nlohmann::json& h) {
+             h["family"]["curves"][1]["normal_form"]["lambda"] = 0.5;
+         }));
+    CHECK_THROWS_WITH(table::read_curve(temp_path("bad_family.dlt"), &back),
+                      Catch::Contains("family curve 1 has lambda 0.5"));
+    // A motion table of the law carries its family (to twice its v_max).
+    reference::MotionSpec s{kk, m, 2e-5, 2.0};
+    s.grid_dx = 2e-4;
+    s.grid_dv = 0.5;
+    s.lambda_nodes = 4;
+    const table::MotionTable t = reference::build_motion_table(s);
+    CHECK(t.family.v_max == 4.0);
+    const std::string mpath = temp_path("motion_family.dlt");
+    table::write_motion_table(mpath, t);
+    const table::MotionTable tb = table::read_motion_table(mpath);
+    REQUIRE(tb.family.curves.size() == 4);
+    CHECK(tb.family.curves[3].x == t.family.curves[3].x);
+    CHECK(tb.curve.t == t.family.curves[3].t);
 }
