@@ -56,16 +56,17 @@ public:
         sys.each_list([&](const auto& list) {
             for (const auto& p : list.items) {
                 const PairKin k = p.g.kin(s.x.data(), s.v.data());
-                const auto slot = static_cast<std::size_t>(p.slot);
                 if (!k.in_range) {
-                    if constexpr (Speed) impact_[slot] = 0;
+                    if constexpr (Speed) impact_[static_cast<std::size_t>(p.slot)] = 0;
                     continue;
                 }
-                TableStep r;
-                if constexpr (Speed)
-                    r = lookups_[slot]->speed_step(k.overlap, k.rate, dt, impact_[slot]);
-                else
-                    r = lookup_step(*lookups_[slot], k.overlap, k.rate, dt);
+                const auto slot = static_cast<std::size_t>(p.slot);
+                const TableStep r = [&] {
+                    if constexpr (Speed)
+                        return lookups_[slot]->speed_step(k.overlap, k.rate, dt, impact_[slot]);
+                    else
+                        return lookup_step(*lookups_[slot], k.overlap, k.rate, dt);
+                }();
                 if (r.status == TableStep::ok) {
                     p.g.apply(dV_.data(), -p.m * r.inc.dv, k.n);
                     p.g.apply(dX_.data(), -p.m * r.inc.dx, k.n);
