@@ -16,6 +16,7 @@
 
 #include <cmath>
 #include <memory>
+#include <vector>
 
 using namespace demlab;
 
@@ -127,7 +128,10 @@ TEST_CASE("kuwabara-kono: the family's interpolation error shrinks with the lamb
     const double h = 2.5e-3 / 80;
     const double e_exact = stepped_restitution(
         speed, h, [&](double x, double v, double s) { return one.step(x, v, s); });
-    double last = 1;
+    // Measured: 5.3e-7, 1.9e-8, 4.6e-9 for 5, 9, 17 nodes. 5 -> 9 is the
+    // Catmull-Rom order (27x); at 17 the members' own interpolation error
+    // (1e-10 per step over ~80 steps) is reached, hence the looser ratio.
+    std::vector<double> err;
     for (const int nodes : {5, 9, 17}) {
         const dem::FamilyLookup f(std::make_shared<const table::CurveFamily>(
                                       reference::build_curve_family(kk, m, vmax, nodes)),
@@ -135,16 +139,15 @@ TEST_CASE("kuwabara-kono: the family's interpolation error shrinks with the lamb
         double v_imp = 0;
         const double e = stepped_restitution(
             speed, h, [&](double x, double v, double s) { return f.step(x, v, s, v_imp); });
-        const double err = std::abs(e - e_exact);
+        err.push_back(std::abs(e - e_exact));
         INFO(nodes << " nodes: restitution " << e << ", one curve at lambda " << e_exact
-                   << ", error " << err);
+                   << ", error " << err.back());
         CHECK(v_imp == 0); // the contact is over: its impact speed cleared
-        // Catmull-Rom across the family: at least 4x smaller per halving of
-        // the spacing (measured: 1.4e-6, 1.2e-7, 8e-9 ... see the docs).
-        CHECK(err < last / 4);
-        last = err;
     }
-    CHECK(last < 5e-8);
+    CAPTURE(err[0], err[1], err[2]);
+    CHECK(err[1] < err[0] / 8);
+    CHECK(err[2] < err[1] / 2);
+    CHECK(err[2] < 1e-8);
 }
 
 TEST_CASE("kuwabara-kono: an impact faster than the family covers is refused, never "
