@@ -89,14 +89,28 @@ ManyResult run_splitting(ManyRun<W, ForceEnd, Periodic, Fric>& run, const KickDr
 }
 
 // The run of one law type, end rule and periodicity with the method's
-// family; a frictional scene runs the splitting schemes alone (refused
-// before otherwise).
+// family; a frictional scene runs the families friction_refusal lets
+// through.
 template <class W, bool ForceEnd, bool Periodic>
 ManyResult run_typed(const Scene& scene, const ManyOptions& opt, const SampleSink& sink,
                      const RuleTables& rt, const Coefficients& coef, long nsteps) {
     if (scene.frictional()) {
         ManyRun<W, ForceEnd, Periodic, true> run(scene, opt, sink, rt, nsteps);
-        return run_splitting(run, *std::get<const KickDriftKick*>(coef));
+        return std::visit(
+            [&](const auto& c) -> ManyResult {
+                using C = std::decay_t<decltype(c)>;
+                if constexpr (std::is_same_v<C, const KickDriftKick*>)
+                    return run_splitting(run, *c);
+                else if constexpr (std::is_same_v<C, const ButcherTableau*>)
+                    return many_rk(run, *c);
+                else if constexpr (std::is_same_v<C, Adams>)
+                    return many_adams(run, c);
+                else if constexpr (std::is_same_v<C, const GearCoefficients*>)
+                    return many_gear(run, *c);
+                else
+                    throw InputError(friction_refusal(scene, opt.method)); // refused before
+            },
+            coef);
     }
     ManyRun<W, ForceEnd, Periodic> run(scene, opt, sink, rt, nsteps);
     return std::visit(
@@ -149,11 +163,21 @@ std::string friction_refusal(const Scene& scene, const std::string& method) {
                            "table methods: a table holds the normal contact alone (run it with "
                            "verlet or se)",
                            method, scene.source);
-    if (entry && !std::holds_alternative<const KickDriftKick*>(entry->coefficients))
-        return fmt::format("--method {}: a frictional many-body scene ({}) runs with the "
-                           "splitting schemes (verlet, se) so far: the tangential springs of the "
-                           "other families are not yet part of their state (docs/friction.md)",
+    if (!entry || std::holds_alternative<const KickDriftKick*>(entry->coefficients)) return {};
+    if (std::holds_alternative<Bdf>(entry->coefficients))
+        return fmt::format("--method {}: a frictional many-body scene ({}) is not served by the "
+                           "backward differences: their Newton solve needs the Jacobian of the "
+                           "tangential forces, springs and torques, which the engine does not "
+                           "build (run it with verlet, se, rk4, abm4 or gear; docs/friction.md)",
                            method, scene.source);
+    for (const ContactRule& r : scene.rules)
+        if (r.friction.rolling_mu > 0)
+            return fmt::format(
+                "--method {}: rolling resistance ({}: rolling_mu = {:g}) runs with the "
+                "splitting schemes (verlet, se) alone: its torque is capped at what stops the "
+                "rotation within one step, a rule of the fixed step that is not a rate a "
+                "generic scheme can integrate (docs/friction.md)",
+                method, r.where, r.friction.rolling_mu);
     return {};
 }
 

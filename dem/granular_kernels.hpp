@@ -17,6 +17,16 @@ ManyResult many_bdf(ManyRun<W, ForceEnd, Periodic>& run, Bdf m);
 template <class W, bool ForceEnd, bool Periodic>
 ManyResult many_gear(ManyRun<W, ForceEnd, Periodic>& run, const GearCoefficients& c);
 
+// The same families on frictional scenes (granular_generic_friction.hpp:
+// springs and angular velocities in the integrated state), one
+// granular_kernel_<family>_friction.cpp each.
+template <class W, bool ForceEnd, bool Periodic>
+ManyResult many_rk(ManyRun<W, ForceEnd, Periodic, true>& run, const ButcherTableau& t);
+template <class W, bool ForceEnd, bool Periodic>
+ManyResult many_adams(ManyRun<W, ForceEnd, Periodic, true>& run, Adams m);
+template <class W, bool ForceEnd, bool Periodic>
+ManyResult many_gear(ManyRun<W, ForceEnd, Periodic, true>& run, const GearCoefficients& c);
+
 } // namespace demlab::dem
 
 // X(law, force_end, periodic) for every law type of the scene format.

@@ -44,6 +44,21 @@ public:
     /// Moves body b's position by d in the Nordsieck vector (a wrap into a
     /// periodic box).
     void shift(int b, const Vec3& d) { r_[0][static_cast<std::size_t>(b)] += d; }
+    /// Sets entry b's velocity in the Nordsieck vector (a state changed
+    /// between steps: the Coulomb truncation of a spring).
+    void set_velocity(int b, const Vec3& v, double dt) {
+        r_[1][static_cast<std::size_t>(b)] = dt * v;
+    }
+    /// Room for at least n state entries (RungeKutta::grow).
+    void grow(std::size_t n) {
+        rk4_.grow(n);
+        for (auto& e : r_)
+            if (e.size() < n) e.resize(n, Vec3::Zero());
+        for (auto& e : ah_)
+            if (e.size() < n) e.resize(n, Vec3::Zero());
+        for (auto* v : {&a_, &vp_})
+            if (v->size() < n) v->resize(n, Vec3::Zero());
+    }
     DEMLAB_HOT void step(const Sys& sys, State& s, double dt) {
         const int nf = sys.nfree;
         if (!ready_) {

@@ -38,6 +38,15 @@ public:
                 f(e);
         f(count_), f(have_f_);
     }
+    /// Room for at least n state entries (RungeKutta::grow).
+    void grow(std::size_t n) {
+        rk4_.grow(n);
+        for (auto* h : {&hv_, &ha_})
+            for (auto& e : *h)
+                if (e.size() < n) e.resize(n, Vec3::Zero());
+        for (auto* v : {&x0_, &v0_, &a_})
+            if (v->size() < n) v->resize(n, Vec3::Zero());
+    }
     DEMLAB_HOT void step(const Sys& sys, State& s, double dt) {
         const int nf = sys.nfree;
         if (!have_f_ && su_ == Startup::rk4 && count_ < m_.order - 1) {

@@ -85,6 +85,15 @@ public:
         for (auto& h : hx_)
             h[static_cast<std::size_t>(b)] += d;
     }
+    /// Room for at least n state entries (RungeKutta::grow).
+    void grow(std::size_t n) {
+        rk4_.grow(n);
+        for (auto* h : {&hx_, &hv_})
+            for (auto& e : *h)
+                if (e.size() < n) e.resize(n, Vec3::Zero());
+        for (auto* v : {&X_, &V_, &a_})
+            if (v->size() < n) v->resize(n, Vec3::Zero());
+    }
     DEMLAB_HOT void step(const Sys& sys, State& s, double dt) {
         const int nf = sys.nfree;
         push(nf, s);

@@ -53,6 +53,15 @@ public:
     /// Nothing is carried from step to step (checkpoints).
     template <class F>
     void visit_state(F&&) {}
+    /// Room for at least n state entries (a system whose state grows: the
+    /// springs of a frictional many-body run); new entries zero.
+    void grow(std::size_t n) {
+        for (auto* v : {&xs_, &vs_})
+            if (v->size() < n) v->resize(n, Vec3::Zero());
+        for (int i = 0; i < 4; ++i)
+            for (auto* v : {&kx_[i], &kv_[i]})
+                if (v->size() < n) v->resize(n, Vec3::Zero());
+    }
     /// The acceleration at the start of the last step (first stage).
     const std::vector<Vec3>& first_accel() const { return kv_[0]; }
 

@@ -234,14 +234,56 @@ TEST_CASE("Rolling resistance decelerates a rolling sphere at 5/7 rolling_mu g a
     CHECK(rolling_checked > 10);
 }
 
-TEST_CASE("A frictional many-body scene refuses the schemes without tangential state",
+TEST_CASE("A frictional many-body scene refuses what the generic schemes cannot serve",
           "[granular][friction]") {
-    const Scene s = sliding(0.2, mindlin(0.3), 1e-3);
     dem::ManyOptions o;
     o.dt = 1e-6;
-    for (const char* m : {"rk4", "abm4", "bd2", "gear"}) {
+    const Scene s = sliding(0.2, mindlin(0.3), 1e-3);
+    for (const char* m : {"bd1", "bd2", "bd4"}) { // no Jacobian of the tangential half
         o.method = m;
         REQUIRE_THROWS_AS(dem::run_many(s, o), InputError);
-        REQUIRE_THROWS_WITH(dem::run_many(s, o), Catch::Contains("--method"));
+        REQUIRE_THROWS_WITH(dem::run_many(s, o), Catch::Contains(std::string("--method ") + m) &&
+                                                     Catch::Contains("Jacobian"));
+    }
+    Friction rolling = mindlin(0.3);
+    rolling.rolling_mu = 0.1;
+    const Scene r = sliding(0.2, rolling, 1e-3);
+    for (const char* m : {"rk4", "abm4", "gear"}) { // rolling resistance: the splitting's cap
+        o.method = m;
+        REQUIRE_THROWS_WITH(dem::run_many(r, o), Catch::Contains(std::string("--method ") + m) &&
+                                                     Catch::Contains("rolling_mu"));
+    }
+    o.method = "rk4"; // a generic scheme's springs live in its history: no checkpoint yet
+    o.checkpoint_steps = 100;
+    o.checkpoint = [](long, const std::string&) {};
+    REQUIRE_THROWS_WITH(dem::run_many(s, o),
+                        Catch::Contains("--method rk4") && Catch::Contains("checkpoint"));
+}
+
+TEST_CASE("The generic schemes slide and roll a sphere on a floor as the rigid body does",
+          "[granular][friction]") {
+    // as the splitting test above: v = v0 - mu g t while sliding, then
+    // rolling at 5/7 v0 with the contact point at rest
+    const double v0 = 0.2, mu = 0.3;
+    const double t_roll = 2 * v0 / (7 * mu * g);
+    const Scene s = sliding(v0, mindlin(mu), 2.5 * t_roll);
+    for (const char* m : {"rk4", "abm4", "gear", "rk2"}) {
+        CAPTURE(m);
+        const std::vector<Sample> out = run(s, 2e-6, m);
+        int sliding_checked = 0, rolling_checked = 0;
+        for (const Sample& x : out) {
+            if (x.t > 0.05 * t_roll && x.t < 0.9 * t_roll) {
+                CHECK(x.vx == Approx(v0 - mu * g * x.t).margin(2e-3 * v0));
+                CHECK(x.wz * R == Approx(-2.5 * mu * g * x.t).margin(2e-3 * v0));
+                ++sliding_checked;
+            }
+            if (x.t > 1.2 * t_roll) {
+                CHECK(x.vx == Approx(5.0 / 7.0 * v0).margin(2e-3 * v0));
+                CHECK(std::abs(x.vx + x.wz * R) < 2e-3 * v0);
+                ++rolling_checked;
+            }
+        }
+        CHECK(sliding_checked > 5);
+        CHECK(rolling_checked > 5);
     }
 }

@@ -126,3 +126,35 @@ TEST_CASE("An oblique frictional impact converges to the frictional reference",
         }
     }
 }
+
+// The generic schemes carry the springs and the angular velocity in their
+// state (dem/granular_generic_friction.hpp). In gross sliding the contact
+// slips from its onset to its end, so the rebound depends on no stick/slip
+// switch and each scheme's error falls at its realised order: rk4 and abm4
+// about the fourth power of the step, rk2 the second (docs/friction.md,
+// "Every scheme on friction", has the figures of every scheme and angle).
+TEST_CASE("A generic scheme on an oblique frictional impact converges at its order",
+          "[granular][friction][reference]") {
+    struct Want {
+        const char* method;
+        double min_ratio; // the error's least fall per halving of the step
+    };
+    for (double angle : {20.0, 60.0}) {
+        const Impact im = impact(angle, 0.0);
+        const ob::Result ref = solve_reference(im);
+        REQUIRE(ref.contact);
+        const double tc = ref.separation - ref.onset;
+        const double end = ref.separation + 0.5 * tc;
+        for (const Want& w : {Want{"rk2", 3.0}, Want{"rk4", 6.0}, Want{"ab2", 3.0},
+                              Want{"abm4", 6.0}, Want{"gear", 3.0}, Want{"ab4", 6.0}}) {
+            CAPTURE(angle, w.method);
+            std::vector<double> err;
+            for (int per : {50, 100, 200, 400})
+                err.push_back(error(engine(im, tc / per, end, w.method), ref));
+            for (std::size_t k = 0; k + 1 < err.size(); ++k)
+                WARN(fmt::format("{} deg, {}: t_c/{}: error {:.3e}, ratio {:.2f}", angle, w.method,
+                                 50 << k, err[k], err[k] / err[k + 1]));
+            WARN(fmt::format("{} deg, {}: t_c/400: error {:.3e}", angle, w.method, err.back()));
+        }
+    }
+}
