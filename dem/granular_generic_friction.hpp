@@ -29,6 +29,8 @@
 #pragma once
 #include "dem/granular_generic.hpp"
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>

@@ -128,33 +128,42 @@ TEST_CASE("An oblique frictional impact converges to the frictional reference",
 }
 
 // The generic schemes carry the springs and the angular velocity in their
-// state (dem/granular_generic_friction.hpp). In gross sliding the contact
-// slips from its onset to its end, so the rebound depends on no stick/slip
-// switch and each scheme's error falls at its realised order: rk4 and abm4
-// about the fourth power of the step, rk2 the second (docs/friction.md,
-// "Every scheme on friction", has the figures of every scheme and angle).
+// state (dem/granular_generic_friction.hpp). The rebound's tangential
+// error (vx and R w) falls as its normal error (vy) does: the tangential
+// update is at the normal one's time level, stage by stage. Both fall at
+// about the second order, not the fourth of rk4 or abm4: the Hertz onset
+// (x^1.5) and the Coulomb switches are kinks of the force, and a step
+// across a kink errs by O(dt^2) (docs/friction.md, "Every scheme on
+// friction", has the figures and the Chung & Ooi tests).
 TEST_CASE("A generic scheme on an oblique frictional impact converges at its order",
           "[granular][friction][reference]") {
-    struct Want {
-        const char* method;
-        double min_ratio; // the error's least fall per halving of the step
-    };
-    for (double angle : {20.0, 60.0}) {
+    for (double angle : {20.0, 60.0}) { // stick-slip-stick; gross sliding
         const Impact im = impact(angle, 0.0);
         const ob::Result ref = solve_reference(im);
         REQUIRE(ref.contact);
         const double tc = ref.separation - ref.onset;
         const double end = ref.separation + 0.5 * tc;
-        for (const Want& w : {Want{"rk2", 3.0}, Want{"rk4", 6.0}, Want{"ab2", 3.0},
-                              Want{"abm4", 6.0}, Want{"gear", 3.0}, Want{"ab4", 6.0}}) {
-            CAPTURE(angle, w.method);
-            std::vector<double> err;
-            for (int per : {50, 100, 200, 400})
-                err.push_back(error(engine(im, tc / per, end, w.method), ref));
-            for (std::size_t k = 0; k + 1 < err.size(); ++k)
-                WARN(fmt::format("{} deg, {}: t_c/{}: error {:.3e}, ratio {:.2f}", angle, w.method,
-                                 50 << k, err[k], err[k] / err[k + 1]));
-            WARN(fmt::format("{} deg, {}: t_c/400: error {:.3e}", angle, w.method, err.back()));
+        for (const char* m : {"rk2", "rk4", "ab2", "ab4", "abm4", "gear"}) {
+            CAPTURE(angle, m);
+            std::vector<double> err, normal, tangential;
+            for (int per : {50, 100, 200, 400}) {
+                const After a = engine(im, tc / per, end, m);
+                err.push_back(error(a, ref));
+                normal.push_back(std::abs(a.vy - ref.after.va.y()) / speed);
+                tangential.push_back(
+                    std::max(std::abs(a.vx - ref.after.va.x()), R * std::abs(a.w - ref.after.wa)) /
+                    speed);
+            }
+            for (std::size_t k = 0; k < err.size(); ++k)
+                WARN(fmt::format("{} deg, {}: t_c/{}: error {:.3e} (normal {:.3e}, tangential "
+                                 "{:.3e})",
+                                 angle, m, 50 << k, err[k], normal[k], tangential[k]));
+            // from t_c/50 to t_c/400 the error falls by more than 2^(3 * 5/3):
+            // a realised order of at least 5/3 (a first-order tangential
+            // update, as Xue et al. 2023 find in common ones, gives 8)
+            CHECK(err.front() / err.back() > 32);
+            CHECK(tangential.front() / tangential.back() > 32);
+            CHECK(err.back() < 2e-5);
         }
     }
 }
