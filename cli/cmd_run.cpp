@@ -20,6 +20,7 @@
 #include "common/vtk.hpp"
 #include "dem/engine.hpp"
 #include "dem/read_result.hpp"
+#include "dem/schemes.hpp"
 #include "reference/solver.hpp"
 #include "reference/table_cache.hpp"
 #include "studies/tables_for.hpp"
@@ -200,6 +201,13 @@ void run(const Args& a) {
         if (a.checkpoint_every > 0 && studies::is_table_method(a.method))
             throw InputError(fmt::format("--checkpoint-every: a many-body run of --method {} "
                                          "does not checkpoint, so far",
+                                         a.method));
+        const dem::SchemeEntry* entry = dem::find_entry(a.method);
+        if (a.checkpoint_every > 0 && scene0.frictional() && entry &&
+            !std::holds_alternative<const dem::KickDriftKick*>(entry->coefficients))
+            throw InputError(fmt::format("--checkpoint-every: a frictional many-body run of "
+                                         "--method {} does not checkpoint, so far (its springs' "
+                                         "history lives in the scheme; verlet and se do)",
                                          a.method));
         if (o.restart != dem::Restart::never)
             throw InputError(fmt::format(

@@ -305,7 +305,7 @@ TEST_CASE("bad flags: the table methods on many-body scenes") {
             {"run {friction} -o {out} --method bd2 --dt 1e-6",
              {"--method bd2", "frictional", "Jacobian of the tangential forces"}},
             {"run {friction} -o {out} --method rk4 --dt 1e-6 --checkpoint-every 1e-3",
-             {"--method rk4", "frictional", "does not checkpoint"}},
+             {"--checkpoint-every", "frictional", "--method rk4", "does not checkpoint"}},
             {"run {kk} -o {out} --method table --dt 1e-6",
              {"[[contact]] rule", "kuwabara-kono", "impact speed"}},
             {"run {kk} -o {out} --method table-curve --dt 1e-6",
