@@ -255,21 +255,29 @@ ManyResult run_generic_friction(ManyRun<W, ForceEnd, Periodic, true>& run, St& s
     };
     std::vector<std::int64_t> from;
     std::vector<std::int32_t> np, nw;
+    std::size_t near_first = 0;       // where the last layout's near entries began
+    std::vector<std::uint8_t> bp, bw; // per pair: opened at this step's end
     // the open contacts at their pool slots, each with its entry of the
     // last layout (still numbered by the same pairs)
     const auto open_layout = [&] {
         const std::size_t P = C.pairs.pool.size(), Wp = C.walls.pool.size();
         from.assign(P + Wp, 0);
         np.assign(C.pairs.size(), -1), nw.assign(C.walls.size(), -1);
+        bp.assign(C.pairs.size(), 0), bw.assign(C.walls.size(), 0);
+        const auto born = [&](const std::vector<std::int32_t>& idx, std::size_t k) {
+            return k >= idx.size() || idx[k] < 0 || static_cast<std::size_t>(idx[k]) >= near_first;
+        };
         for (std::size_t k = 0; k < C.pairs.size(); ++k)
             if (const std::int32_t slot = C.pairs.episode[k]; slot >= 0) {
                 np[k] = slot;
+                bp[k] = born(sys.pidx, k);
                 if (k < sys.pidx.size() && sys.pidx[k] >= 0)
                     from[static_cast<std::size_t>(slot)] = sys.pidx[k] + 1;
             }
         for (std::size_t k = 0; k < C.walls.size(); ++k)
             if (const std::int32_t slot = C.walls.episode[k]; slot >= 0) {
                 nw[k] = static_cast<std::int32_t>(P) + slot;
+                bw[k] = born(sys.widx, k);
                 if (k < sys.widx.size() && sys.widx[k] >= 0)
                     from[P + static_cast<std::size_t>(slot)] = sys.widx[k] + 1;
             }
@@ -279,6 +287,7 @@ ManyResult run_generic_friction(ManyRun<W, ForceEnd, Periodic, true>& run, St& s
     // entries for the pairs that may touch within the next step (zero)
     const auto near_layout = [&] {
         const std::size_t first = C.pairs.pool.size() + C.walls.pool.size();
+        near_first = first;
         const double reach = 2 * dt * std::sqrt(v2max);
         auto idx = static_cast<std::int32_t>(first);
         for (std::size_t k = 0; k < C.pairs.size(); ++k) {
@@ -305,20 +314,27 @@ ManyResult run_generic_friction(ManyRun<W, ForceEnd, Periodic, true>& run, St& s
             from[q] = q < first ? static_cast<std::int64_t>(q) + 1 : 0;
         apply(from);
     };
-    // the Coulomb truncation at the state: a spring outside the cone set to
-    // -Ft / kt (the slip rule), in the state and in the stepper
+    // At the state: a spring opened by this step's end starts at the
+    // displacement since the interpolated onset, (t - onset) u, as the
+    // splitting's does (the stages integrate ds/dt across the onset, a
+    // jump of ds/dt from 0 to u, to O(dt) only, and in stick that error
+    // would stay in the spring to the contact's end); a spring outside the
+    // cone is set to -Ft / kt (the slip rule). In the state and in the
+    // stepper.
     const EvalContext& es = run.e; // the state's velocities and angular velocities
-    const auto truncate = [&](std::size_t q, const Friction& fr, const Touch& t, const Vec3& u) {
+    const auto truncate = [&](std::size_t q, const Friction& fr, const Touch& t, const Vec3& u,
+                              double since) {
         Vec3& sp = s.v[base + q];
-        Vec3 Ft;
+        bool changed = since >= 0;
+        if (changed) sp = since * u;
+        Vec3 Ft, proj = sp;
         double kt;
-        Vec3 proj = sp;
-        if (!granular_detail::coulomb(fr, t, proj, u, Ft, kt) || !(kt > 0)) return;
-        sp = -Ft / kt;
+        if (granular_detail::coulomb(fr, t, proj, u, Ft, kt) && kt > 0)
+            sp = -Ft / kt, changed = true;
         if constexpr (requires { stepper.set_velocity(0, Vec3(), dt); })
-            stepper.set_velocity(static_cast<int>(base + q), sp, dt);
+            if (changed) stepper.set_velocity(static_cast<int>(base + q), sp, dt);
     };
-    const auto clamp = [&] {
+    const auto clamp = [&](double now) {
         const std::size_t P = C.pairs.pool.size();
         for (std::size_t k = 0; k < C.pairs.size(); ++k) {
             const std::int32_t slot = C.pairs.episode[k];
@@ -331,8 +347,9 @@ ManyResult run_generic_friction(ManyRun<W, ForceEnd, Periodic, true>& run, St& s
                     const Vec3 vrel(B.vx[i] - B.vx[j], B.vy[i] - B.vy[j], B.vz[i] - B.vz[j]);
                     const Vec3 arot = B.r[i] * Vec3(B.wx[i], B.wy[i], B.wz[i]) +
                                       B.r[j] * Vec3(B.wx[j], B.wy[j], B.wz[j]);
-                    truncate(static_cast<std::size_t>(slot), fr, t,
-                             granular_detail::slip(vrel, arot, t));
+                    const auto u = static_cast<std::size_t>(slot);
+                    truncate(u, fr, t, granular_detail::slip(vrel, arot, t),
+                             bp[k] ? now - C.pairs.pool[u].onset : -1.0);
                 });
         }
         for (std::size_t k = 0; k < C.walls.size(); ++k) {
@@ -343,9 +360,11 @@ ManyResult run_generic_friction(ManyRun<W, ForceEnd, Periodic, true>& run, St& s
                 es, C.walls, k, run.sys.walls, run.sys.wall_law_of(C.walls, k),
                 run.sys.logs[run.sys.logs.size() / 2], [&](const Touch& t) {
                     const std::size_t i = t.i;
-                    truncate(P + static_cast<std::size_t>(slot), fr, t,
+                    const auto u = static_cast<std::size_t>(slot);
+                    truncate(P + u, fr, t,
                              granular_detail::slip(Vec3(B.vx[i], B.vy[i], B.vz[i]),
-                                                   B.r[i] * Vec3(B.wx[i], B.wy[i], B.wz[i]), t));
+                                                   B.r[i] * Vec3(B.wx[i], B.wy[i], B.wz[i]), t),
+                             bw[k] ? now - C.walls.pool[u].onset : -1.0);
                 });
         }
     };
@@ -448,7 +467,7 @@ ManyResult run_generic_friction(ManyRun<W, ForceEnd, Periodic, true>& run, St& s
         run.sys.track(C, et);
         run.drain();
         open_layout();
-        clamp();
+        clamp(t);
         const double reach = 0.5 * skin - 2 * dt * std::sqrt(v2max);
         if (!(reach > 0 && run.moved_sq() <= reach * reach)) rebuild(t);
         near_layout();
