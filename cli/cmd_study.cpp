@@ -217,9 +217,11 @@ void add_chung_ooi(CLI::App& study) {
     c->add_option("--points", o->points, "points per curve (default per test)");
     c->add_option("--rtol", o->rtol, "reference relative tolerance (default 1e-13)");
     c->add_flag("!--no-plot", o->plot, "write the data, draw no figure");
-    c->add_option("--engine", o->engine_methods,
-                  "fixed-step schemes to run on every point beside the reference, "
-                  "comma-separated (splitting schemes: verlet, se)")
+    c->add_option(
+         "--engine", o->engine_methods,
+         "fixed-step schemes to run on every point beside the reference, "
+         "comma-separated (verlet, se and the explicit generic schemes: rk2, rk4, ab2, ab4, "
+         "abm4, gear; not bd*)")
         ->delimiter(',');
     c->add_option("--steps-per-contact", o->engine_steps,
                   "with --engine: dt = each point's contact duration / N, comma-separated "

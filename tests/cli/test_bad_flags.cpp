@@ -262,7 +262,7 @@ TEST_CASE("bad flags: study chung-ooi") {
         {c + "--rtol 1e-3", {"--rtol", "1e-14 to 1e-6", "0.001"}},
         {c + "--rtol nan", {"--rtol", "nan"}},
         {c + "--engine nosuch", {"--engine", "--method nosuch", "not a scheme"}},
-        {c + "--engine verlet,rk4", {"--engine", "--method rk4", "splitting schemes"}},
+        {c + "--engine verlet,bd2", {"--engine", "--method bd2", "backward differences"}},
         {c + "--engine table", {"--engine", "table methods"}},
         {c + "--engine verlet --steps-per-contact 2", {"--steps-per-contact", "4 to 100000", "2"}},
         {c + "--engine verlet --steps-per-contact x", {"--steps-per-contact", "x"}},
