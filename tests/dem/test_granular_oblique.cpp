@@ -126,3 +126,45 @@ TEST_CASE("An oblique frictional impact converges to the frictional reference",
         }
     }
 }
+
+// The generic schemes carry the springs and the angular velocity in their
+// state (dem/granular_generic_friction.hpp). The rebound's tangential
+// error (vx and R w) falls as its normal error (vy) does: the tangential
+// update is at the normal one's time level, stage by stage. Both fall at
+// about the second order, not the fourth of rk4 or abm4: the Hertz onset
+// (x^1.5) and the Coulomb switches are kinks of the force, and a step
+// across a kink errs by O(dt^2) (docs/friction.md, "Every scheme on
+// friction", has the figures and the Chung & Ooi tests).
+TEST_CASE("A generic scheme on an oblique frictional impact converges at its order",
+          "[granular][friction][reference]") {
+    for (double angle : {20.0, 60.0}) { // stick-slip-stick; gross sliding
+        const Impact im = impact(angle, 0.0);
+        const ob::Result ref = solve_reference(im);
+        REQUIRE(ref.contact);
+        const double tc = ref.separation - ref.onset;
+        const double end = ref.separation + 0.5 * tc;
+        for (const char* m : {"rk2", "rk4", "ab2", "ab4", "abm4", "gear"}) {
+            CAPTURE(angle, m);
+            std::vector<double> err, normal, tangential;
+            for (int per : {50, 100, 200, 400}) {
+                const After a = engine(im, tc / per, end, m);
+                err.push_back(error(a, ref));
+                normal.push_back(std::abs(a.vy - ref.after.va.y()) / speed);
+                tangential.push_back(
+                    std::max(std::abs(a.vx - ref.after.va.x()), R * std::abs(a.w - ref.after.wa)) /
+                    speed);
+            }
+            for (std::size_t k = 0; k < err.size(); ++k)
+                WARN(fmt::format("{} deg, {}: t_c/{}: error {:.3e} (normal {:.3e}, tangential "
+                                 "{:.3e})",
+                                 angle, m, 50 << k, err[k], normal[k], tangential[k]));
+            // from t_c/50 to t_c/400 the error falls by more than 2^(3 * 5/3),
+            // a realised order of at least 5/3, and its tangential part by
+            // more than 16, at least 4/3: more than a first-order tangential
+            // update (as Xue et al. 2023 find in common ones) would give, 8
+            CHECK(err.front() / err.back() > 32);
+            CHECK(tangential.front() / tangential.back() > 16);
+            CHECK(err.back() < 2e-5);
+        }
+    }
+}
