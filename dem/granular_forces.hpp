@@ -115,8 +115,8 @@ template <class Key>
                                          double separation, double rebound) {
     const std::int32_t slot = S.episode[k];
     const OpenEpisode& ep = S.pool[static_cast<std::size_t>(slot)];
-    log.ended.push_back(
-        {a, b, wall, slot, ep.onset, separation, ep.impact, rebound, ep.best, ep.t_best});
+    log.ended.push_back({a, b, wall, slot, static_cast<std::int32_t>(k), ep.onset, separation,
+                         ep.impact, rebound, ep.best, ep.t_best});
     S.episode[k] = no_episode;
 }
 } // namespace granular_detail

@@ -41,6 +41,7 @@ struct Ended {
     std::int32_t a = 0, b = 0;
     bool wall = false;
     std::int32_t slot = 0;
+    std::int32_t pair = 0; // its index in the set (the order the threads' logs are joined in)
     double onset = 0, separation = 0, impact = 0, rebound = 0, best = 0, t_best = 0;
 };
 

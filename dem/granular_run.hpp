@@ -140,7 +140,7 @@ public:
             sorted = true;
             ++out.sorts;
         }
-        rebuild_contacts(scene, rt, search, B, skin, C, opt.threads > 1);
+        rebuild_contacts(scene, rt, search, B, skin, C, opt.threads);
         x0 = B.x, y0 = B.y, z0 = B.z;
         ++out.rebuilds;
         out.neighbour_s +=

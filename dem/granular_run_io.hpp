@@ -107,7 +107,7 @@ long ManyRun<W, ForceEnd, Periodic, Fric>::load(ByteReader& r) {
     };
     if (!rules_ok(C.pairs, sys.laws.size()) || !rules_ok(C.walls, sys.wall_laws.size()))
         r.mismatch("contact set");
-    if (opt.threads > 1) index_layer(C, B.n);
+    if (opt.threads > 1) index_layer(C, B.n, opt.threads);
     out.rebuilds = static_cast<long>(r.get<std::int64_t>());
     r.get(sys.pair_evals), r.get(sorted_t), r.get(out.sorts);
     out.statistics.episodes = static_cast<long>(r.get<std::int64_t>());

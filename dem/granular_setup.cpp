@@ -126,7 +126,7 @@ double skin_of(const Scene& scene, const ManyOptions& opt) {
 }
 
 void rebuild_contacts(const Scene& scene, const RuleTables& rules, NeighbourSearch& search,
-                      const Bodies& B, double skin, ContactLayer& C, bool index) {
+                      const Bodies& B, double skin, ContactLayer& C, int threads) {
     const SpheresView view{B.x, B.y, B.z, B.r};
     search.build(view);
     // the search's list itself, filtered in place (no copy)
@@ -163,7 +163,7 @@ void rebuild_contacts(const Scene& scene, const RuleTables& rules, NeighbourSear
         }
     }
     C.walls.carry(wk, wr);
-    if (index) index_layer(C, B.n);
+    if (threads > 1) index_layer(C, B.n, threads);
 }
 
 double wrapped(double p, double lo, double hi) {
@@ -202,6 +202,63 @@ void wrap_and_check(const Scene& scene, const BodyNames& names, Bodies& B, doubl
             }
         }
     }
+}
+
+void index_layer(ContactLayer& C, int n, int threads) {
+    const auto T = static_cast<std::size_t>(std::max(threads, 1));
+    C.part.resize(T + 1);
+    for (std::size_t t = 0; t <= T; ++t)
+        C.part[t] =
+            static_cast<std::int32_t>(static_cast<std::int64_t>(n) * static_cast<std::int64_t>(t) /
+                                      static_cast<std::int64_t>(T));
+    const auto& keys = C.pairs.keys;
+    const auto& wkeys = C.walls.keys;
+    C.pair_start.resize(T + 1), C.wall_start.resize(T + 1), C.cross_start.resize(T + 1);
+    C.cross.clear();
+    for (std::size_t t = 0; t <= T; ++t) {
+        const std::int32_t b = C.part[t];
+        C.pair_start[t] =
+            std::lower_bound(keys.begin(), keys.end(), b,
+                             [](const Candidate& c, std::int32_t v) { return c.i < v; }) -
+            keys.begin();
+        C.wall_start[t] =
+            std::lower_bound(wkeys.begin(), wkeys.end(), b,
+                             [](const WallCandidate& c, std::int32_t v) { return c.body < v; }) -
+            wkeys.begin();
+    }
+    for (std::size_t t = 0; t < T; ++t) {
+        C.cross_start[t] = static_cast<std::int64_t>(C.cross.size());
+        for (auto k = static_cast<std::size_t>(C.pair_start[t]);
+             k < static_cast<std::size_t>(C.pair_start[t + 1]); ++k)
+            if (keys[k].j >= C.part[t + 1]) C.cross.push_back(static_cast<std::int32_t>(k));
+    }
+    C.cross_start[T] = static_cast<std::int64_t>(C.cross.size());
+    // incoming: cross pairs by second body, then list order (a stable sort
+    // of the cross pairs, which are in list order, by second body)
+    const std::size_t nc = C.cross.size();
+    C.incoming.resize(nc);
+    for (std::size_t q = 0; q < nc; ++q)
+        C.incoming[q] = static_cast<std::int32_t>(q);
+    std::stable_sort(C.incoming.begin(), C.incoming.end(), [&](std::int32_t a, std::int32_t b) {
+        return keys[static_cast<std::size_t>(C.cross[static_cast<std::size_t>(a)])].j <
+               keys[static_cast<std::size_t>(C.cross[static_cast<std::size_t>(b)])].j;
+    });
+    C.in_start.resize(T + 1);
+    for (std::size_t t = 0; t <= T; ++t)
+        C.in_start[t] =
+            std::lower_bound(
+                C.incoming.begin(), C.incoming.end(), C.part[t],
+                [&](std::int32_t q, std::int32_t v) {
+                    return keys[static_cast<std::size_t>(C.cross[static_cast<std::size_t>(q)])].j <
+                           v;
+                }) -
+            C.incoming.begin();
+    for (auto* v : {&C.fx, &C.fy, &C.fz})
+        v->resize(nc);
+    if (C.torques)
+        for (auto* v : {&C.cx, &C.cy, &C.cz, &C.mx, &C.my, &C.mz})
+            v->resize(nc);
+    C.touch.resize(nc);
 }
 
 } // namespace demlab::dem

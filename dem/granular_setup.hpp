@@ -45,9 +45,10 @@ double skin_of(const Scene& scene, const ManyOptions& opt);
 
 /// Rebuilds the contact set from the neighbour search at the bodies'
 /// positions: pairs and wall pairs a rule covers, their state carried over.
-/// `index`: also the gather's arrays (threads > 1).
+/// With threads > 1, also the threads' ownership of bodies and pairs
+/// (index_layer).
 void rebuild_contacts(const Scene& scene, const RuleTables& rules, NeighbourSearch& search,
-                      const Bodies& B, double skin, ContactLayer& C, bool index);
+                      const Bodies& B, double skin, ContactLayer& C, int threads);
 
 /// Throws NumericalError naming the body, axis and time when a free body
 /// has left a closed axis or its state is not finite; with `wrap`, also

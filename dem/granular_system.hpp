@@ -1,9 +1,15 @@
-// The accelerations of a many-body scene over its contact set: one thread
-// scatters each pair's force onto its two bodies in list order; several
-// threads compute the pair forces into per-pair arrays and then gather them
-// per body. Both add a body's forces in the same order (granular.hpp), so
-// the result does not depend on the thread count. Episode ends found by a
-// thread go to its own buffer; the buffers are joined in pair order.
+// The accelerations of a many-body scene over its contact set. One thread
+// scatters each pair's force onto its two bodies in list order. Several
+// threads own contiguous ranges of bodies and the pairs whose first body
+// they own (the list is sorted by it); a pair whose second body another
+// thread owns (a cross pair) has its force computed first into a per-pair
+// array, and after one barrier each thread adds its bodies' incoming cross
+// forces and then scatters its own pairs directly, as the single thread
+// does. Since a pair's first body precedes its second, a body's incoming
+// cross pairs are exactly the first of its pairs in list order, so every
+// body adds its forces in the single thread's order: the result does not
+// depend on the thread count, and only the pairs across a range boundary
+// pay for the arrays. Episode logs are joined in pair order.
 #pragma once
 #include "dem/granular_forces.hpp"
 #include "dem/granular_friction.hpp"
@@ -13,35 +19,49 @@
 #include <algorithm>
 #include <array>
 #include <exception>
+#include <limits>
 #include <vector>
 
 namespace demlab::dem {
 
-/// The pairs of a run and what the gather needs of them.
+/// The pairs of a run and, for several threads, who owns which (built by
+/// index_layer at every new contact set).
 struct ContactLayer {
     PairSet<Candidate> pairs;
     PairSet<WallCandidate> walls;
-    // per body: [first[b], first[b+1]) its pairs as body i (the list is
-    // sorted by i); as_j[as_j_start[b] .. as_j_start[b+1]) its pairs as j;
-    // [wall_first[b], wall_first[b+1]) its wall pairs. Built for threads > 1.
-    std::vector<std::int32_t> first, as_j_start, as_j, wall_first;
-    std::vector<double> fx, fy, fz, wfx, wfy, wfz; // per-pair forces (threads > 1)
-    std::vector<std::uint8_t> touch, wtouch;
-    // a frictional run's per-pair n x (tangential force), for the torques
-    // (threads > 1)
+    // Thread t owns the bodies [part[t], part[t+1]), the pairs
+    // [pair_start[t], pair_start[t+1]) (first body in its range) and the wall
+    // pairs [wall_start[t], wall_start[t+1]). Its cross pairs (second body
+    // beyond its range) are cross[cross_start[t] .. cross_start[t+1]), in
+    // list order; incoming[in_start[t] .. in_start[t+1]) are the cross pairs
+    // (indices into cross) whose second body it owns, by body then list
+    // order.
+    std::vector<std::int32_t> part, cross, incoming;
+    std::vector<std::int64_t> pair_start, wall_start, cross_start, in_start;
+    std::vector<double> fx, fy, fz; // per cross pair: the force on its first body
+    std::vector<std::uint8_t> touch;
+    // a frictional run's per cross pair n x (tangential force) and rolling
+    // torque on the first body
     bool torques = false;
-    std::vector<double> cx, cy, cz, wcx, wcy, wcz;
-    std::vector<double> mx, my, mz, wmx, wmy, wmz; // rolling torques on body i
+    std::vector<double> cx, cy, cz, mx, my, mz;
+    int owners() const { return part.empty() ? 1 : static_cast<int>(part.size()) - 1; }
     std::size_t bytes() const {
         std::size_t s = pairs.bytes() + walls.bytes();
-        for (const auto* v : {&first, &as_j_start, &as_j, &wall_first})
+        for (const auto* v : {&part, &cross, &incoming})
             s += v->capacity() * sizeof(std::int32_t);
-        for (const auto* v : {&fx, &fy, &fz, &wfx, &wfy, &wfz, &cx, &cy, &cz, &wcx, &wcy, &wcz, &mx,
-                              &my, &mz, &wmx, &wmy, &wmz})
+        for (const auto* v : {&pair_start, &wall_start, &cross_start, &in_start})
+            s += v->capacity() * sizeof(std::int64_t);
+        for (const auto* v : {&fx, &fy, &fz, &cx, &cy, &cz, &mx, &my, &mz})
             s += v->capacity() * sizeof(double);
-        return s + touch.capacity() + wtouch.capacity();
+        return s + touch.capacity();
     }
 };
+
+/// The ownership of bodies and pairs among `threads` threads for the
+/// current contact set (ContactLayer), and the cross pairs' arrays
+/// (granular_setup.cpp; out of line: the flattened loops that call it
+/// would otherwise inline its sorts).
+void index_layer(ContactLayer& C, int n, int threads);
 
 /// The accelerations over the contact set; with Fric (a frictional scene,
 /// splitting schemes only) also the tangential forces and the angular
@@ -57,7 +77,8 @@ struct ManySystem {
     // per thread: logs [0, threads) of the body pairs, [threads, 2 threads)
     // of the wall pairs
     std::vector<TrackLog> logs;
-    std::vector<double> moved; // per thread: largest squared displacement of its bodies
+    std::vector<TrackLog> cross_logs; // per thread: of its cross pairs (threads > 1)
+    std::vector<double> moved;        // per thread: largest squared displacement of its bodies
     long pair_evals = 0;
 
     const L& law_of(const PairSet<Candidate>& s, std::size_t k) const {
@@ -133,7 +154,7 @@ struct ManySystem {
     /// (tracked), and the closing kick h2. On several threads the whole step
     /// is one parallel region: the drift and the check over contiguous
     /// ranges of bodies, the rebuild on one thread (an exception it throws
-    /// is re-thrown after the region), the gather with the kick fused in.
+    /// is re-thrown after the region), the forces with the kick fused in.
     /// The check is a max, which no order changes: the result does not
     /// depend on the thread count.
     template <class Rebuild>
@@ -155,13 +176,16 @@ struct ManySystem {
             return;
         }
         logs.resize(static_cast<std::size_t>(2 * T));
+        cross_logs.resize(static_cast<std::size_t>(T));
+        if (C.owners() != T) index_layer(C, B.n, T);
         moved.assign(static_cast<std::size_t>(T), 0.0);
         std::exception_ptr failed;
         DEMLAB_OMP(parallel num_threads(T))
         {
             const int t = thread_index(), nt = thread_count();
-            moved[static_cast<std::size_t>(t)] =
-                kick_drift(B, nf * t / nt, nf * (t + 1) / nt, x0, y0, z0, h1, e.dt, h2);
+            const auto ut = static_cast<std::size_t>(t);
+            moved[ut] = kick_drift(B, std::min(C.part[ut], nf), std::min(C.part[ut + 1], nf), x0,
+                                   y0, z0, h1, e.dt, h2); // the bodies this thread owns
             DEMLAB_OMP(barrier)
             double m = 0;
             for (int u = 0; u < nt; ++u)
@@ -176,7 +200,7 @@ struct ManySystem {
                     }
                 }
             }
-            if (!failed) gather_team<true>(B, C, e, h2);
+            if (!failed) team<true>(B, C, e, h2);
         }
         if (failed) std::rethrow_exception(failed);
         pair_evals += static_cast<long>(C.pairs.size() + C.walls.size());
@@ -189,89 +213,138 @@ struct ManySystem {
     void drain(ContactLayer& C, F&& f) {
         const std::size_t half = logs.size() / 2;
         for (std::size_t u = 0; u < logs.size(); ++u) {
-            TrackLog& log = logs[u];
-            for (const Ended& x : log.ended)
+            TrackLog* log = &logs[u];
+            TrackLog* extra = u < cross_logs.size() ? &cross_logs[u] : nullptr;
+            if (extra && (!extra->ended.empty() || !extra->opened.empty())) {
+                merge_logs(*extra, *log, merged);
+                clear_log(extra->ended, extra->ended.size());
+                clear_log(extra->opened, extra->opened.size());
+                clear_log(extra->springs, extra->springs.size());
+                clear_log(log->ended, log->ended.size());
+                clear_log(log->opened, log->opened.size());
+                clear_log(log->springs, log->springs.size());
+                log = &merged;
+            }
+            for (const Ended& x : log->ended)
                 f(x);
             if (u < half)
-                C.pairs.commit(log);
+                C.pairs.commit(*log);
             else
-                C.walls.commit(log);
-            clear_log(log.ended, log.ended.size());
+                C.walls.commit(*log);
+            clear_log(log->ended, log->ended.size());
         }
     }
 
 private:
+    TrackLog merged; // a thread's two pair logs joined in pair order
+
+    // Two logs of one pair kind, each in pair order, into `out` in pair order.
+    static void merge_logs(const TrackLog& a, const TrackLog& b, TrackLog& out) {
+        out.ended.resize(a.ended.size() + b.ended.size());
+        std::merge(a.ended.begin(), a.ended.end(), b.ended.begin(), b.ended.end(),
+                   out.ended.begin(),
+                   [](const Ended& x, const Ended& y) { return x.pair < y.pair; });
+        out.opened.clear(), out.springs.clear();
+        const bool springs = !a.springs.empty() || !b.springs.empty();
+        std::size_t p = 0, q = 0;
+        while (p < a.opened.size() || q < b.opened.size()) {
+            const bool take_a = q == b.opened.size() ||
+                                (p < a.opened.size() && a.opened[p].pair < b.opened[q].pair);
+            const TrackLog& src = take_a ? a : b;
+            std::size_t& u = take_a ? p : q;
+            out.opened.push_back(src.opened[u]);
+            if (springs) out.springs.push_back(src.springs[u]);
+            ++u;
+        }
+    }
+
     template <bool Track>
-    DEMLAB_HOT void scatter(Bodies& B, ContactLayer& C, const EvalContext& e) {
+    void scatter(Bodies& B, ContactLayer& C, const EvalContext& e) {
         logs.resize(static_cast<std::size_t>(2 * threads));
-        TrackLog& out = logs[0];
-        TrackLog& wout = logs[static_cast<std::size_t>(threads)];
         init_accel(B);
-        if constexpr (Fric) {
-            scatter_friction(B, C, e, out, wout);
-            return;
-        }
-        double fx, fy, fz;
-        const std::size_t np = C.pairs.size();
-        for (std::size_t k = 0; k < np; ++k) {
-            if (pair_force<L, ForceEnd, Periodic, Track>(e, C.pairs, k, law_of(C.pairs, k), fx, fy,
-                                                         fz, out)) {
-                const Candidate& c = C.pairs.keys[k];
-                const auto i = static_cast<std::size_t>(c.i), j = static_cast<std::size_t>(c.j);
-                B.ax[i] += B.inv_m[i] * fx;
-                B.ay[i] += B.inv_m[i] * fy;
-                B.az[i] += B.inv_m[i] * fz;
-                B.ax[j] -= B.inv_m[j] * fx;
-                B.ay[j] -= B.inv_m[j] * fy;
-                B.az[j] -= B.inv_m[j] * fz;
+        scatter_pairs<Track>(B, C, e, 0, C.pairs.size(), std::numeric_limits<std::int32_t>::max(),
+                             0, logs[0]);
+        scatter_walls<Track>(B, C, e, 0, C.walls.size(), logs[static_cast<std::size_t>(threads)]);
+    }
+
+    // Pairs [k0, k1) in list order, each force added to its two bodies; a
+    // pair whose second body is at or beyond jend is cross pair q, q + 1, ...
+    // (in order): its force is already in C's arrays and goes to its first
+    // body only (one thread: jend beyond every body).
+    // (Out of line, each loop compiled once: inlined into both the single
+    // thread's scatter and the team's, the pair loops doubled the compile.)
+    template <bool Track>
+    [[gnu::noinline]] DEMLAB_HOT void
+    scatter_pairs(Bodies& B, ContactLayer& C, const EvalContext& e, std::size_t k0, std::size_t k1,
+                  std::int32_t jend, std::size_t q, TrackLog& out) {
+        double fx, fy, fz, cx, cy, cz, mx, my, mz;
+        for (std::size_t k = k0; k < k1; ++k) {
+            const Candidate& c = C.pairs.keys[k];
+            const auto i = static_cast<std::size_t>(c.i), j = static_cast<std::size_t>(c.j);
+            if (c.j >= jend) [[unlikely]] {
+                if (C.touch[q]) {
+                    add_force(B, i, C.fx[q], C.fy[q], C.fz[q]);
+                    if constexpr (Fric)
+                        add_torque_i(B, i, C.cx[q], C.cy[q], C.cz[q], C.mx[q], C.my[q], C.mz[q]);
+                }
+                ++q;
+                continue;
             }
-        }
-        const std::size_t nw = C.walls.size();
-        for (std::size_t k = 0; k < nw; ++k) {
-            if (wall_force<L, ForceEnd, Track>(e, C.walls, k, walls, wall_law_of(C.walls, k), fx,
-                                               fy, fz, wout)) {
-                const WallCandidate& c = C.walls.keys[k];
-                const auto i = static_cast<std::size_t>(c.body);
-                B.ax[i] += B.inv_m[i] * fx;
-                B.ay[i] += B.inv_m[i] * fy;
-                B.az[i] += B.inv_m[i] * fz;
+            if constexpr (Fric) {
+                if (pair_force_friction<L, ForceEnd, Periodic>(e, C.pairs, k, law_of(C.pairs, k),
+                                                               friction_of(C.pairs, k), fx, fy, fz,
+                                                               cx, cy, cz, mx, my, mz, out)) {
+                    add_force(B, i, fx, fy, fz);
+                    add_force(B, j, -fx, -fy, -fz);
+                    const double qi = B.r[i] * B.inv_I[i], qj = B.r[j] * B.inv_I[j];
+                    B.awx[i] -= qi * cx, B.awy[i] -= qi * cy, B.awz[i] -= qi * cz;
+                    B.awx[j] -= qj * cx, B.awy[j] -= qj * cy, B.awz[j] -= qj * cz;
+                    B.awx[i] += B.inv_I[i] * mx, B.awy[i] += B.inv_I[i] * my;
+                    B.awz[i] += B.inv_I[i] * mz;
+                    B.awx[j] -= B.inv_I[j] * mx, B.awy[j] -= B.inv_I[j] * my;
+                    B.awz[j] -= B.inv_I[j] * mz;
+                }
+            } else if (pair_force<L, ForceEnd, Periodic, Track>(e, C.pairs, k, law_of(C.pairs, k),
+                                                                fx, fy, fz, out)) {
+                add_force(B, i, fx, fy, fz);
+                add_force(B, j, -fx, -fy, -fz);
             }
         }
     }
 
-    // The frictional scatter: forces and torques, one thread.
-    DEMLAB_HOT void scatter_friction(Bodies& B, ContactLayer& C, const EvalContext& e,
-                                     TrackLog& out, TrackLog& wout) {
+    // a += f / m, written as the single thread has always written it
+    // (B.a -= m^-1 f for the second body: -(x) * y is exactly -(x * y)).
+    static void add_force(Bodies& B, std::size_t u, double fx, double fy, double fz) {
+        B.ax[u] += B.inv_m[u] * fx;
+        B.ay[u] += B.inv_m[u] * fy;
+        B.az[u] += B.inv_m[u] * fz;
+    }
+    // The first body's share of a frictional pair's torques.
+    static void add_torque_i(Bodies& B, std::size_t i, double cx, double cy, double cz, double mx,
+                             double my, double mz) {
+        const double qi = B.r[i] * B.inv_I[i];
+        B.awx[i] -= qi * cx, B.awy[i] -= qi * cy, B.awz[i] -= qi * cz;
+        B.awx[i] += B.inv_I[i] * mx, B.awy[i] += B.inv_I[i] * my, B.awz[i] += B.inv_I[i] * mz;
+    }
+
+    // Wall pairs [k0, k1), each force added to its body.
+    template <bool Track>
+    [[gnu::noinline]] DEMLAB_HOT void scatter_walls(Bodies& B, ContactLayer& C,
+                                                    const EvalContext& e, std::size_t k0,
+                                                    std::size_t k1, TrackLog& wout) {
         double fx, fy, fz, cx, cy, cz, mx, my, mz;
-        const std::size_t np = C.pairs.size();
-        for (std::size_t k = 0; k < np; ++k) {
-            if (pair_force_friction<L, ForceEnd, Periodic>(e, C.pairs, k, law_of(C.pairs, k),
-                                                           friction_of(C.pairs, k), fx, fy, fz, cx,
-                                                           cy, cz, mx, my, mz, out)) {
-                const Candidate& c = C.pairs.keys[k];
-                const auto i = static_cast<std::size_t>(c.i), j = static_cast<std::size_t>(c.j);
-                B.ax[i] += B.inv_m[i] * fx, B.ay[i] += B.inv_m[i] * fy, B.az[i] += B.inv_m[i] * fz;
-                B.ax[j] -= B.inv_m[j] * fx, B.ay[j] -= B.inv_m[j] * fy, B.az[j] -= B.inv_m[j] * fz;
-                const double qi = B.r[i] * B.inv_I[i], qj = B.r[j] * B.inv_I[j];
-                B.awx[i] -= qi * cx, B.awy[i] -= qi * cy, B.awz[i] -= qi * cz;
-                B.awx[j] -= qj * cx, B.awy[j] -= qj * cy, B.awz[j] -= qj * cz;
-                B.awx[i] += B.inv_I[i] * mx, B.awy[i] += B.inv_I[i] * my;
-                B.awz[i] += B.inv_I[i] * mz;
-                B.awx[j] -= B.inv_I[j] * mx, B.awy[j] -= B.inv_I[j] * my;
-                B.awz[j] -= B.inv_I[j] * mz;
-            }
-        }
-        const std::size_t nw = C.walls.size();
-        for (std::size_t k = 0; k < nw; ++k) {
-            if (wall_force_friction<L, ForceEnd>(e, C.walls, k, walls, wall_law_of(C.walls, k),
-                                                 wall_friction_of(C.walls, k), fx, fy, fz, cx, cy,
-                                                 cz, mx, my, mz, wout)) {
-                const auto i = static_cast<std::size_t>(C.walls.keys[k].body);
-                B.ax[i] += B.inv_m[i] * fx, B.ay[i] += B.inv_m[i] * fy, B.az[i] += B.inv_m[i] * fz;
-                const double qi = B.r[i] * B.inv_I[i];
-                B.awx[i] -= qi * cx, B.awy[i] -= qi * cy, B.awz[i] -= qi * cz;
-                B.awx[i] += B.inv_I[i] * mx, B.awy[i] += B.inv_I[i] * my;
-                B.awz[i] += B.inv_I[i] * mz;
+        for (std::size_t k = k0; k < k1; ++k) {
+            const auto i = static_cast<std::size_t>(C.walls.keys[k].body);
+            if constexpr (Fric) {
+                if (wall_force_friction<L, ForceEnd>(e, C.walls, k, walls, wall_law_of(C.walls, k),
+                                                     wall_friction_of(C.walls, k), fx, fy, fz, cx,
+                                                     cy, cz, mx, my, mz, wout)) {
+                    add_force(B, i, fx, fy, fz);
+                    add_torque_i(B, i, cx, cy, cz, mx, my, mz);
+                }
+            } else if (wall_force<L, ForceEnd, Track>(e, C.walls, k, walls, wall_law_of(C.walls, k),
+                                                      fx, fy, fz, wout)) {
+                add_force(B, i, fx, fy, fz);
             }
         }
     }
@@ -279,106 +352,69 @@ private:
     template <bool Track>
     void gather(Bodies& B, ContactLayer& C, const EvalContext& e) {
         logs.resize(static_cast<std::size_t>(2 * threads));
+        cross_logs.resize(static_cast<std::size_t>(threads));
+        if (C.owners() != threads) index_layer(C, B.n, threads);
         DEMLAB_OMP(parallel num_threads(threads))
-        gather_team<Track>(B, C, e, 0.0);
+        team<Track>(B, C, e, 0.0);
     }
 
-    // Run by every thread of a parallel region: each thread's contiguous
-    // range of pairs (logs joined in pair order), a barrier, then each body
-    // sums its own forces in the scatter's order; with h2 != 0 the free
-    // bodies' closing kick v += h2 a follows at once.
+    // Run by every thread of a parallel region (C indexed for as many
+    // owners): the forces of its cross pairs into C's arrays, a barrier, then
+    // its bodies' accelerations: gravity, the incoming cross forces, its own
+    // pairs scattered (the cross ones from the arrays), its wall pairs; with
+    // h2 != 0 the free bodies' closing kick v += h2 a follows.
     template <bool Track>
-    DEMLAB_HOT void gather_team(Bodies& B, ContactLayer& C, const EvalContext& e, double h2) {
-        const auto np = static_cast<std::int64_t>(C.pairs.size());
-        const auto nw = static_cast<std::int64_t>(C.walls.size());
-        const int t = thread_index(), nt = thread_count();
-        TrackLog& out = logs[static_cast<std::size_t>(t)];
-        const std::int64_t p0 = np * t / nt, p1 = np * (t + 1) / nt;
-        for (std::int64_t k = p0; k < p1; ++k) {
-            const auto u = static_cast<std::size_t>(k);
+    DEMLAB_HOT void team(Bodies& B, ContactLayer& C, const EvalContext& e, double h2) {
+        const int t = thread_index();
+        const auto ut = static_cast<std::size_t>(t);
+        TrackLog& xout = cross_logs[ut];
+        for (auto q = static_cast<std::size_t>(C.cross_start[ut]);
+             q < static_cast<std::size_t>(C.cross_start[ut + 1]); ++q) {
+            const auto k = static_cast<std::size_t>(C.cross[q]);
             if constexpr (Fric)
-                C.touch[u] = pair_force_friction<L, ForceEnd, Periodic>(
-                    e, C.pairs, u, law_of(C.pairs, u), friction_of(C.pairs, u), C.fx[u], C.fy[u],
-                    C.fz[u], C.cx[u], C.cy[u], C.cz[u], C.mx[u], C.my[u], C.mz[u], out);
+                C.touch[q] = pair_force_friction<L, ForceEnd, Periodic>(
+                    e, C.pairs, k, law_of(C.pairs, k), friction_of(C.pairs, k), C.fx[q], C.fy[q],
+                    C.fz[q], C.cx[q], C.cy[q], C.cz[q], C.mx[q], C.my[q], C.mz[q], xout);
             else
-                C.touch[u] = pair_force<L, ForceEnd, Periodic, Track>(
-                    e, C.pairs, u, law_of(C.pairs, u), C.fx[u], C.fy[u], C.fz[u], out);
+                C.touch[q] = pair_force<L, ForceEnd, Periodic, Track>(
+                    e, C.pairs, k, law_of(C.pairs, k), C.fx[q], C.fy[q], C.fz[q], xout);
         }
-        TrackLog& wout = logs[static_cast<std::size_t>(threads + t)];
-        const std::int64_t w0 = nw * t / nt, w1 = nw * (t + 1) / nt;
-        for (std::int64_t k = w0; k < w1; ++k) {
-            const auto u = static_cast<std::size_t>(k);
-            if constexpr (Fric)
-                C.wtouch[u] = wall_force_friction<L, ForceEnd>(
-                    e, C.walls, u, walls, wall_law_of(C.walls, u), wall_friction_of(C.walls, u),
-                    C.wfx[u], C.wfy[u], C.wfz[u], C.wcx[u], C.wcy[u], C.wcz[u], C.wmx[u], C.wmy[u],
-                    C.wmz[u], wout);
-            else
-                C.wtouch[u] =
-                    wall_force<L, ForceEnd, Track>(e, C.walls, u, walls, wall_law_of(C.walls, u),
-                                                   C.wfx[u], C.wfy[u], C.wfz[u], wout);
-        }
-        DEMLAB_OMP(barrier)
-        DEMLAB_OMP(for schedule(static))
-        for (int b = 0; b < B.n; ++b) {
+        const int b0 = C.part[ut], b1 = C.part[ut + 1];
+        for (int b = b0; b < b1; ++b) {
             const auto u = static_cast<std::size_t>(b);
             const bool free = b < B.nfree;
-            double ax = free ? g.x() : 0.0, ay = free ? g.y() : 0.0, az = free ? g.z() : 0.0;
-            const double im = B.inv_m[u];
-            for (std::int32_t q = C.as_j_start[u]; q < C.as_j_start[u + 1]; ++q) {
-                const auto k = static_cast<std::size_t>(C.as_j[static_cast<std::size_t>(q)]);
-                if (!C.touch[k]) continue;
-                ax -= im * C.fx[k];
-                ay -= im * C.fy[k];
-                az -= im * C.fz[k];
+            B.ax[u] = free ? g.x() : 0.0, B.ay[u] = free ? g.y() : 0.0;
+            B.az[u] = free ? g.z() : 0.0;
+            if constexpr (Fric) B.awx[u] = B.awy[u] = B.awz[u] = 0.0;
+        }
+        DEMLAB_OMP(barrier)
+        for (auto s = static_cast<std::size_t>(C.in_start[ut]);
+             s < static_cast<std::size_t>(C.in_start[ut + 1]); ++s) {
+            const auto q = static_cast<std::size_t>(C.incoming[s]);
+            if (!C.touch[q]) continue;
+            const auto j =
+                static_cast<std::size_t>(C.pairs.keys[static_cast<std::size_t>(C.cross[q])].j);
+            add_force(B, j, -C.fx[q], -C.fy[q], -C.fz[q]);
+            if constexpr (Fric) {
+                const double qj = B.r[j] * B.inv_I[j];
+                B.awx[j] -= qj * C.cx[q], B.awy[j] -= qj * C.cy[q], B.awz[j] -= qj * C.cz[q];
+                B.awx[j] -= B.inv_I[j] * C.mx[q], B.awy[j] -= B.inv_I[j] * C.my[q];
+                B.awz[j] -= B.inv_I[j] * C.mz[q];
             }
-            for (std::int32_t q = C.first[u]; q < C.first[u + 1]; ++q) {
-                const auto k = static_cast<std::size_t>(q);
-                if (!C.touch[k]) continue;
-                ax += im * C.fx[k];
-                ay += im * C.fy[k];
-                az += im * C.fz[k];
-            }
-            for (std::int32_t q = C.wall_first[u]; q < C.wall_first[u + 1]; ++q) {
-                const auto k = static_cast<std::size_t>(q);
-                if (!C.wtouch[k]) continue;
-                ax += im * C.wfx[k];
-                ay += im * C.wfy[k];
-                az += im * C.wfz[k];
-            }
-            B.ax[u] = ax;
-            B.ay[u] = ay;
-            B.az[u] = az;
-            if (h2 != 0 && free) B.vx[u] += h2 * ax, B.vy[u] += h2 * ay, B.vz[u] += h2 * az;
-            if constexpr (Fric) gather_torque(B, C, u, h2 != 0 && free ? h2 : 0.0);
         }
-    }
-
-    // Body u's angular acceleration from its pairs' n x Ft, in the order of
-    // the forces (as j, as i, walls), and its closing kick h2.
-    static void gather_torque(Bodies& B, const ContactLayer& C, std::size_t u, double h2) {
-        double tx = 0, ty = 0, tz = 0;
-        const double q = B.r[u] * B.inv_I[u], iI = B.inv_I[u];
-        for (std::int32_t s = C.as_j_start[u]; s < C.as_j_start[u + 1]; ++s) {
-            const auto k = static_cast<std::size_t>(C.as_j[static_cast<std::size_t>(s)]);
-            if (!C.touch[k]) continue;
-            tx -= q * C.cx[k], ty -= q * C.cy[k], tz -= q * C.cz[k];
-            tx -= iI * C.mx[k], ty -= iI * C.my[k], tz -= iI * C.mz[k];
+        scatter_pairs<Track>(B, C, e, static_cast<std::size_t>(C.pair_start[ut]),
+                             static_cast<std::size_t>(C.pair_start[ut + 1]), b1,
+                             static_cast<std::size_t>(C.cross_start[ut]), logs[ut]);
+        scatter_walls<Track>(B, C, e, static_cast<std::size_t>(C.wall_start[ut]),
+                             static_cast<std::size_t>(C.wall_start[ut + 1]),
+                             logs[static_cast<std::size_t>(threads + t)]);
+        if (h2 == 0) return;
+        for (int b = b0; b < std::min(b1, B.nfree); ++b) {
+            const auto u = static_cast<std::size_t>(b);
+            B.vx[u] += h2 * B.ax[u], B.vy[u] += h2 * B.ay[u], B.vz[u] += h2 * B.az[u];
+            if constexpr (Fric)
+                B.wx[u] += h2 * B.awx[u], B.wy[u] += h2 * B.awy[u], B.wz[u] += h2 * B.awz[u];
         }
-        for (std::int32_t s = C.first[u]; s < C.first[u + 1]; ++s) {
-            const auto k = static_cast<std::size_t>(s);
-            if (!C.touch[k]) continue;
-            tx -= q * C.cx[k], ty -= q * C.cy[k], tz -= q * C.cz[k];
-            tx += iI * C.mx[k], ty += iI * C.my[k], tz += iI * C.mz[k];
-        }
-        for (std::int32_t s = C.wall_first[u]; s < C.wall_first[u + 1]; ++s) {
-            const auto k = static_cast<std::size_t>(s);
-            if (!C.wtouch[k]) continue;
-            tx -= q * C.wcx[k], ty -= q * C.wcy[k], tz -= q * C.wcz[k];
-            tx += iI * C.wmx[k], ty += iI * C.wmy[k], tz += iI * C.wmz[k];
-        }
-        B.awx[u] = tx, B.awy[u] = ty, B.awz[u] = tz;
-        if (h2 != 0) B.wx[u] += h2 * tx, B.wy[u] += h2 * ty, B.wz[u] += h2 * tz;
     }
 
     // Bodies [b0, b1): kick h1, drift dt, predicted velocity v + h2 a (when
@@ -412,42 +448,5 @@ private:
         return m;
     }
 };
-
-/// The gather's index arrays and per-pair force arrays for the current set.
-inline void index_layer(ContactLayer& C, int n) {
-    const std::size_t nb = static_cast<std::size_t>(n);
-    C.first.assign(nb + 1, 0);
-    C.as_j_start.assign(nb + 1, 0);
-    C.wall_first.assign(nb + 1, 0);
-    for (const Candidate& c : C.pairs.keys) {
-        ++C.first[static_cast<std::size_t>(c.i) + 1];
-        ++C.as_j_start[static_cast<std::size_t>(c.j) + 1];
-    }
-    for (const WallCandidate& c : C.walls.keys)
-        ++C.wall_first[static_cast<std::size_t>(c.body) + 1];
-    for (std::size_t b = 0; b < nb; ++b) {
-        C.first[b + 1] += C.first[b];
-        C.as_j_start[b + 1] += C.as_j_start[b];
-        C.wall_first[b + 1] += C.wall_first[b];
-    }
-    C.as_j.resize(C.pairs.size());
-    std::vector<std::int32_t> fill(C.as_j_start.begin(), C.as_j_start.end() - 1);
-    for (std::size_t k = 0; k < C.pairs.size(); ++k)
-        C.as_j[static_cast<std::size_t>(fill[static_cast<std::size_t>(C.pairs.keys[k].j)]++)] =
-            static_cast<std::int32_t>(k);
-    const std::size_t np = C.pairs.size(), nw = C.walls.size();
-    for (auto* v : {&C.fx, &C.fy, &C.fz})
-        v->resize(np);
-    for (auto* v : {&C.wfx, &C.wfy, &C.wfz})
-        v->resize(nw);
-    if (C.torques) {
-        for (auto* v : {&C.cx, &C.cy, &C.cz, &C.mx, &C.my, &C.mz})
-            v->resize(np);
-        for (auto* v : {&C.wcx, &C.wcy, &C.wcz, &C.wmx, &C.wmy, &C.wmz})
-            v->resize(nw);
-    }
-    C.touch.resize(np);
-    C.wtouch.resize(nw);
-}
 
 } // namespace demlab::dem

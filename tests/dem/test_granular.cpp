@@ -149,10 +149,12 @@ TEST_CASE("many-body results are the same bit for bit on 1, 2 and 3 threads", "[
         }
         dem::ManyOptions o;
         o.dt = 2e-6;
+        o.keep_episodes = true;
         dem::ManyResult r1;
         const Final f1 = final_state(s, o, &r1);
         CHECK(r1.rebuilds > 3);
         CHECK(r1.statistics.episodes > 50);
+        const auto& e1 = r1.result.episodes;
         for (int t : {2, 3}) {
             o.threads = t;
             dem::ManyResult rt;
@@ -165,6 +167,17 @@ TEST_CASE("many-body results are the same bit for bit on 1, 2 and 3 threads", "[
             CHECK(ft.vz == f1.vz);
             CHECK(rt.statistics.episodes == r1.statistics.episodes);
             CHECK(rt.statistics.restitution.median == r1.statistics.restitution.median);
+            // the episodes in the same order with the same bits: the threads'
+            // logs (cross pairs and own pairs) are joined in pair order
+            const auto& et = rt.result.episodes;
+            REQUIRE(et.size() == e1.size());
+            std::size_t same = 0;
+            for (std::size_t k = 0; k < e1.size(); ++k)
+                same += et[k].pair == e1[k].pair && et[k].onset == e1[k].onset &&
+                        et[k].separation == e1[k].separation &&
+                        et[k].max_overlap == e1[k].max_overlap &&
+                        et[k].restitution == e1[k].restitution;
+            CHECK(same == e1.size());
         }
     }
 }
