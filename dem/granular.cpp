@@ -88,20 +88,26 @@ ManyResult run_splitting(ManyRun<W, ForceEnd, Periodic, Fric>& run, const KickDr
     return run.finish();
 }
 
-// The run of one law type, end rule and periodicity with the method's
-// family; a frictional scene runs the families friction_refusal lets
-// through.
-template <class W, bool ForceEnd, bool Periodic>
-ManyResult run_typed(const Scene& scene, const ManyOptions& opt, const SampleSink& sink,
-                     const RuleTables& rt, const Coefficients& coef, long nsteps) {
+// The generic families (Runge-Kutta, Adams, backward differences, Gear) of
+// one law type, compiled once per law: with the periodic images always
+// applied (on a non-periodic axis the image is 0 and a pair's separation
+// loses exactly 0) and with the force-end clamp always on, its floor 0 for
+// the force-end rule and -inf for the overlap end (max(F, -inf) is F). The
+// bits are those of loops compiled for the scene's own end rule and
+// periodicity; the cost is one subtraction and one maximum a pair, small
+// beside a generic scheme's stages.
+template <class W>
+ManyResult run_generic_typed(const Scene& scene, const ManyOptions& opt, const SampleSink& sink,
+                             const RuleTables& rt, const Coefficients& coef, long nsteps,
+                             bool force_end) {
+    const double floor = force_end ? 0.0 : -INFINITY;
     if (scene.frictional()) {
-        ManyRun<W, ForceEnd, Periodic, true> run(scene, opt, sink, rt, nsteps);
+        ManyRun<W, true, true, true> run(scene, opt, sink, rt, nsteps);
+        run.e.force_floor = floor;
         return std::visit(
             [&](const auto& c) -> ManyResult {
                 using C = std::decay_t<decltype(c)>;
-                if constexpr (std::is_same_v<C, const KickDriftKick*>)
-                    return run_splitting(run, *c);
-                else if constexpr (std::is_same_v<C, const ButcherTableau*>)
+                if constexpr (std::is_same_v<C, const ButcherTableau*>)
                     return many_rk(run, *c);
                 else if constexpr (std::is_same_v<C, Adams>)
                     return many_adams(run, c);
@@ -112,13 +118,12 @@ ManyResult run_typed(const Scene& scene, const ManyOptions& opt, const SampleSin
             },
             coef);
     }
-    ManyRun<W, ForceEnd, Periodic> run(scene, opt, sink, rt, nsteps);
+    ManyRun<W, true, true> run(scene, opt, sink, rt, nsteps);
+    run.e.force_floor = floor;
     return std::visit(
         [&](const auto& c) -> ManyResult {
             using C = std::decay_t<decltype(c)>;
-            if constexpr (std::is_same_v<C, const KickDriftKick*>)
-                return run_splitting(run, *c);
-            else if constexpr (std::is_same_v<C, const ButcherTableau*>)
+            if constexpr (std::is_same_v<C, const ButcherTableau*>)
                 return many_rk(run, *c);
             else if constexpr (std::is_same_v<C, Adams>)
                 return many_adams(run, c);
@@ -126,12 +131,30 @@ ManyResult run_typed(const Scene& scene, const ManyOptions& opt, const SampleSin
                 return many_bdf(run, c);
             else if constexpr (std::is_same_v<C, const GearCoefficients*>)
                 return many_gear(run, *c);
-            else if constexpr (std::is_same_v<C, TableMethod>)
-                return many_table(run, c);
             else
                 throw InputError(many_body_refusal(opt.method)); // refused before
         },
         coef);
+}
+
+// The run of one law type, end rule and periodicity with the method's
+// family: the splitting schemes and the table methods here, the generic
+// families through run_generic_typed; a frictional scene runs the families
+// friction_refusal lets through.
+template <class W, bool ForceEnd, bool Periodic>
+ManyResult run_typed(const Scene& scene, const ManyOptions& opt, const SampleSink& sink,
+                     const RuleTables& rt, const Coefficients& coef, long nsteps) {
+    const auto* kdk = std::get_if<const KickDriftKick*>(&coef);
+    const auto* table = std::get_if<TableMethod>(&coef);
+    if (!kdk && !table) return run_generic_typed<W>(scene, opt, sink, rt, coef, nsteps, ForceEnd);
+    if (scene.frictional()) {
+        if (!kdk) throw InputError(friction_refusal(scene, opt.method)); // refused before
+        ManyRun<W, ForceEnd, Periodic, true> run(scene, opt, sink, rt, nsteps);
+        return run_splitting(run, **kdk);
+    }
+    ManyRun<W, ForceEnd, Periodic> run(scene, opt, sink, rt, nsteps);
+    if (kdk) return run_splitting(run, **kdk);
+    return many_table(run, *table);
 }
 
 } // namespace

@@ -70,6 +70,11 @@ struct EvalContext {
     double t, dt;
     double lx = 0, ly = 0, lz = 0;                            // box lengths (periodic images)
     const double *wx = nullptr, *wy = nullptr, *wz = nullptr; // angular velocities they see
+    // The least normal force under ForceEnd: 0 (the force-end rule's clamp),
+    // or -inf when a loop compiled with ForceEnd runs an overlap-end scene
+    // (the generic families: granular.cpp, run_generic_typed), for which
+    // max(F, -inf) is F exactly.
+    double force_floor = 0;
 };
 
 namespace granular_detail {
@@ -175,7 +180,7 @@ template <class L, bool ForceEnd, bool Periodic, bool Track, class Touched>
     }
     const double m = 1.0 / (B.inv_m[i] + B.inv_m[j]);
     double F = law.force(ov, rate, m);
-    if constexpr (ForceEnd) F = std::max(F, 0.0);
+    if constexpr (ForceEnd) F = std::max(F, e.force_floor);
     touched(Touch{i, j, nx, ny, nz, ov, F, m});
     return true;
 }
@@ -224,7 +229,7 @@ template <class L, bool ForceEnd, bool Track, class Touched>
         S.last[k] = ov;
     }
     double F = law.force(ov, rate, B.m[i]);
-    if constexpr (ForceEnd) F = std::max(F, 0.0);
+    if constexpr (ForceEnd) F = std::max(F, e.force_floor);
     touched(Touch{i, w, nx, ny, nz, ov, F, B.m[i]});
     return true;
 }

@@ -74,7 +74,7 @@ public:
             const double m = 1.0 / (B.inv_m[i] + B.inv_m[j]);
             const auto& law = sys.law_of(C.pairs, k);
             const double F = law.force(ov, rate, m);
-            if (ForceEnd && F <= 0) continue;
+            if (ForceEnd && F <= e_.force_floor) continue;
             Eigen::Matrix3d Dx, Dv;
             sphere_jacobian(nv, dist, w, F, law.dforce_dx(ov, rate, m), law.dforce_dv(ov, rate, m),
                             Dx, Dv);
@@ -97,7 +97,7 @@ public:
             const double rate = -Vec3(B.px[i], B.py[i], B.pz[i]).dot(nv);
             const auto& law = sys.wall_law_of(C.walls, k);
             const double F = law.force(ov, rate, B.m[i]);
-            if (ForceEnd && F <= 0) continue;
+            if (ForceEnd && F <= e_.force_floor) continue;
             const Eigen::Matrix3d nn = nv * nv.transpose();
             add(c.body, c.body, B.inv_m[i], -law.dforce_dx(ov, rate, B.m[i]) * nn,
                 -law.dforce_dv(ov, rate, B.m[i]) * nn);

@@ -13,7 +13,7 @@ ManyResult many_adams(ManyRun<W, ForceEnd, Periodic>& run, Adams m) {
 
 #define DEMLAB_INSTANTIATE(W, F, P)                                                                \
     template ManyResult many_adams<W, F, P>(ManyRun<W, F, P>&, Adams);
-DEMLAB_FOR_EACH_MANY(DEMLAB_INSTANTIATE)
+DEMLAB_FOR_EACH_MANY_GENERIC(DEMLAB_INSTANTIATE)
 #undef DEMLAB_INSTANTIATE
 
 } // namespace demlab::dem

@@ -14,7 +14,7 @@ ManyResult many_bdf(ManyRun<W, ForceEnd, Periodic>& run, Bdf m) {
 }
 
 #define DEMLAB_INSTANTIATE(W, F, P) template ManyResult many_bdf<W, F, P>(ManyRun<W, F, P>&, Bdf);
-DEMLAB_FOR_EACH_MANY(DEMLAB_INSTANTIATE)
+DEMLAB_FOR_EACH_MANY_GENERIC(DEMLAB_INSTANTIATE)
 #undef DEMLAB_INSTANTIATE
 
 } // namespace demlab::dem

@@ -21,7 +21,7 @@ ManyResult many_gear(ManyRun<W, ForceEnd, Periodic>& run, const GearCoefficients
 
 #define DEMLAB_INSTANTIATE(W, F, P)                                                                \
     template ManyResult many_gear<W, F, P>(ManyRun<W, F, P>&, const GearCoefficients&);
-DEMLAB_FOR_EACH_MANY(DEMLAB_INSTANTIATE)
+DEMLAB_FOR_EACH_MANY_GENERIC(DEMLAB_INSTANTIATE)
 #undef DEMLAB_INSTANTIATE
 
 } // namespace demlab::dem

@@ -18,7 +18,7 @@ ManyResult many_gear(ManyRun<W, ForceEnd, Periodic, true>& run, const GearCoeffi
 
 #define DEMLAB_INSTANTIATE(W, F, P)                                                                \
     template ManyResult many_gear<W, F, P>(ManyRun<W, F, P, true>&, const GearCoefficients&);
-DEMLAB_FOR_EACH_MANY(DEMLAB_INSTANTIATE)
+DEMLAB_FOR_EACH_MANY_GENERIC(DEMLAB_INSTANTIATE)
 #undef DEMLAB_INSTANTIATE
 
 } // namespace demlab::dem

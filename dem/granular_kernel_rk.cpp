@@ -13,7 +13,7 @@ ManyResult many_rk(ManyRun<W, ForceEnd, Periodic>& run, const ButcherTableau& t)
 
 #define DEMLAB_INSTANTIATE(W, F, P)                                                                \
     template ManyResult many_rk<W, F, P>(ManyRun<W, F, P>&, const ButcherTableau&);
-DEMLAB_FOR_EACH_MANY(DEMLAB_INSTANTIATE)
+DEMLAB_FOR_EACH_MANY_GENERIC(DEMLAB_INSTANTIATE)
 #undef DEMLAB_INSTANTIATE
 
 } // namespace demlab::dem

@@ -1,7 +1,10 @@
 // The many-body kernels of the generic scheme families, one function
-// template per family, each explicitly instantiated for every law type, end
-// rule and periodicity in its own granular_kernel_<family>.cpp (so the
-// families compile in parallel). The splitting schemes run in granular.cpp.
+// template per family, each explicitly instantiated for every law type in
+// its own granular_kernel_<family>.cpp (so the families compile in
+// parallel), with ForceEnd and Periodic on: exact for every scene (the
+// floor of the force-end clamp is a run's value, granular_forces.hpp
+// EvalContext; a non-periodic axis has image 0). The splitting schemes
+// run in granular.cpp.
 #pragma once
 #include "dem/granular_run.hpp"
 #include "dem/schemes.hpp"
@@ -38,3 +41,11 @@ ManyResult many_gear(ManyRun<W, ForceEnd, Periodic, true>& run, const GearCoeffi
     DEMLAB_MANY_FOR_LAW(X, Tsuji)                                                                  \
     DEMLAB_MANY_FOR_LAW(X, KuwabaraKono)                                                           \
     DEMLAB_MANY_FOR_LAW(X, General) DEMLAB_MANY_FOR_LAW(X, Hertz)
+
+// X(law, true, true) for every law type: the generic families, compiled
+// with the force-end clamp and the periodic images on for every scene
+// (granular.cpp, run_generic_typed).
+#define DEMLAB_FOR_EACH_MANY_GENERIC(X)                                                            \
+    X(Linear, true, true)                                                                          \
+    X(PowerLaw, true, true) X(Tsuji, true, true) X(KuwabaraKono, true, true)                       \
+        X(General, true, true) X(Hertz, true, true)
