@@ -38,6 +38,8 @@ struct Args {
     double skin = 0;
     std::string trajectory = "auto"; // many-body scenes: auto (up to 64 bodies), csv, none
     long max_events = reference::Options{}.max_events;
+    double max_minutes = reference::ManyOptions{}.max_minutes;
+    bool whole_components = false;
     BudgetFlags budget;
 };
 
@@ -169,6 +171,11 @@ void run(const Args& a) {
         reference::ManyOptions mo;
         mo.base = opt;
         mo.skin = a.skin;
+        if (!(a.max_minutes > 0 && std::isfinite(a.max_minutes)))
+            throw InputError(
+                fmt::format("--max-minutes: expected minutes > 0, got {}", a.max_minutes));
+        mo.max_minutes = a.max_minutes;
+        mo.split = !a.whole_components;
         studies::write_many_reference(scene, mo, dir, "adams", a.trajectory);
         return;
     }
@@ -247,6 +254,14 @@ void add_reference_command(CLI::App& app) {
     cmd->add_option("--skin", args->skin,
                     "many-body scenes: the reach beyond contact within which pairs are watched, "
                     "m (default 0.05 x the smallest radius)");
+    cmd->add_option("--max-minutes", args->max_minutes,
+                    "many-body scenes: budget, minutes of the project's 2-core machine as "
+                    "estimated from the run's counts; a run that reaches it or is projected to "
+                    "stops with exit 2 saying what fits")
+        ->capture_default_str();
+    cmd->add_flag("--whole-components", args->whole_components,
+                  "many-body scenes: integrate each candidate component whole instead of "
+                  "splitting it into parts that cannot touch in a window (for measurement)");
     cmd->add_option("--trajectory", args->trajectory,
                     "many-body scenes: trajectory.csv auto (up to 64 bodies), csv (always: "
                     "`demlab run --reference` needs it), none")

@@ -8,6 +8,7 @@
 #include "common/errors.hpp"
 #include "common/sample_budget.hpp"
 #include "common/scene_builder.hpp"
+#include "reference/many_budget.hpp"
 #include "reference/many_cluster.hpp"
 #include "reference/many_flight.hpp"
 
@@ -129,6 +130,7 @@ private:
     double window(double T, double t_next);
     void sample(double t);
     void check_travel(int i, double T, double t1) const;
+    void split(const std::vector<Candidate>& cands, double W, UnionFind& uf) const;
 
     const Scene& scene_;
     ManyOptions opt_;
@@ -232,9 +234,75 @@ void ManyRun::sample(double t) {
     if (opt_.keep_trajectory) res_.trajectory.push(t, x_, v_);
 }
 
+// The components of the candidate graph split into parts that cannot touch
+// each other within the window W: the bodies joined by open contacts, and
+// two parts joined while a candidate pair between them has a gap that the
+// parts' speed bounds could close in W. A part's mechanical energy does
+// not grow while it touches no other part (walls are fixed, dampers only
+// take energy), so a body of part p has at most its kinetic and elastic
+// energy E plus gravity's work M g u W over a displacement u W: speed at
+// most u = a + sqrt(a^2 + 2 E / m_min), a = M g W / m_min, the root of
+// u^2 = 2 (E + M g u W) / m_min. If the first touch between two parts
+// came at t* < T + W, each would have moved at most u W by then, less
+// than the gap: so none comes. u <= skin / (2 W) (the window's bound
+// for the whole component), so the window's own guarantee is kept.
+// Joining only grows the bounds, so the loop ends; uf becomes the parts.
+void ManyRun::split(const std::vector<Candidate>& cands, double W, UnionFind& uf) const {
+    UnionFind parts(n_);
+    for (const auto& [key, c] : open_)
+        if (!key.wall) parts.join(key.a, key.b);
+    const double g = scene_.gravity.norm();
+    std::vector<double> gap(cands.size());
+    for (std::size_t q = 0; q < cands.size(); ++q) {
+        const Candidate& c = cands[q];
+        const Vec3 d = x_[c.i] - (x_[c.j] + detail::image_offset(scene_, c));
+        gap[q] = d.norm() - (scene_.bodies[c.i].radius + scene_.bodies[c.j].radius);
+    }
+    std::vector<double> E(static_cast<std::size_t>(n_)), M(E.size()), mmin(E.size()), u(E.size());
+    for (bool joined = true; joined;) {
+        std::fill(E.begin(), E.end(), 0.0);
+        std::fill(M.begin(), M.end(), 0.0);
+        std::fill(mmin.begin(), mmin.end(), std::numeric_limits<double>::infinity());
+        for (int i = 0; i < n_; ++i) {
+            const Body& b = scene_.bodies[i];
+            if (b.fixed()) continue;
+            const int r = parts.find(i);
+            E[r] += 0.5 * b.mass * v_[i].squaredNorm();
+            M[r] += b.mass;
+            mmin[r] = std::min(mmin[r], b.mass);
+        }
+        for (const auto& [key, c] : open_) {
+            const double x0 = c.x0; // clang 14 lambdas cannot capture structured bindings
+            E[parts.find(key.a)] +=
+                std::visit([x0](const auto& l) { return l.energy(x0); }, law_of(key));
+        }
+        for (int r = 0; r < n_; ++r) {
+            if (!(M[r] > 0)) {
+                u[r] = 0;
+                continue;
+            }
+            const double a = M[r] * g * W / mmin[r];
+            u[r] = a + std::sqrt(a * a + 2 * E[r] / mmin[r]);
+        }
+        joined = false;
+        for (std::size_t q = 0; q < cands.size(); ++q) {
+            const int p = parts.find(cands[q].i), r = parts.find(cands[q].j);
+            if (p == r) continue;
+            // 1e-9 of the radii, as pair_may_touch: rounding of the gap.
+            const double R = scene_.bodies[cands[q].i].radius + scene_.bodies[cands[q].j].radius;
+            if (gap[q] <= (u[p] + u[r]) * W * (1 + 1e-9) + 1e-9 * R) {
+                parts.join(p, r);
+                joined = true;
+            }
+        }
+    }
+    uf = std::move(parts);
+}
+
 // One window from T (the state in x_, v_) to at most t_next; returns its end.
 double ManyRun::window(double T, double t_next) {
     ++counts_.windows;
+    counts_.body_windows += n_;
     std::vector<Candidate> cands;
     for (const Candidate& c : detail::candidate_pairs(scene_, x_, skin_))
         if (pair_rule(c.i, c.j) >= 0) cands.push_back(c);
@@ -291,6 +359,7 @@ double ManyRun::window(double T, double t_next) {
             "or a shorter end_time (docs/many-reference.md)",
             scene_.source, 20 * opt_.base.max_events, T, scene_.end_time, span));
     const double W = t1 - T;
+    if (opt_.split) split(cands, W, uf);
     // Which components are integrated: an open contact, or a candidate pair
     // whose closed-form flight touches within the window.
     std::vector<char> active(static_cast<std::size_t>(n_), 0);
@@ -298,7 +367,7 @@ double ManyRun::window(double T, double t_next) {
         active[uf.find(key.a)] = 1;
     for (const Candidate& c : cands) {
         const int r = uf.find(c.i);
-        if (active[r]) continue;
+        if (active[r] || uf.find(c.j) != r) continue;
         const Vec3 d = x_[c.i] - (x_[c.j] + detail::image_offset(scene_, c));
         const double R = scene_.bodies[c.i].radius + scene_.bodies[c.j].radius;
         if (detail::pair_may_touch(d, v_[c.i] - v_[c.j], ga_[c.i] - ga_[c.j], R, W)) active[r] = 1;
@@ -325,7 +394,7 @@ double ManyRun::window(double T, double t_next) {
     std::vector<std::vector<ClusterPair>> pairs(members.size());
     for (const Candidate& c : cands) {
         const int k = comp[uf.find(c.i)];
-        if (k < 0) continue;
+        if (k < 0 || uf.find(c.j) != uf.find(c.i)) continue; // across parts: cannot touch
         const auto it = open_.find(PairKey{c.i, c.j, false});
         pairs[k].push_back({local[c.i], local[c.j], false, pair_rule(c.i, c.j),
                             it == open_.end() ? nullptr : &it->second,
@@ -394,9 +463,11 @@ Result ManyRun::go(ManyReport* report) {
     double T = 0;
     positions(T);
     sample(T);
+    detail::ManyBudget budget(opt_.max_minutes, scene_.end_time, scene_.source);
     for (std::size_t s = 1; s < samples.size();) {
         const double t1 = window(T, samples[s]);
         T = t1;
+        budget.check(T, counts_);
         positions(T);
         if (T == samples[s]) sample(samples[s++]);
     }

@@ -30,6 +30,14 @@ struct ManyOptions {
     double skin = 0; // m; 0: 0.05 x the smallest radius (docs/many-reference.md, "Skin")
     bool keep_trajectory = true;
     bool keep_episodes = true;
+    // Components split into parts that cannot touch within a window (the
+    // bodies joined by contacts, and whatever could close a gap to them):
+    // false integrates every component with a possible contact whole.
+    bool split = true;
+    // The budget: the run stops (InputError naming --max-minutes) when its
+    // cost estimated from its counts reaches this, or is projected to
+    // (reference/many_budget.hpp); <= 0: no budget.
+    double max_minutes = 60;
 };
 
 /// Energies of the whole scene at a sample (energy.csv, as the engine's).
@@ -48,6 +56,9 @@ struct ManyCounts {
     long restarts = 0, root_returns = 0, zero_root_restarts = 0, guarded_boundaries = 0;
     long guarded_rates = 0; // restarts of a free pair at its closest approach (Pair::rate_guard)
     long refined_roots = 0;
+    double steps = 0;        // CVODE steps of every cluster (many_budget.hpp)
+    double body_steps = 0;   // CVODE steps x the cluster's bodies, summed
+    double body_windows = 0; // windows x bodies (the candidate grid's work)
     double skin = 0;
 };
 

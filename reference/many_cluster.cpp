@@ -271,7 +271,10 @@ void Cluster::Impl::advance_to(double t1) {
         if (!model.position(y.data(), i).allFinite() || !model.velocity(y.data(), i).allFinite())
             sun::fail(NumericalKind::non_finite_state,
                       fmt::format("non-finite state of body {}", sub.bodies[i].id), where);
-    shared.result.cost.steps += integ->harvest().steps;
+    const long steps = integ->harvest().steps;
+    shared.result.cost.steps += steps;
+    shared.counts.steps += static_cast<double>(steps);
+    shared.counts.body_steps += static_cast<double>(steps) * model.bodies();
     shared.result.cost.rhs_evals += model.rhs_evals - rhs_seen;
     shared.result.cost.force_evals += model.force_evals - force_seen;
     rhs_seen = model.rhs_evals;

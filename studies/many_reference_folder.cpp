@@ -3,6 +3,7 @@
 
 #include "common/output.hpp"
 #include "common/output_folder.hpp"
+#include "reference/many_budget.hpp"
 #include "studies/many_folder.hpp"
 
 #include <fmt/format.h>
@@ -72,6 +73,8 @@ ManyReferenceRun write_many_reference(const Scene& scene, const reference::ManyO
         {"error_norm", "max"},
         {"skin", c.skin},
         {"max_events", opt.base.max_events},
+        {"max_minutes", opt.max_minutes},
+        {"split_parts", opt.split},
         {"sample_interval", opt.base.sample_dt > 0 ? opt.base.sample_dt : scene.sample_dt},
         {"diagnostics",
          {{"windows", c.windows},
@@ -85,7 +88,11 @@ ManyReferenceRun write_many_reference(const Scene& scene, const reference::ManyO
           {"zero_root_restarts", c.zero_root_restarts},
           {"guarded_boundaries", c.guarded_boundaries},
           {"guarded_rates", c.guarded_rates},
-          {"refined_roots", c.refined_roots}}}};
+          {"refined_roots", c.refined_roots},
+          {"cluster_steps", c.steps},
+          {"body_steps", c.body_steps},
+          {"body_windows", c.body_windows},
+          {"estimated_minutes", reference::detail::ManyBudget::minutes(c)}}}};
     summary["contact_statistics"] = {{"count", rep.episodes},
                                      {"open_at_end", rep.open},
                                      {"impact_speed", spread(impact)},
@@ -103,10 +110,13 @@ ManyReferenceRun write_many_reference(const Scene& scene, const reference::ManyO
     for (const reference::ManyEnergy& e : rep.energy)
         out.record.energy.add(e.t, e.kinetic, e.dissipated, e.contacts);
     if (say)
-        fmt::print("{}: {} bodies, {} completed contact episodes ({} open), {} events, {} windows, "
-                   "{} cluster integrations (largest {} bodies), {} steps, {:.3g} s -> {}\n",
-                   scene.name, scene.bodies.size(), rep.episodes, rep.open, c.events, c.windows,
-                   c.clusters, c.largest_cluster, r.cost.steps, r.cost.wall_s, dir);
+        fmt::print(
+            "{}: {} bodies, {} completed contact episodes ({} open), {} events, {} windows, "
+            "{} cluster integrations (largest {} bodies), {} steps, {:.3g} s (estimated {:.3g} "
+            "min) -> {}\n",
+            scene.name, scene.bodies.size(), rep.episodes, rep.open, c.events, c.windows,
+            c.clusters, c.largest_cluster, r.cost.steps, r.cost.wall_s,
+            reference::detail::ManyBudget::minutes(c), dir);
     out.record.result = std::move(r);
     out.report = std::move(rep);
     return out;

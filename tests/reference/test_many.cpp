@@ -9,6 +9,7 @@
 #include "common/scene_builder.hpp"
 #include "reference/hybrid.hpp"
 #include "reference/many.hpp"
+#include "reference/many_budget.hpp"
 #include "reference/solver.hpp"
 #include "support.hpp"
 
@@ -272,6 +273,18 @@ TEST_CASE("many-body reference: friction and a budget it would exceed are refuse
             CHECK_THAT(e.what(), Catch::Contains("end_time"));
         }
     }
+    SECTION("estimated minutes") {
+        reference::ManyOptions o;
+        o.max_minutes = 1e-4; // 6 ms of the estimated cost; the run costs ~1000x that
+        try {
+            reference::solve_many(s, o, nullptr);
+            FAIL("no error");
+        } catch (const InputError& e) {
+            CHECK_THAT(e.what(), Catch::Contains("--max-minutes"));
+            CHECK_THAT(e.what(), Catch::Contains("a shorter end_time (about"));
+            CHECK_THAT(e.what(), Catch::Contains("--max-events"));
+        }
+    }
     SECTION("friction") {
         s.rules[0].friction.mu = 0.3;
         try {
@@ -390,6 +403,77 @@ TEST_CASE("many-body reference: the default skin leaves a resting neighbour out 
     CHECK(r.episodes[0].pair == PairKey{0, 1, false});
     CHECK(std::abs(r.episodes[0].onset - 1e-3 / 0.7) < 1e-12 * 1e-3);
     CHECK(std::abs(r.episodes[0].separation - w.episodes[0].separation) < 1e-15);
+    CHECK(std::abs(r.episodes[0].restitution - 1) < 1e-10);
+    check_events(r);
+}
+
+TEST_CASE("many-body reference: the budget refuses by its projection before it is spent",
+          "[many]") {
+    // end_time 1 s, 10 minutes: a run that spends 0.01 minutes per 0.01 s
+    // (1 minute a second) fits; one whose cost rate then jumps to 200
+    // minutes a second (a bed that lands) is refused within end_time / 100
+    // of the jump, with 2 of the 10 minutes spent.
+    using reference::detail::ManyBudget;
+    const double per_min = 60 / ManyBudget::s_body_window; // body-windows in a minute
+    ManyBudget b(10, 1.0, "scene.toml");
+    reference::ManyCounts c;
+    double T = 0;
+    for (; T < 0.5 - 1e-12; T += 0.001) {
+        c.body_windows += 0.001 * per_min;
+        REQUIRE_NOTHROW(b.check(T + 0.001, c));
+    }
+    double refused_at = -1, spent = 0;
+    for (; T < 1; T += 0.001) {
+        c.body_windows += 0.2 * per_min;
+        try {
+            b.check(T + 0.001, c);
+        } catch (const InputError& e) {
+            refused_at = T + 0.001;
+            spent = ManyBudget::minutes(c);
+            CHECK_THAT(e.what(), Catch::Contains("--max-minutes"));
+            CHECK_THAT(e.what(), Catch::Contains("scene.toml"));
+            break;
+        }
+    }
+    CHECK(refused_at > 0.5);
+    CHECK(refused_at <= 0.51 + 1e-9);
+    CHECK(spent < 3);
+    // No budget: nothing refused.
+    ManyBudget none(0, 1.0, "scene.toml");
+    CHECK_NOTHROW(none.check(0.9, c));
+}
+
+TEST_CASE("many-body reference: a neighbour within the skin that cannot be reached is split off "
+          "the collision's cluster",
+          "[many]") {
+    // a hits b head-on; c rests beside b with a gap of 0.03 R, inside the
+    // default skin (0.05 R): b and c are candidates, one component. In a
+    // window no body moves more than skin / 2 = 0.025 R and c, at rest
+    // without gravity, not at all, so c cannot touch b: split, the cluster
+    // is a and b; whole, c is a bystander in it. The episode is the same.
+    const double m = 2500 * 4.0 / 3 * M_PI * 1e-9, R = 1e-3;
+    const Law law = Hertz{.k = 8.2e5};
+    Scene s = detected(SceneBuilder("split")
+                           .end_time(4e-3)
+                           .sample_dt(1e-3)
+                           .body("a", m, R, Vec3(-3e-3, 0, 0), Vec3(0.7, 0, 0))
+                           .body("b", m, R, Vec3(0, 0, 0), Vec3(0, 0, 0))
+                           .body("c", m, R, Vec3(0, 2.03e-3, 0), Vec3(0, 0, 0))
+                           .build());
+    s.rules.push_back(body_rule(law));
+    reference::ManyReport split, whole;
+    reference::ManyOptions o;
+    const Result r = reference::solve_many(s, o, &split);
+    o.split = false;
+    const Result w = reference::solve_many(s, o, &whole);
+    CHECK(split.counts.largest_cluster == 2);
+    CHECK(whole.counts.largest_cluster == 3);
+    REQUIRE(r.episodes.size() == 1);
+    REQUIRE(w.episodes.size() == 1);
+    CHECK(r.episodes[0].pair == PairKey{0, 1, false});
+    CHECK(std::abs(r.episodes[0].onset - 1e-3 / 0.7) < 1e-12 * 1e-3);
+    CHECK(std::abs(r.episodes[0].separation - w.episodes[0].separation) < 1e-15);
+    CHECK(std::abs(r.episodes[0].restitution / w.episodes[0].restitution - 1) < 1e-12);
     CHECK(std::abs(r.episodes[0].restitution - 1) < 1e-10);
     check_events(r);
 }

@@ -6,6 +6,7 @@
 #include "common/scene_builder.hpp"
 #include "exact.hpp"
 #include "reference/hybrid.hpp"
+#include "reference/run.hpp"
 #include "reference/solver.hpp"
 #include "scenes.hpp"
 
@@ -188,4 +189,59 @@ TEST_CASE("simultaneous events: a ball into a corner touches both walls at once"
         CHECK(std::abs(e.max_overlap / test::exact::power_max_overlap(m, k, alpha, u0) - 1) <=
               1e-10);
     }
+}
+
+TEST_CASE("trap: a free pair passes its closest approach as the integrator restarts for another "
+          "pair") {
+    // granular_gas.toml hung the many-body reference (docs/many-reference.md,
+    // "The bundled granular gas"): a free pair passing its closest approach
+    // at a restart has an overlap rate of rounding noise, its rate root
+    // fires at a local time below the absolute time's resolution, and each
+    // zero-root restart began from the same state. The few-body solver has
+    // the same roots and restarts. Here a hits b head-on at t_on = 1 ms
+    // while c flies past b (D normal to c's velocity at t_on), its closest
+    // approach moved by k x 1e-19 s around the onset, which straddles the
+    // resolution of t_on (2.2e-19 s) on both sides. Free flight is linear,
+    // so Adams carries it to rounding. Every run must reach end_time with
+    // the one episode of a and b, no contact of c, and few restarts. (Also
+    // tried, not kept: c at 1 and 0.05 m/s, offsets of 3e-20 and 1e-18 s,
+    // onsets at 20 ms, a fourth body pressing b at the onset: 0 of 2 400
+    // runs looped; the few-body solver needs no rate guard.)
+    const double R = 1e-3, mass = 2500 * 4.0 / 3 * std::numbers::pi * R * R * R;
+    const double u = 0.1, gap = 1e-4, t_on = gap / u, w = 0.3;
+    const Law law = Hertz{.k = 8.2e5};
+    long zero_restarts = 0, closest = 0;
+    for (int q = -60; q <= 60; ++q) {
+        const double xc = w * (t_on + q * 1e-19);
+        const Scene s = SceneBuilder("passing")
+                            .end_time(3e-3)
+                            .sample_dt(1e-3)
+                            .body("a", mass, R, Vec3(-2 * R - gap, 0, 0), Vec3(u, 0, 0))
+                            .body("b", mass, R, Vec3(0, 0, 0), Vec3(0, 0, 0))
+                            .body("c", mass, R, Vec3(xc, 2.5 * R, 0), Vec3(-w, 0, 0))
+                            .contact("a", "b", law)
+                            .contact("b", "c", law)
+                            .contact("a", "c", law)
+                            .build();
+        long returns = 0;
+        reference::detail::Hooks hooks;
+        hooks.done = [&returns] { return ++returns > 10000; };
+        reference::Diagnostics d;
+        const Result r = reference::detail::integrate(s, reference::Options{}, hooks, &d);
+        INFO("offset " << q << " x 1e-19 s: root returns " << d.root_returns << ", zero-root "
+                       << d.zero_root_restarts << ", restarts " << d.restarts);
+        REQUIRE(returns <= 10000);
+        REQUIRE(r.trajectory.t.back() == 3e-3);
+        REQUIRE(r.episodes.size() == 1);
+        CHECK(r.episodes[0].pair == PairKey{0, 1, false});
+        CHECK(std::abs(r.episodes[0].onset - t_on) < 1e-15);
+        CHECK(d.restarts <= 4);
+        zero_restarts += d.zero_root_restarts;
+        closest += d.closest_approach;
+    }
+    // The coincidence is met: the passing pair's rate root is exactly 0 at
+    // a root return in some runs (42 zero-root restarts over these 121
+    // when written), and each is restarted past, not looped on.
+    CHECK(closest >= 121);
+    CHECK(zero_restarts > 0);
 }
