@@ -281,7 +281,7 @@ TEST_CASE("many-body reference: friction and a budget it would exceed are refuse
             FAIL("no error");
         } catch (const InputError& e) {
             CHECK_THAT(e.what(), Catch::Contains("--max-minutes"));
-            CHECK_THAT(e.what(), Catch::Contains("a shorter end_time (about"));
+            CHECK_THAT(e.what(), Catch::Contains("a shorter end_time (at most about"));
             CHECK_THAT(e.what(), Catch::Contains("--max-events"));
         }
     }

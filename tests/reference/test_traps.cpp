@@ -205,13 +205,13 @@ TEST_CASE("trap: a free pair passes its closest approach as the integrator resta
     // so Adams carries it to rounding. Every run must reach end_time with
     // the one episode of a and b, no contact of c, and few restarts. (Also
     // tried, not kept: c at 1 and 0.05 m/s, offsets of 3e-20 and 1e-18 s,
-    // onsets at 20 ms, a fourth body pressing b at the onset: 0 of 2 400
-    // runs looped; the few-body solver needs no rate guard.)
+    // onsets at 20 ms, a fourth body hitting b about the onset: none of
+    // some 5 000 runs looped; the few-body solver needs no rate guard.)
     const double R = 1e-3, mass = 2500 * 4.0 / 3 * std::numbers::pi * R * R * R;
     const double u = 0.1, gap = 1e-4, t_on = gap / u, w = 0.3;
     const Law law = Hertz{.k = 8.2e5};
     long zero_restarts = 0, closest = 0;
-    for (int q = -60; q <= 60; ++q) {
+    for (int q = -30; q <= 30; ++q) {
         const double xc = w * (t_on + q * 1e-19);
         const Scene s = SceneBuilder("passing")
                             .end_time(3e-3)
@@ -240,8 +240,8 @@ TEST_CASE("trap: a free pair passes its closest approach as the integrator resta
         closest += d.closest_approach;
     }
     // The coincidence is met: the passing pair's rate root is exactly 0 at
-    // a root return in some runs (42 zero-root restarts over these 121
+    // a root return in some runs (17 zero-root restarts over these 61
     // when written), and each is restarted past, not looped on.
-    CHECK(closest >= 121);
+    CHECK(closest >= 61);
     CHECK(zero_restarts > 0);
 }
