@@ -74,10 +74,11 @@ TEST_CASE("demlab reference refuses on a many-body scene what it cannot do and n
     struct Case {
         std::string args, want;
     };
-    for (const Case& c :
-         {Case{"--method bdf", "--method bdf"}, Case{"--verify", "--verify"},
-          Case{"--max-events 20", "--max-events"}, Case{"--max-events 0", "--max-events"},
-          Case{"--skin -1", "--skin"}, Case{"--rtol 1e-9", "--rtol"}}) {
+    for (const Case& c : {Case{"--method bdf", "--method bdf"}, Case{"--verify", "--verify"},
+                          Case{"--max-events 20", "--max-events"},
+                          Case{"--max-events 0", "--max-events"}, Case{"--skin -1", "--skin"},
+                          Case{"--rtol 1e-9", "--rtol"}, Case{"--max-minutes 0", "--max-minutes"},
+                          Case{"--max-minutes 1e-6", "a shorter end_time"}}) {
         const auto r = run_demlab("reference " + gas + " -o " + dir + " " + c.args);
         INFO(c.args << ": " << r.output);
         CHECK(r.status == 2);
