@@ -7,11 +7,14 @@
 // candidate pairs. The window is short enough that no body moves more than
 // skin / 2 in it (a bound from each component's energy), so a pair that is
 // not a candidate cannot touch before it ends and the components are
-// independent. A component with a contact, or with a candidate pair whose
-// closed-form free flight (relative motion of two free bodies under the same
-// gravity is linear; a body against a plane is a quadratic) touches in the
-// window, is a cluster: a sub-scene integrated by its own CVODE with the few-
-// body reference's model (reference/hybrid.hpp) and the same event handling
+// independent. Each component is split further into parts that cannot
+// touch each other within the window (bodies joined by contacts, and what
+// the parts' energy bounds could bring into reach: ManyRun::split). A part
+// with a contact, or with a candidate pair whose closed-form free flight
+// (relative motion of two free bodies under the same gravity is linear; a
+// body against a plane is a quadratic) touches in the window, is a
+// cluster: a sub-scene integrated by its own CVODE with the few-body
+// reference's model (reference/hybrid.hpp) and the same event handling
 // (roots, modes from the state, guards, refinement). Every other body flies
 // in closed form from its last anchor and costs nothing per window.
 #pragma once
