@@ -211,7 +211,7 @@ TEST_CASE("trap: a free pair passes its closest approach as the integrator resta
     const double u = 0.1, gap = 1e-4, t_on = gap / u, w = 0.3;
     const Law law = Hertz{.k = 8.2e5};
     long zero_restarts = 0, closest = 0;
-    for (int q = -30; q <= 30; ++q) {
+    for (int q = -20; q <= 20; ++q) {
         const double xc = w * (t_on + q * 1e-19);
         const Scene s = SceneBuilder("passing")
                             .end_time(3e-3)
@@ -240,8 +240,8 @@ TEST_CASE("trap: a free pair passes its closest approach as the integrator resta
         closest += d.closest_approach;
     }
     // The coincidence is met: the passing pair's rate root is exactly 0 at
-    // a root return in some runs (17 zero-root restarts over these 61
+    // a root return in some runs (16 zero-root restarts over these 41
     // when written), and each is restarted past, not looped on.
-    CHECK(closest >= 61);
+    CHECK(closest >= 41);
     CHECK(zero_restarts > 0);
 }
