@@ -7,11 +7,14 @@
 // candidate pairs. The window is short enough that no body moves more than
 // skin / 2 in it (a bound from each component's energy), so a pair that is
 // not a candidate cannot touch before it ends and the components are
-// independent. A component with a contact, or with a candidate pair whose
-// closed-form free flight (relative motion of two free bodies under the same
-// gravity is linear; a body against a plane is a quadratic) touches in the
-// window, is a cluster: a sub-scene integrated by its own CVODE with the few-
-// body reference's model (reference/hybrid.hpp) and the same event handling
+// independent. Each component is split further into parts that cannot
+// touch each other within the window (bodies joined by contacts, and what
+// the parts' energy bounds could bring into reach: ManyRun::split). A part
+// with a contact, or with a candidate pair whose closed-form free flight
+// (relative motion of two free bodies under the same gravity is linear; a
+// body against a plane is a quadratic) touches in the window, is a
+// cluster: a sub-scene integrated by its own CVODE with the few-body
+// reference's model (reference/hybrid.hpp) and the same event handling
 // (roots, modes from the state, guards, refinement). Every other body flies
 // in closed form from its last anchor and costs nothing per window.
 #pragma once
@@ -30,6 +33,14 @@ struct ManyOptions {
     double skin = 0; // m; 0: 0.05 x the smallest radius (docs/many-reference.md, "Skin")
     bool keep_trajectory = true;
     bool keep_episodes = true;
+    // Components split into parts that cannot touch within a window (the
+    // bodies joined by contacts, and whatever could close a gap to them):
+    // false integrates every component with a possible contact whole.
+    bool split = true;
+    // The budget: the run stops (InputError naming --max-minutes) when its
+    // cost estimated from its counts reaches this, or is projected to
+    // (reference/many_budget.hpp); <= 0: no budget.
+    double max_minutes = 60;
 };
 
 /// Energies of the whole scene at a sample (energy.csv, as the engine's).
@@ -48,6 +59,9 @@ struct ManyCounts {
     long restarts = 0, root_returns = 0, zero_root_restarts = 0, guarded_boundaries = 0;
     long guarded_rates = 0; // restarts of a free pair at its closest approach (Pair::rate_guard)
     long refined_roots = 0;
+    double steps = 0;        // CVODE steps of every cluster (many_budget.hpp)
+    double body_steps = 0;   // CVODE steps x the cluster's bodies, summed
+    double body_windows = 0; // windows x bodies (the candidate grid's work)
     double skin = 0;
 };
 
