@@ -40,6 +40,21 @@ struct Bodies {
     void add_rotation() {
         for (auto* a : {&wx, &wy, &wz, &awx, &awy, &awz, &pwx, &pwy, &pwz, &inv_I})
             a->assign(static_cast<std::size_t>(n), 0.0);
+        kin.assign(kin_stride * static_cast<std::size_t>(n), 0.0);
+    }
+    /// kin of bodies [b0, b1) from the state and the velocities vx.., wx..
+    /// the forces see.
+    void pack_kin(int b0, int b1, const double* pvx, const double* pvy, const double* pvz,
+                  const double* pwx_, const double* pwy_, const double* pwz_) {
+        for (int k = b0; k < b1; ++k) {
+            const auto u = static_cast<std::size_t>(k);
+            double* q = kin.data() + kin_stride * u;
+            const double rk = r[u];
+            q[0] = vx[u], q[1] = vy[u], q[2] = vz[u];
+            q[3] = rk * wx[u], q[4] = rk * wy[u], q[5] = rk * wz[u];
+            q[6] = pvx[u], q[7] = pvy[u], q[8] = pvz[u];
+            q[9] = rk * pwx_[u], q[10] = rk * pwy_[u], q[11] = rk * pwz_[u];
+        }
     }
     /// Every per-body array of doubles the run holds (rotation ones only
     /// when it rotates), in a fixed order: for permutations and checkpoints.
@@ -55,6 +70,13 @@ struct Bodies {
         const auto v = const_cast<Bodies*>(this)->arrays();
         return {v.begin(), v.end()};
     }
+    // What a frictional evaluation reads of a body's motion, interleaved
+    // (kin_stride doubles a body, in one or two cache lines instead of
+    // twelve arrays): v, r w (the state's) and v, r w as the forces see
+    // them (p*, pw*). A copy written before each evaluation (not state: not
+    // permuted or checkpointed).
+    static constexpr std::size_t kin_stride = 12;
+    std::vector<double> kin;
 };
 
 /// Plane walls as arrays (Scene::walls order); hw2 = half_width^2 (inf:
@@ -128,6 +150,9 @@ template <class Key>
 struct Touch {
     std::size_t i, j;
     double nx, ny, nz, ov, F, m;
+    // the pair's episode before this evaluation (tracked evaluations): its
+    // pool slot, or negative when this evaluation opened it
+    std::int32_t slot = no_episode;
 };
 
 /// Body pair c: true when touching, and then `touched(Touch)` is called.
@@ -168,7 +193,9 @@ template <class L, bool ForceEnd, bool Periodic, bool Track, class Touched>
     const double ov = R - dist;
     const double rate =
         -((e.vx[i] - e.vx[j]) * nx + (e.vy[i] - e.vy[j]) * ny + (e.vz[i] - e.vz[j]) * nz);
+    std::int32_t slot = no_episode;
     if constexpr (Track) {
+        slot = S.episode[k];
         granular_detail::touching(
             S, k, log, e, [&] { return R - std::sqrt(S.last[k]); }, ov, rate);
         S.last[k] = d2;
@@ -176,7 +203,7 @@ template <class L, bool ForceEnd, bool Periodic, bool Track, class Touched>
     const double m = 1.0 / (B.inv_m[i] + B.inv_m[j]);
     double F = law.force(ov, rate, m);
     if constexpr (ForceEnd) F = std::max(F, 0.0);
-    touched(Touch{i, j, nx, ny, nz, ov, F, m});
+    touched(Touch{i, j, nx, ny, nz, ov, F, m, slot});
     return true;
 }
 
@@ -218,14 +245,16 @@ template <class L, bool ForceEnd, bool Track, class Touched>
         S.last[k] = ov;
         return false;
     }
+    std::int32_t slot = no_episode;
     if constexpr (Track) {
+        slot = S.episode[k];
         granular_detail::touching(
             S, k, log, e, [&] { return S.last[k]; }, ov, rate);
         S.last[k] = ov;
     }
     double F = law.force(ov, rate, B.m[i]);
     if constexpr (ForceEnd) F = std::max(F, 0.0);
-    touched(Touch{i, w, nx, ny, nz, ov, F, B.m[i]});
+    touched(Touch{i, w, nx, ny, nz, ov, F, B.m[i], slot});
     return true;
 }
 

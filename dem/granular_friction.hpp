@@ -46,13 +46,12 @@ namespace granular_detail {
 // the displacement, p: the one the dashpot sees.
 template <class Key>
 [[gnu::always_inline]] inline void
-tangential(const EvalContext& e, PairSet<Key>& S, std::size_t k, TrackLog& log, const Friction& fr,
-           const Touch& t, const double (&d)[3], const double (&p)[3], double& fx, double& fy,
-           double& fz, double& cx, double& cy, double& cz) {
-    const std::int32_t slot = S.episode[k];
+tangential(const EvalContext& e, PairSet<Key>& S, TrackLog& log, const Friction& fr, const Touch& t,
+           const double (&d)[3], const double (&p)[3], double& fx, double& fy, double& fz,
+           double& cx, double& cy, double& cz) {
     Spring* sp;
-    if (slot >= 0) {
-        sp = &S.spring[static_cast<std::size_t>(slot)];
+    if (t.slot >= 0) {
+        sp = &S.spring[static_cast<std::size_t>(t.slot)];
         // carried into the current tangent plane with its length kept
         Spring& s = *sp;
         const double sn = s.x * t.nx + s.y * t.ny + s.z * t.nz;
@@ -124,19 +123,20 @@ pair_force_friction(const EvalContext& e, PairSet<Candidate>& S, std::size_t k, 
         if (!fr.active()) return;
         const Bodies& B = *e.b;
         const std::size_t i = t.i, j = t.j;
-        const double ri = B.r[i], rj = B.r[j];
+        const double* ki = B.kin.data() + Bodies::kin_stride * i;
+        const double* kj = B.kin.data() + Bodies::kin_stride * j;
         double d[3], p[3];
-        granular_detail::slip_velocity(B.vx[i] - B.vx[j], B.vy[i] - B.vy[j], B.vz[i] - B.vz[j],
-                                       ri * B.wx[i] + rj * B.wx[j], ri * B.wy[i] + rj * B.wy[j],
-                                       ri * B.wz[i] + rj * B.wz[j], t, d);
-        granular_detail::slip_velocity(e.vx[i] - e.vx[j], e.vy[i] - e.vy[j], e.vz[i] - e.vz[j],
-                                       ri * e.wx[i] + rj * e.wx[j], ri * e.wy[i] + rj * e.wy[j],
-                                       ri * e.wz[i] + rj * e.wz[j], t, p);
-        granular_detail::tangential(e, S, k, log, fr, t, d, p, fx, fy, fz, cx, cy, cz);
-        if (fr.rolling_mu > 0)
+        granular_detail::slip_velocity(ki[0] - kj[0], ki[1] - kj[1], ki[2] - kj[2], ki[3] + kj[3],
+                                       ki[4] + kj[4], ki[5] + kj[5], t, d);
+        granular_detail::slip_velocity(ki[6] - kj[6], ki[7] - kj[7], ki[8] - kj[8], ki[9] + kj[9],
+                                       ki[10] + kj[10], ki[11] + kj[11], t, p);
+        granular_detail::tangential(e, S, log, fr, t, d, p, fx, fy, fz, cx, cy, cz);
+        if (fr.rolling_mu > 0) {
+            const double ri = B.r[i], rj = B.r[j];
             granular_detail::rolling(fr, t, ri * rj / (ri + rj), e.wx[i] - e.wx[j],
                                      e.wy[i] - e.wy[j], e.wz[i] - e.wz[j], B.inv_I[i] + B.inv_I[j],
                                      e.dt, mx, my, mz);
+        }
     });
 }
 
@@ -155,16 +155,14 @@ wall_force_friction(const EvalContext& e, PairSet<WallCandidate>& S, std::size_t
         if (!fr.active()) return;
         const Bodies& B = *e.b;
         const std::size_t i = t.i;
-        const double ri = B.r[i];
+        const double* ki = B.kin.data() + Bodies::kin_stride * i;
         double d[3], p[3];
-        granular_detail::slip_velocity(B.vx[i], B.vy[i], B.vz[i], ri * B.wx[i], ri * B.wy[i],
-                                       ri * B.wz[i], t, d);
-        granular_detail::slip_velocity(e.vx[i], e.vy[i], e.vz[i], ri * e.wx[i], ri * e.wy[i],
-                                       ri * e.wz[i], t, p);
-        granular_detail::tangential(e, S, k, log, fr, t, d, p, fx, fy, fz, cx, cy, cz);
+        granular_detail::slip_velocity(ki[0], ki[1], ki[2], ki[3], ki[4], ki[5], t, d);
+        granular_detail::slip_velocity(ki[6], ki[7], ki[8], ki[9], ki[10], ki[11], t, p);
+        granular_detail::tangential(e, S, log, fr, t, d, p, fx, fy, fz, cx, cy, cz);
         if (fr.rolling_mu > 0)
-            granular_detail::rolling(fr, t, ri, e.wx[i], e.wy[i], e.wz[i], B.inv_I[i], e.dt, mx, my,
-                                     mz);
+            granular_detail::rolling(fr, t, B.r[i], e.wx[i], e.wy[i], e.wz[i], B.inv_I[i], e.dt, mx,
+                                     my, mz);
     });
 }
 

@@ -99,6 +99,9 @@ public:
                 sys.frictions.push_back(scene.rules[static_cast<std::size_t>(r)].friction);
             for (int r : rt.wall_rules)
                 sys.wall_frictions.push_back(scene.rules[static_cast<std::size_t>(r)].friction);
+            for (const auto* fs : {&sys.frictions, &sys.wall_frictions})
+                for (const Friction& f : *fs)
+                    sys.rolling = sys.rolling || f.rolling_mu > 0;
             B.add_rotation();
             for (int k = 0; k < B.n; ++k) {
                 const auto u = static_cast<std::size_t>(k);
@@ -236,6 +239,9 @@ public:
         out.bytes = static_cast<std::size_t>(B.n) * (15 * sizeof(double) + sizeof(std::int32_t) +
                                                      sizeof(int) + 3 * sizeof(double)) +
                     C.bytes() + search.bytes() + names.bytes();
+        if constexpr (Fric) // the rotation and B.kin
+            out.bytes += static_cast<std::size_t>(B.n) * 10 * sizeof(double) +
+                         B.kin.capacity() * sizeof(double);
         return std::move(out);
     }
 

@@ -18,6 +18,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cassert>
 #include <exception>
 #include <limits>
 #include <vector>
@@ -80,6 +81,7 @@ struct ManySystem {
     std::vector<TrackLog> cross_logs; // per thread: of its cross pairs (threads > 1)
     std::vector<double> moved;        // per thread: largest squared displacement of its bodies
     long pair_evals = 0;
+    bool rolling = false; // with Fric: some rule has rolling resistance
 
     const L& law_of(const PairSet<Candidate>& s, std::size_t k) const {
         return laws[s.rule.empty() ? 0 : s.rule[k]];
@@ -112,11 +114,8 @@ struct ManySystem {
     /// end, as the splitting's).
     template <bool Track = true>
     void accel(Bodies& B, ContactLayer& C, const EvalContext& e) {
-        pair_evals += static_cast<long>(C.pairs.size() + C.walls.size());
-        if (threads <= 1)
-            scatter<Track>(B, C, e);
-        else
-            gather<Track>(B, C, e);
+        if constexpr (Fric) B.pack_kin(0, B.n, e.vx, e.vy, e.vz, e.wx, e.wy, e.wz);
+        forces<Track>(B, C, e);
     }
 
     /// The tracks alone at B.x* and the velocities of e (the generic
@@ -162,9 +161,17 @@ struct ManySystem {
                         const double* y0, const double* z0, double limit_sq, double h1, double h2,
                         Rebuild&& rebuild) {
         const int T = threads, nf = B.nfree;
+        // kick_drift packs B.kin of the free bodies for e (its velocities are
+        // B.p*, B.pw* exactly when h2 != 0)
+        assert(!Fric || (h2 != 0) == (e.vx == B.px.data() && e.wx == B.pwx.data()));
         if (T <= 1) {
-            if (!(kick_drift(B, 0, nf, x0, y0, z0, h1, e.dt, h2) <= limit_sq)) rebuild();
-            accel(B, C, e);
+            if (!(kick_drift(B, 0, nf, x0, y0, z0, h1, e.dt, h2) <= limit_sq)) {
+                rebuild();
+                if constexpr (Fric) B.pack_kin(0, B.n, e.vx, e.vy, e.vz, e.wx, e.wy, e.wz);
+            } else if constexpr (Fric) {
+                B.pack_kin(nf, B.n, e.vx, e.vy, e.vz, e.wx, e.wy, e.wz); // the fixed bodies
+            }
+            forces<true>(B, C, e);
             if (h2 != 0)
                 for (int k = 0; k < nf; ++k) {
                     const auto u = static_cast<std::size_t>(k);
@@ -186,6 +193,9 @@ struct ManySystem {
             const auto ut = static_cast<std::size_t>(t);
             moved[ut] = kick_drift(B, std::min(C.part[ut], nf), std::min(C.part[ut + 1], nf), x0,
                                    y0, z0, h1, e.dt, h2); // the bodies this thread owns
+            if constexpr (Fric)                           // and its fixed ones
+                B.pack_kin(std::max(C.part[ut], nf), std::max(C.part[ut + 1], nf), e.vx, e.vy, e.vz,
+                           e.wx, e.wy, e.wz);
             DEMLAB_OMP(barrier)
             double m = 0;
             for (int u = 0; u < nt; ++u)
@@ -195,6 +205,7 @@ struct ManySystem {
                 {
                     try {
                         rebuild();
+                        if constexpr (Fric) B.pack_kin(0, B.n, e.vx, e.vy, e.vz, e.wx, e.wy, e.wz);
                     } catch (...) {
                         failed = std::current_exception();
                     }
@@ -237,6 +248,16 @@ struct ManySystem {
 
 private:
     TrackLog merged; // a thread's two pair logs joined in pair order
+
+    // accel without packing B.kin (the caller has)
+    template <bool Track>
+    void forces(Bodies& B, ContactLayer& C, const EvalContext& e) {
+        pair_evals += static_cast<long>(C.pairs.size() + C.walls.size());
+        if (threads <= 1)
+            scatter<Track>(B, C, e);
+        else
+            gather<Track>(B, C, e);
+    }
 
     // Two logs of one pair kind, each in pair order, into `out` in pair order.
     static void merge_logs(const TrackLog& a, const TrackLog& b, TrackLog& out) {
@@ -284,8 +305,10 @@ private:
             if (c.j >= jend) [[unlikely]] {
                 if (C.touch[q]) {
                     add_force(B, i, C.fx[q], C.fy[q], C.fz[q]);
-                    if constexpr (Fric)
-                        add_torque_i(B, i, C.cx[q], C.cy[q], C.cz[q], C.mx[q], C.my[q], C.mz[q]);
+                    if constexpr (Fric) {
+                        add_torque_i(B, i, C.cx[q], C.cy[q], C.cz[q]);
+                        if (rolling) add_rolling_i(B, i, C.mx[q], C.my[q], C.mz[q]);
+                    }
                 }
                 ++q;
                 continue;
@@ -299,10 +322,11 @@ private:
                     const double qi = B.r[i] * B.inv_I[i], qj = B.r[j] * B.inv_I[j];
                     B.awx[i] -= qi * cx, B.awy[i] -= qi * cy, B.awz[i] -= qi * cz;
                     B.awx[j] -= qj * cx, B.awy[j] -= qj * cy, B.awz[j] -= qj * cz;
-                    B.awx[i] += B.inv_I[i] * mx, B.awy[i] += B.inv_I[i] * my;
-                    B.awz[i] += B.inv_I[i] * mz;
-                    B.awx[j] -= B.inv_I[j] * mx, B.awy[j] -= B.inv_I[j] * my;
-                    B.awz[j] -= B.inv_I[j] * mz;
+                    if (rolling) {
+                        add_rolling_i(B, i, mx, my, mz);
+                        B.awx[j] -= B.inv_I[j] * mx, B.awy[j] -= B.inv_I[j] * my;
+                        B.awz[j] -= B.inv_I[j] * mz;
+                    }
                 }
             } else if (pair_force<L, ForceEnd, Periodic, Track>(e, C.pairs, k, law_of(C.pairs, k),
                                                                 fx, fy, fz, out)) {
@@ -319,11 +343,14 @@ private:
         B.ay[u] += B.inv_m[u] * fy;
         B.az[u] += B.inv_m[u] * fz;
     }
-    // The first body's share of a frictional pair's torques.
-    static void add_torque_i(Bodies& B, std::size_t i, double cx, double cy, double cz, double mx,
-                             double my, double mz) {
+    // The first body's share of a frictional pair's torques: of the
+    // tangential force (c = n x Ft) and the rolling torque m (only when a
+    // rule has rolling resistance: otherwise m = 0).
+    static void add_torque_i(Bodies& B, std::size_t i, double cx, double cy, double cz) {
         const double qi = B.r[i] * B.inv_I[i];
         B.awx[i] -= qi * cx, B.awy[i] -= qi * cy, B.awz[i] -= qi * cz;
+    }
+    static void add_rolling_i(Bodies& B, std::size_t i, double mx, double my, double mz) {
         B.awx[i] += B.inv_I[i] * mx, B.awy[i] += B.inv_I[i] * my, B.awz[i] += B.inv_I[i] * mz;
     }
 
@@ -340,7 +367,8 @@ private:
                                                      wall_friction_of(C.walls, k), fx, fy, fz, cx,
                                                      cy, cz, mx, my, mz, wout)) {
                     add_force(B, i, fx, fy, fz);
-                    add_torque_i(B, i, cx, cy, cz, mx, my, mz);
+                    add_torque_i(B, i, cx, cy, cz);
+                    if (rolling) add_rolling_i(B, i, mx, my, mz);
                 }
             } else if (wall_force<L, ForceEnd, Track>(e, C.walls, k, walls, wall_law_of(C.walls, k),
                                                       fx, fy, fz, wout)) {
@@ -398,8 +426,10 @@ private:
             if constexpr (Fric) {
                 const double qj = B.r[j] * B.inv_I[j];
                 B.awx[j] -= qj * C.cx[q], B.awy[j] -= qj * C.cy[q], B.awz[j] -= qj * C.cz[q];
-                B.awx[j] -= B.inv_I[j] * C.mx[q], B.awy[j] -= B.inv_I[j] * C.my[q];
-                B.awz[j] -= B.inv_I[j] * C.mz[q];
+                if (rolling) {
+                    B.awx[j] -= B.inv_I[j] * C.mx[q], B.awy[j] -= B.inv_I[j] * C.my[q];
+                    B.awz[j] -= B.inv_I[j] * C.mz[q];
+                }
             }
         }
         scatter_pairs<Track>(B, C, e, static_cast<std::size_t>(C.pair_start[ut]),
@@ -418,7 +448,9 @@ private:
     }
 
     // Bodies [b0, b1): kick h1, drift dt, predicted velocity v + h2 a (when
-    // h2 != 0); returns their largest squared displacement from (x0, y0, z0).
+    // h2 != 0), and with Fric their B.kin (the forces then see B.p*, B.pw*
+    // when h2 != 0, else B.v*, B.w*); returns their largest squared
+    // displacement from (x0, y0, z0).
     static double kick_drift(Bodies& B, int b0, int b1, const double* x0, const double* y0,
                              const double* z0, double h1, double dt, double h2) {
         double *x = B.x.data(), *y = B.y.data(), *z = B.z.data();
@@ -438,11 +470,22 @@ private:
             double *wx = B.wx.data(), *wy = B.wy.data(), *wz = B.wz.data();
             const double *bx = B.awx.data(), *by = B.awy.data(), *bz = B.awz.data();
             double *qx = B.pwx.data(), *qy = B.pwy.data(), *qz = B.pwz.data();
+            const double* r = B.r.data();
+            double* kin = B.kin.data();
             for (int k = b0; k < b1; ++k) {
                 wx[k] += h1 * bx[k], wy[k] += h1 * by[k], wz[k] += h1 * bz[k];
-                if (h2 != 0)
+                double* q = kin + Bodies::kin_stride * static_cast<std::size_t>(k);
+                q[0] = vx[k], q[1] = vy[k], q[2] = vz[k];
+                q[3] = r[k] * wx[k], q[4] = r[k] * wy[k], q[5] = r[k] * wz[k];
+                if (h2 != 0) {
                     qx[k] = wx[k] + h2 * bx[k], qy[k] = wy[k] + h2 * by[k],
                     qz[k] = wz[k] + h2 * bz[k];
+                    q[6] = px[k], q[7] = py[k], q[8] = pz[k];
+                    q[9] = r[k] * qx[k], q[10] = r[k] * qy[k], q[11] = r[k] * qz[k];
+                } else {
+                    q[6] = q[0], q[7] = q[1], q[8] = q[2];
+                    q[9] = q[3], q[10] = q[4], q[11] = q[5];
+                }
             }
         }
         return m;
