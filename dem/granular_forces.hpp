@@ -42,18 +42,17 @@ struct Bodies {
             a->assign(static_cast<std::size_t>(n), 0.0);
         kin.assign(kin_stride * static_cast<std::size_t>(n), 0.0);
     }
-    /// kin of bodies [b0, b1) from the state and the velocities vx.., wx..
+    /// kin of bodies [b0, b1) from the state and the angular velocities
     /// the forces see.
-    void pack_kin(int b0, int b1, const double* pvx, const double* pvy, const double* pvz,
-                  const double* pwx_, const double* pwy_, const double* pwz_) {
+    void pack_kin(int b0, int b1, const double* pwx_, const double* pwy_, const double* pwz_) {
         for (int k = b0; k < b1; ++k) {
             const auto u = static_cast<std::size_t>(k);
             double* q = kin.data() + kin_stride * u;
             const double rk = r[u];
             q[0] = vx[u], q[1] = vy[u], q[2] = vz[u];
             q[3] = rk * wx[u], q[4] = rk * wy[u], q[5] = rk * wz[u];
-            q[6] = pvx[u], q[7] = pvy[u], q[8] = pvz[u];
-            q[9] = rk * pwx_[u], q[10] = rk * pwy_[u], q[11] = rk * pwz_[u];
+            q[6] = rk * pwx_[u], q[7] = rk * pwy_[u], q[8] = rk * pwz_[u];
+            q[9] = rk * inv_I[u];
         }
     }
     /// Every per-body array of doubles the run holds (rotation ones only
@@ -70,12 +69,12 @@ struct Bodies {
         const auto v = const_cast<Bodies*>(this)->arrays();
         return {v.begin(), v.end()};
     }
-    // What a frictional evaluation reads of a body's motion, interleaved
-    // (kin_stride doubles a body, in one or two cache lines instead of
-    // twelve arrays): v, r w (the state's) and v, r w as the forces see
-    // them (p*, pw*). A copy written before each evaluation (not state: not
-    // permuted or checkpointed).
-    static constexpr std::size_t kin_stride = 12;
+    // What a frictional evaluation reads of a body beyond the normal
+    // contact, interleaved (kin_stride doubles a body, in one or two cache
+    // lines instead of ten arrays): v and r w (the state's), r w as the
+    // forces see it (pw*), and r / I. A copy written before each evaluation
+    // (not state: not permuted or checkpointed).
+    static constexpr std::size_t kin_stride = 10;
     std::vector<double> kin;
 };
 
@@ -153,6 +152,7 @@ struct Touch {
     // the pair's episode before this evaluation (tracked evaluations): its
     // pool slot, or negative when this evaluation opened it
     std::int32_t slot = no_episode;
+    double dvx = 0, dvy = 0, dvz = 0; // the relative velocity the forces see (i's minus j's)
 };
 
 /// Body pair c: true when touching, and then `touched(Touch)` is called.
@@ -191,8 +191,8 @@ template <class L, bool ForceEnd, bool Periodic, bool Track, class Touched>
     const double dist = std::sqrt(d2), inv = 1 / dist;
     const double nx = dx * inv, ny = dy * inv, nz = dz * inv;
     const double ov = R - dist;
-    const double rate =
-        -((e.vx[i] - e.vx[j]) * nx + (e.vy[i] - e.vy[j]) * ny + (e.vz[i] - e.vz[j]) * nz);
+    const double dvx = e.vx[i] - e.vx[j], dvy = e.vy[i] - e.vy[j], dvz = e.vz[i] - e.vz[j];
+    const double rate = -(dvx * nx + dvy * ny + dvz * nz);
     std::int32_t slot = no_episode;
     if constexpr (Track) {
         slot = S.episode[k];
@@ -203,7 +203,7 @@ template <class L, bool ForceEnd, bool Periodic, bool Track, class Touched>
     const double m = 1.0 / (B.inv_m[i] + B.inv_m[j]);
     double F = law.force(ov, rate, m);
     if constexpr (ForceEnd) F = std::max(F, 0.0);
-    touched(Touch{i, j, nx, ny, nz, ov, F, m, slot});
+    touched(Touch{i, j, nx, ny, nz, ov, F, m, slot, dvx, dvy, dvz});
     return true;
 }
 
@@ -254,7 +254,7 @@ template <class L, bool ForceEnd, bool Track, class Touched>
     }
     double F = law.force(ov, rate, B.m[i]);
     if constexpr (ForceEnd) F = std::max(F, 0.0);
-    touched(Touch{i, w, nx, ny, nz, ov, F, B.m[i], slot});
+    touched(Touch{i, w, nx, ny, nz, ov, F, B.m[i], slot, e.vx[i], e.vy[i], e.vz[i]});
     return true;
 }
 

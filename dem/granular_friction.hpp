@@ -128,8 +128,8 @@ pair_force_friction(const EvalContext& e, PairSet<Candidate>& S, std::size_t k, 
         double d[3], p[3];
         granular_detail::slip_velocity(ki[0] - kj[0], ki[1] - kj[1], ki[2] - kj[2], ki[3] + kj[3],
                                        ki[4] + kj[4], ki[5] + kj[5], t, d);
-        granular_detail::slip_velocity(ki[6] - kj[6], ki[7] - kj[7], ki[8] - kj[8], ki[9] + kj[9],
-                                       ki[10] + kj[10], ki[11] + kj[11], t, p);
+        granular_detail::slip_velocity(t.dvx, t.dvy, t.dvz, ki[6] + kj[6], ki[7] + kj[7],
+                                       ki[8] + kj[8], t, p);
         granular_detail::tangential(e, S, log, fr, t, d, p, fx, fy, fz, cx, cy, cz);
         if (fr.rolling_mu > 0) {
             const double ri = B.r[i], rj = B.r[j];
@@ -158,7 +158,7 @@ wall_force_friction(const EvalContext& e, PairSet<WallCandidate>& S, std::size_t
         const double* ki = B.kin.data() + Bodies::kin_stride * i;
         double d[3], p[3];
         granular_detail::slip_velocity(ki[0], ki[1], ki[2], ki[3], ki[4], ki[5], t, d);
-        granular_detail::slip_velocity(ki[6], ki[7], ki[8], ki[9], ki[10], ki[11], t, p);
+        granular_detail::slip_velocity(t.dvx, t.dvy, t.dvz, ki[6], ki[7], ki[8], t, p);
         granular_detail::tangential(e, S, log, fr, t, d, p, fx, fy, fz, cx, cy, cz);
         if (fr.rolling_mu > 0)
             granular_detail::rolling(fr, t, B.r[i], e.wx[i], e.wy[i], e.wz[i], B.inv_I[i], e.dt, mx,

@@ -114,7 +114,7 @@ struct ManySystem {
     /// end, as the splitting's).
     template <bool Track = true>
     void accel(Bodies& B, ContactLayer& C, const EvalContext& e) {
-        if constexpr (Fric) B.pack_kin(0, B.n, e.vx, e.vy, e.vz, e.wx, e.wy, e.wz);
+        if constexpr (Fric) B.pack_kin(0, B.n, e.wx, e.wy, e.wz);
         forces<Track>(B, C, e);
     }
 
@@ -161,15 +161,15 @@ struct ManySystem {
                         const double* y0, const double* z0, double limit_sq, double h1, double h2,
                         Rebuild&& rebuild) {
         const int T = threads, nf = B.nfree;
-        // kick_drift packs B.kin of the free bodies for e (its velocities are
-        // B.p*, B.pw* exactly when h2 != 0)
-        assert(!Fric || (h2 != 0) == (e.vx == B.px.data() && e.wx == B.pwx.data()));
+        // kick_drift packs B.kin of the free bodies for e (its angular
+        // velocities are B.pw* exactly when h2 != 0)
+        assert(!Fric || (h2 != 0) == (e.wx == B.pwx.data()));
         if (T <= 1) {
             if (!(kick_drift(B, 0, nf, x0, y0, z0, h1, e.dt, h2) <= limit_sq)) {
                 rebuild();
-                if constexpr (Fric) B.pack_kin(0, B.n, e.vx, e.vy, e.vz, e.wx, e.wy, e.wz);
+                if constexpr (Fric) B.pack_kin(0, B.n, e.wx, e.wy, e.wz);
             } else if constexpr (Fric) {
-                B.pack_kin(nf, B.n, e.vx, e.vy, e.vz, e.wx, e.wy, e.wz); // the fixed bodies
+                B.pack_kin(nf, B.n, e.wx, e.wy, e.wz); // the fixed bodies
             }
             forces<true>(B, C, e);
             if (h2 != 0)
@@ -194,8 +194,8 @@ struct ManySystem {
             moved[ut] = kick_drift(B, std::min(C.part[ut], nf), std::min(C.part[ut + 1], nf), x0,
                                    y0, z0, h1, e.dt, h2); // the bodies this thread owns
             if constexpr (Fric)                           // and its fixed ones
-                B.pack_kin(std::max(C.part[ut], nf), std::max(C.part[ut + 1], nf), e.vx, e.vy, e.vz,
-                           e.wx, e.wy, e.wz);
+                B.pack_kin(std::max(C.part[ut], nf), std::max(C.part[ut + 1], nf), e.wx, e.wy,
+                           e.wz);
             DEMLAB_OMP(barrier)
             double m = 0;
             for (int u = 0; u < nt; ++u)
@@ -205,7 +205,7 @@ struct ManySystem {
                 {
                     try {
                         rebuild();
-                        if constexpr (Fric) B.pack_kin(0, B.n, e.vx, e.vy, e.vz, e.wx, e.wy, e.wz);
+                        if constexpr (Fric) B.pack_kin(0, B.n, e.wx, e.wy, e.wz);
                     } catch (...) {
                         failed = std::current_exception();
                     }
@@ -319,7 +319,8 @@ private:
                                                                cx, cy, cz, mx, my, mz, out)) {
                     add_force(B, i, fx, fy, fz);
                     add_force(B, j, -fx, -fy, -fz);
-                    const double qi = B.r[i] * B.inv_I[i], qj = B.r[j] * B.inv_I[j];
+                    const double qi = B.kin[Bodies::kin_stride * i + 9];
+                    const double qj = B.kin[Bodies::kin_stride * j + 9];
                     B.awx[i] -= qi * cx, B.awy[i] -= qi * cy, B.awz[i] -= qi * cz;
                     B.awx[j] -= qj * cx, B.awy[j] -= qj * cy, B.awz[j] -= qj * cz;
                     if (rolling) {
@@ -347,7 +348,7 @@ private:
     // tangential force (c = n x Ft) and the rolling torque m (only when a
     // rule has rolling resistance: otherwise m = 0).
     static void add_torque_i(Bodies& B, std::size_t i, double cx, double cy, double cz) {
-        const double qi = B.r[i] * B.inv_I[i];
+        const double qi = B.kin[Bodies::kin_stride * i + 9]; // r_i / I_i
         B.awx[i] -= qi * cx, B.awy[i] -= qi * cy, B.awz[i] -= qi * cz;
     }
     static void add_rolling_i(Bodies& B, std::size_t i, double mx, double my, double mz) {
@@ -424,7 +425,7 @@ private:
                 static_cast<std::size_t>(C.pairs.keys[static_cast<std::size_t>(C.cross[q])].j);
             add_force(B, j, -C.fx[q], -C.fy[q], -C.fz[q]);
             if constexpr (Fric) {
-                const double qj = B.r[j] * B.inv_I[j];
+                const double qj = B.kin[Bodies::kin_stride * j + 9];
                 B.awx[j] -= qj * C.cx[q], B.awy[j] -= qj * C.cy[q], B.awz[j] -= qj * C.cz[q];
                 if (rolling) {
                     B.awx[j] -= B.inv_I[j] * C.mx[q], B.awy[j] -= B.inv_I[j] * C.my[q];
@@ -448,7 +449,7 @@ private:
     }
 
     // Bodies [b0, b1): kick h1, drift dt, predicted velocity v + h2 a (when
-    // h2 != 0), and with Fric their B.kin (the forces then see B.p*, B.pw*
+    // h2 != 0), and with Fric their B.kin (the forces then see B.pw*
     // when h2 != 0, else B.v*, B.w*); returns their largest squared
     // displacement from (x0, y0, z0).
     static double kick_drift(Bodies& B, int b0, int b1, const double* x0, const double* y0,
@@ -470,7 +471,7 @@ private:
             double *wx = B.wx.data(), *wy = B.wy.data(), *wz = B.wz.data();
             const double *bx = B.awx.data(), *by = B.awy.data(), *bz = B.awz.data();
             double *qx = B.pwx.data(), *qy = B.pwy.data(), *qz = B.pwz.data();
-            const double* r = B.r.data();
+            const double *r = B.r.data(), *inv_I = B.inv_I.data();
             double* kin = B.kin.data();
             for (int k = b0; k < b1; ++k) {
                 wx[k] += h1 * bx[k], wy[k] += h1 * by[k], wz[k] += h1 * bz[k];
@@ -480,12 +481,11 @@ private:
                 if (h2 != 0) {
                     qx[k] = wx[k] + h2 * bx[k], qy[k] = wy[k] + h2 * by[k],
                     qz[k] = wz[k] + h2 * bz[k];
-                    q[6] = px[k], q[7] = py[k], q[8] = pz[k];
-                    q[9] = r[k] * qx[k], q[10] = r[k] * qy[k], q[11] = r[k] * qz[k];
+                    q[6] = r[k] * qx[k], q[7] = r[k] * qy[k], q[8] = r[k] * qz[k];
                 } else {
-                    q[6] = q[0], q[7] = q[1], q[8] = q[2];
-                    q[9] = q[3], q[10] = q[4], q[11] = q[5];
+                    q[6] = q[3], q[7] = q[4], q[8] = q[5];
                 }
+                q[9] = r[k] * inv_I[k];
             }
         }
         return m;
