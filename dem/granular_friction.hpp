@@ -52,15 +52,21 @@ tangential(const EvalContext& e, PairSet<Key>& S, TrackLog& log, const Friction&
     Spring* sp;
     if (t.slot >= 0) {
         sp = &S.spring[static_cast<std::size_t>(t.slot)];
-        // carried into the current tangent plane with its length kept
+        // carried into the current tangent plane with its length kept: the
+        // projection rescaled by q = |s| / |projected s| = sqrt(1 + e), e =
+        // sn^2 / |projected s|^2, by its series 1 + e/2 - e^2/8 (error below
+        // e^3/16 < 1e-16 while e < 1e-5, a normal turning up to 3e-3 rad a
+        // step), by the root beyond
         Spring& s = *sp;
         const double sn = s.x * t.nx + s.y * t.ny + s.z * t.nz;
-        const double before = s.x * s.x + s.y * s.y + s.z * s.z;
-        s.x -= sn * t.nx, s.y -= sn * t.ny, s.z -= sn * t.nz;
-        const double after = s.x * s.x + s.y * s.y + s.z * s.z;
-        if (after > 0 && sn != 0) {
-            const double q = std::sqrt(before / after);
-            s.x *= q, s.y *= q, s.z *= q;
+        if (sn != 0) {
+            s.x -= sn * t.nx, s.y -= sn * t.ny, s.z -= sn * t.nz;
+            const double after = s.x * s.x + s.y * s.y + s.z * s.z;
+            if (after > 0) {
+                const double e2 = sn * sn / after;
+                const double q = e2 < 1e-5 ? 1 + e2 * (0.5 - 0.125 * e2) : std::sqrt(1 + e2);
+                s.x *= q, s.y *= q, s.z *= q;
+            }
         }
         s.x += e.dt * d[0], s.y += e.dt * d[1], s.z += e.dt * d[2];
     } else { // opened by this evaluation: the displacement since the onset
@@ -78,7 +84,10 @@ tangential(const EvalContext& e, PairSet<Key>& S, TrackLog& log, const Friction&
     if (t2 > limit * limit) { // slip: the force on the Coulomb cone, the spring its share
         const double q = limit / std::sqrt(t2);
         tx *= q, ty *= q, tz *= q;
-        if (kt > 0) s = {-tx / kt, -ty / kt, -tz / kt};
+        if (kt > 0) {
+            const double ik = 1 / kt;
+            s = {-tx * ik, -ty * ik, -tz * ik};
+        }
     }
     fx += tx, fy += ty, fz += tz;
     cx = t.ny * tz - t.nz * ty;
