@@ -46,22 +46,27 @@ namespace granular_detail {
 // the displacement, p: the one the dashpot sees.
 template <class Key>
 [[gnu::always_inline]] inline void
-tangential(const EvalContext& e, PairSet<Key>& S, std::size_t k, TrackLog& log, const Friction& fr,
-           const Touch& t, const double (&d)[3], const double (&p)[3], double& fx, double& fy,
-           double& fz, double& cx, double& cy, double& cz) {
-    const std::int32_t slot = S.episode[k];
+tangential(const EvalContext& e, PairSet<Key>& S, TrackLog& log, const Friction& fr, const Touch& t,
+           const double (&d)[3], const double (&p)[3], double& fx, double& fy, double& fz,
+           double& cx, double& cy, double& cz) {
     Spring* sp;
-    if (slot >= 0) {
-        sp = &S.spring[static_cast<std::size_t>(slot)];
-        // carried into the current tangent plane with its length kept
+    if (t.slot >= 0) {
+        sp = &S.spring[static_cast<std::size_t>(t.slot)];
+        // carried into the current tangent plane with its length kept: the
+        // projection rescaled by q = |s| / |projected s| = sqrt(1 + e), e =
+        // sn^2 / |projected s|^2, by its series 1 + e/2 - e^2/8 (error below
+        // e^3/16 < 1e-16 while e < 1e-5, a normal turning up to 3e-3 rad a
+        // step), by the root beyond
         Spring& s = *sp;
         const double sn = s.x * t.nx + s.y * t.ny + s.z * t.nz;
-        const double before = s.x * s.x + s.y * s.y + s.z * s.z;
-        s.x -= sn * t.nx, s.y -= sn * t.ny, s.z -= sn * t.nz;
-        const double after = s.x * s.x + s.y * s.y + s.z * s.z;
-        if (after > 0 && sn != 0) {
-            const double q = std::sqrt(before / after);
-            s.x *= q, s.y *= q, s.z *= q;
+        if (sn != 0) {
+            s.x -= sn * t.nx, s.y -= sn * t.ny, s.z -= sn * t.nz;
+            const double after = s.x * s.x + s.y * s.y + s.z * s.z;
+            if (after > 0) {
+                const double e2 = sn * sn / after;
+                const double q = e2 < 1e-5 ? 1 + e2 * (0.5 - 0.125 * e2) : std::sqrt(1 + e2);
+                s.x *= q, s.y *= q, s.z *= q;
+            }
         }
         s.x += e.dt * d[0], s.y += e.dt * d[1], s.z += e.dt * d[2];
     } else { // opened by this evaluation: the displacement since the onset
@@ -79,7 +84,10 @@ tangential(const EvalContext& e, PairSet<Key>& S, std::size_t k, TrackLog& log, 
     if (t2 > limit * limit) { // slip: the force on the Coulomb cone, the spring its share
         const double q = limit / std::sqrt(t2);
         tx *= q, ty *= q, tz *= q;
-        if (kt > 0) s = {-tx / kt, -ty / kt, -tz / kt};
+        if (kt > 0) {
+            const double ik = 1 / kt;
+            s = {-tx * ik, -ty * ik, -tz * ik};
+        }
     }
     fx += tx, fy += ty, fz += tz;
     cx = t.ny * tz - t.nz * ty;
@@ -124,19 +132,20 @@ pair_force_friction(const EvalContext& e, PairSet<Candidate>& S, std::size_t k, 
         if (!fr.active()) return;
         const Bodies& B = *e.b;
         const std::size_t i = t.i, j = t.j;
-        const double ri = B.r[i], rj = B.r[j];
+        const double* ki = B.kin.data() + Bodies::kin_stride * i;
+        const double* kj = B.kin.data() + Bodies::kin_stride * j;
         double d[3], p[3];
-        granular_detail::slip_velocity(B.vx[i] - B.vx[j], B.vy[i] - B.vy[j], B.vz[i] - B.vz[j],
-                                       ri * B.wx[i] + rj * B.wx[j], ri * B.wy[i] + rj * B.wy[j],
-                                       ri * B.wz[i] + rj * B.wz[j], t, d);
-        granular_detail::slip_velocity(e.vx[i] - e.vx[j], e.vy[i] - e.vy[j], e.vz[i] - e.vz[j],
-                                       ri * e.wx[i] + rj * e.wx[j], ri * e.wy[i] + rj * e.wy[j],
-                                       ri * e.wz[i] + rj * e.wz[j], t, p);
-        granular_detail::tangential(e, S, k, log, fr, t, d, p, fx, fy, fz, cx, cy, cz);
-        if (fr.rolling_mu > 0)
+        granular_detail::slip_velocity(ki[0] - kj[0], ki[1] - kj[1], ki[2] - kj[2], ki[3] + kj[3],
+                                       ki[4] + kj[4], ki[5] + kj[5], t, d);
+        granular_detail::slip_velocity(t.dvx, t.dvy, t.dvz, ki[6] + kj[6], ki[7] + kj[7],
+                                       ki[8] + kj[8], t, p);
+        granular_detail::tangential(e, S, log, fr, t, d, p, fx, fy, fz, cx, cy, cz);
+        if (fr.rolling_mu > 0) {
+            const double ri = B.r[i], rj = B.r[j];
             granular_detail::rolling(fr, t, ri * rj / (ri + rj), e.wx[i] - e.wx[j],
                                      e.wy[i] - e.wy[j], e.wz[i] - e.wz[j], B.inv_I[i] + B.inv_I[j],
                                      e.dt, mx, my, mz);
+        }
     });
 }
 
@@ -155,16 +164,14 @@ wall_force_friction(const EvalContext& e, PairSet<WallCandidate>& S, std::size_t
         if (!fr.active()) return;
         const Bodies& B = *e.b;
         const std::size_t i = t.i;
-        const double ri = B.r[i];
+        const double* ki = B.kin.data() + Bodies::kin_stride * i;
         double d[3], p[3];
-        granular_detail::slip_velocity(B.vx[i], B.vy[i], B.vz[i], ri * B.wx[i], ri * B.wy[i],
-                                       ri * B.wz[i], t, d);
-        granular_detail::slip_velocity(e.vx[i], e.vy[i], e.vz[i], ri * e.wx[i], ri * e.wy[i],
-                                       ri * e.wz[i], t, p);
-        granular_detail::tangential(e, S, k, log, fr, t, d, p, fx, fy, fz, cx, cy, cz);
+        granular_detail::slip_velocity(ki[0], ki[1], ki[2], ki[3], ki[4], ki[5], t, d);
+        granular_detail::slip_velocity(t.dvx, t.dvy, t.dvz, ki[6], ki[7], ki[8], t, p);
+        granular_detail::tangential(e, S, log, fr, t, d, p, fx, fy, fz, cx, cy, cz);
         if (fr.rolling_mu > 0)
-            granular_detail::rolling(fr, t, ri, e.wx[i], e.wy[i], e.wz[i], B.inv_I[i], e.dt, mx, my,
-                                     mz);
+            granular_detail::rolling(fr, t, B.r[i], e.wx[i], e.wy[i], e.wz[i], B.inv_I[i], e.dt, mx,
+                                     my, mz);
     });
 }
 
