@@ -34,6 +34,7 @@ struct Args {
     int max_rungs = studies::TradeoffOptions{}.max_rungs;
     double table_accuracy = studies::TradeoffOptions{}.table_accuracy;
     bool quick = false;
+    bool past_reference = false;
     unsigned threads = 0;
     double at = 0, sample = 0; // many-body scenes
     bool table_accuracy_given = false, at_given = false, sample_given = false, rungs_given = false;
@@ -41,8 +42,6 @@ struct Args {
 
 // A many-body scene: its measures, the reference as a point.
 void run_many_body(const Args& a, const Scene& scene) {
-    if (a.table_accuracy_given)
-        throw InputError("--table-accuracy: the table methods do not run many-body scenes");
     studies::ManyTradeoffOptions opt;
     opt.out_dir = a.dir.empty() ? "out/" + scene.name + "-tradeoff" : a.dir;
     opt.methods = a.methods;
@@ -57,6 +56,8 @@ void run_many_body(const Args& a, const Scene& scene) {
     opt.at = a.at;
     opt.sample = a.sample;
     opt.repeats = a.quick ? 1 : a.repeats;
+    opt.past_reference = a.past_reference;
+    opt.table_accuracy = a.table_accuracy;
     if (a.rungs_given || a.quick) opt.max_rungs = a.quick ? std::min(a.max_rungs, 5) : a.max_rungs;
     tradeoff_many(scene, opt);
 }
@@ -91,6 +92,7 @@ void run(const Args& a) {
     opt.repeats = a.repeats;
     opt.quick = a.quick;
     opt.max_rungs = a.max_rungs;
+    opt.past_reference = a.past_reference;
     opt.table_accuracy = a.table_accuracy;
     opt.threads = studies::checked_threads(a.threads, "--threads");
     const studies::TradeoffResult r = studies::run_tradeoff(scene, opt);
@@ -112,6 +114,7 @@ void run(const Args& a) {
             fmt::print("      runner-up {} (cost x{:.3g})\n", point_text(r.points[*c.runner_up]),
                        c.cost_ratio);
     }
+    fmt::print("{}", studies::equal_accuracy_text(r.equal));
     for (const auto& m : r.methods)
         if (std::isfinite(m.finest_failure_dt))
             fmt::print("  {} fails ({}) at dt {:.3g} s and coarser steps it tried\n", m.method,
@@ -155,6 +158,8 @@ void add_tradeoff_command(CLI::App& app) {
     CLI::Option* accuracy =
         cmd->add_option("--table-accuracy", args->table_accuracy,
                         "motion tables (table, table-strang): requested accuracy (default 1e-4)");
+    cmd->add_flag("--past-reference", args->past_reference,
+                  "run every ladder to --max-rungs, past the reference's cost");
     cmd->add_flag("--quick", args->quick, "short ladder (at most 5 steps), one timing repeat");
     cmd->callback([args, at, sample, rungs, accuracy] {
         args->at_given = at->count() > 0;

@@ -33,6 +33,7 @@ void tradeoff_many(const Scene& scene, const studies::ManyTradeoffOptions& opt) 
                    c.target, p.method, p.dt, p.steps_per_collision, p.error, p.wall_s, who,
                    r.reference_wall_s);
     }
+    fmt::print("{}", studies::equal_accuracy_text(r.equal));
     if (!r.plot_message.empty()) fmt::print("  plot: {}\n", r.plot_message);
     fmt::print("  -> {}/tradeoff.csv, tradeoff.json, tradeoff.png\n", opt.out_dir);
 }

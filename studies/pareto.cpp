@@ -70,4 +70,34 @@ std::optional<std::size_t> cheapest_of(const std::vector<ParetoPoint>& points,
     return cheapest_if(points, target, [&](const ParetoPoint& p) { return p.method == method; });
 }
 
+EqualAccuracy cost_at(const std::vector<ParetoPoint>& points, const std::string& method,
+                      double target) {
+    EqualAccuracy e;
+    e.cost = e.dt_coarse = e.dt_fine = std::numeric_limits<double>::quiet_NaN();
+    std::vector<std::size_t> ladder;
+    for (std::size_t i = 0; i < points.size(); ++i)
+        if (points[i].method == method && usable(points[i])) ladder.push_back(i);
+    std::stable_sort(ladder.begin(), ladder.end(),
+                     [&](std::size_t a, std::size_t b) { return points[a].dt > points[b].dt; });
+    for (std::size_t k = 0; k < ladder.size(); ++k) {
+        const ParetoPoint& fine = points[ladder[k]];
+        if (!(fine.error <= target)) continue;
+        e.dt_fine = fine.dt;
+        if (k == 0 || !(fine.error > 0)) {
+            e.cost = fine.cost;
+            e.bound = k == 0;
+            e.dt_coarse = k == 0 ? fine.dt : points[ladder[k - 1]].dt;
+            return e;
+        }
+        const ParetoPoint& coarse = points[ladder[k - 1]];
+        e.dt_coarse = coarse.dt;
+        const double s = (std::log(target) - std::log(coarse.error)) /
+                         (std::log(fine.error) - std::log(coarse.error));
+        e.cost =
+            std::exp(std::log(coarse.cost) + s * (std::log(fine.cost) - std::log(coarse.cost)));
+        return e;
+    }
+    return e;
+}
+
 } // namespace demlab::studies

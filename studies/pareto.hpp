@@ -47,4 +47,21 @@ Choice cheapest_for(const std::vector<ParetoPoint>& points, double target);
 std::optional<std::size_t> cheapest_of(const std::vector<ParetoPoint>& points,
                                        const std::string& method, double target);
 
+/// One method's cost at exactly the target error, interpolated along its
+/// ladder. The method's usable points in order of decreasing step (the
+/// ladder's order, so that noisy wall times do not reorder it): the first
+/// point whose error meets the target and the coarser one before it bracket
+/// the target, and the cost is interpolated linearly in log error - log
+/// cost between them. No extrapolation: when the coarsest usable point
+/// already meets the target its cost is returned as an upper bound
+/// (`bound`); a method that never meets it gives NaN.
+struct EqualAccuracy {
+    double cost = 0;      // NaN: the target is not reached
+    bool bound = false;   // the coarsest point meets it: cost is an upper bound
+    double dt_coarse = 0; // the bracket's steps (both the point's when bound)
+    double dt_fine = 0;
+};
+EqualAccuracy cost_at(const std::vector<ParetoPoint>& points, const std::string& method,
+                      double target);
+
 } // namespace demlab::studies

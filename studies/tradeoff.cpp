@@ -226,6 +226,8 @@ TradeoffResult run_tradeoff(const Scene& input, const TradeoffOptions& opt) {
     // stops before the rung whose predicted cost (twice the last, the step
     // halving) would exceed the reference's.
     std::vector<std::vector<TradeoffPoint>> ladders(methods.size());
+    const double tightest =
+        opt.targets.empty() ? 0 : *std::min_element(opt.targets.begin(), opt.targets.end());
     parallel_for(
         methods.size(),
         [&](std::size_t i) {
@@ -235,7 +237,10 @@ TradeoffResult run_tradeoff(const Scene& input, const TradeoffOptions& opt) {
                                                    r.measure, r.length_scale, opt));
                 const TradeoffPoint& p = ladders[i].back();
                 if (p.outcome.status == PointStatus::unsupported) break;
-                if (!p.failed() && 2 * p.cost > r.reference_cost) break;
+                if (!opt.past_reference && !p.failed() && 2 * p.cost > r.reference_cost) break;
+                // past the reference: nothing left to bracket once the
+                // tightest target is met
+                if (opt.past_reference && !p.failed() && p.error <= tightest) break;
             }
         },
         "tradeoff accuracy sweep", opt.threads);
@@ -272,6 +277,7 @@ TradeoffResult run_tradeoff(const Scene& input, const TradeoffOptions& opt) {
         r.points[i].on_front = true;
     for (double t : opt.targets)
         r.choices.push_back(cheapest_for(by_evals, t));
+    r.equal = equal_accuracy(by_evals, pareto_points(r.points, true), opt.targets);
     summarise(r, methods);
     tradeoff_detail::write_outputs(scene, opt, r);
     return r;

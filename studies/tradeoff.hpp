@@ -6,6 +6,7 @@
 #pragma once
 #include "common/score.hpp"
 #include "reference/solver.hpp"
+#include "studies/equal_accuracy.hpp"
 #include "studies/pareto.hpp"
 #include "studies/run_point.hpp"
 
@@ -35,8 +36,12 @@ struct TradeoffOptions {
     int repeats = 3;                // wall-time repeats per point (median)
     bool quick = false;             // short ladder (max_rungs 5), one repeat
     int max_rungs = 14;             // steps t_c/2, t_c/4, ... t_c/2^max_rungs at most
-    double instability = 1.0;       // a relative error above this marks a point unstable
-    unsigned threads = 0;           // accuracy sweep threads (0: all cores)
+    /// false: a ladder stops before the step whose cost would exceed the
+    /// reference's; true: it runs to max_rungs (the classic schemes' costs
+    /// at tight targets, to set against the table methods').
+    bool past_reference = false;
+    double instability = 1.0; // a relative error above this marks a point unstable
+    unsigned threads = 0;     // accuracy sweep threads (0: all cores)
     reference::Options reference{};
     /// Motion tables (table, table-strang): requested accuracy. One table is
     /// built per step of the ladder (cached in out_dir/tables): 1e-4 takes
@@ -90,6 +95,7 @@ struct TradeoffResult {
     std::vector<std::size_t> front_wall; // by wall time
     std::vector<Choice> choices;         // one per target (evaluations)
     std::vector<MethodSummary> methods;
+    std::vector<EqualAccuracyRow> equal; // per target: table against classic, interpolated
     std::string plot_message;
 };
 

@@ -101,7 +101,13 @@ ManyTradeoffPoint measure_point(const Scene& scene, const ManyRecord& ref,
         mo.keep_episodes = true;
         // the table methods read one table per law shape (cached; its build
         // is not part of the run's cost, as in the few-body trade-off)
-        if (is_table_method(method)) mo.tables = many_tables_for(scene, method, dt, {});
+        if (is_table_method(method)) {
+            reference::TablePlan plan;
+            plan.cache_dir = (std::filesystem::path(opt.out_dir) / "tables").string();
+            plan.accuracy = opt.table_accuracy;
+            plan.verbose = false;
+            mo.tables = many_tables_for(scene, method, dt, plan);
+        }
         std::vector<double> walls;
         ManyRecord run;
         for (int k = 0; k < opt.repeats; ++k) {
@@ -210,6 +216,8 @@ ManyTradeoffResult run_many_tradeoff(const Scene& input, const ManyTradeoffOptio
     // Steps of 2, 4, ... per collision, rounded down to divisors of the
     // output interval; a ladder ends once a run costs more than twice the
     // reference (its next rung, twice as dear, could not be cheaper).
+    const double tightest =
+        opt.targets.empty() ? 0 : *std::min_element(opt.targets.begin(), opt.targets.end());
     for (const std::string& m : methods) {
         double last = 0;
         for (int k = 1; k <= opt.max_rungs; ++k) {
@@ -223,12 +231,17 @@ ManyTradeoffResult run_many_tradeoff(const Scene& input, const ManyTradeoffOptio
             const ManyTradeoffPoint& p = r.points.back();
             // unsupported here is a step the method refuses (its stages
             // move bodies past half the skin): finer steps may run
-            if (p.outcome.ok() && p.wall_s > 2 * r.reference_wall_s) break;
+            if (!opt.past_reference && p.outcome.ok() && p.wall_s > 2 * r.reference_wall_s) break;
+            if (opt.past_reference && p.outcome.ok() && p.error <= tightest) break;
         }
     }
-    std::vector<ParetoPoint> pp;
-    for (const ManyTradeoffPoint& p : r.points)
+    std::vector<ParetoPoint> pp, pe;
+    for (const ManyTradeoffPoint& p : r.points) {
         pp.push_back({p.method, p.dt, p.error, p.wall_s, !p.outcome.ok()});
+        pe.push_back(
+            {p.method, p.dt, p.error, static_cast<double>(p.force_evals), !p.outcome.ok()});
+    }
+    r.equal = equal_accuracy(pe, pp, opt.targets);
     r.front = pareto_front(pp);
     for (std::size_t i : r.front)
         r.points[i].on_front = true;

@@ -8,6 +8,7 @@
 #include "common/scene.hpp"
 #include "common/score_many.hpp"
 #include "reference/many.hpp"
+#include "studies/equal_accuracy.hpp"
 #include "studies/pareto.hpp"
 #include "studies/run_point.hpp"
 
@@ -50,10 +51,12 @@ struct ManyTradeoffOptions {
     std::vector<std::string> methods; // empty: verlet se rk2 rk4 abm4 gear
     std::vector<double> targets = {1e-1, 1e-2, 1e-3, 1e-4, 1e-5};
     ManyMeasure measure = ManyMeasure::position_at_t;
-    double at = 0;      // position-at-T: T, s (0: end_time)
-    double sample = 0;  // output interval of the reference and every run (0: the scene's)
-    int max_rungs = 12; // 2, 4, ..., 2^max_rungs steps per collision at most
-    int repeats = 1;    // wall-time repeats per point (median)
+    double at = 0;                // position-at-T: T, s (0: end_time)
+    double sample = 0;            // output interval of the reference and every run (0: the scene's)
+    int max_rungs = 12;           // 2, 4, ..., 2^max_rungs steps per collision at most
+    int repeats = 1;              // wall-time repeats per point (median)
+    bool past_reference = false;  // true: ladders run to max_rungs, past twice the reference's wall
+    double table_accuracy = 1e-4; // the table methods' motion tables (cached in out_dir/tables)
     reference::ManyOptions reference{};
     bool plot = true;
     bool verbose = true;
@@ -82,8 +85,9 @@ struct ManyTradeoffResult {
     long reference_events = 0, reference_steps = 0, reference_episodes = 0;
     bool reference_cached = false;
     std::vector<ManyTradeoffPoint> points;
-    std::vector<std::size_t> front; // by wall time
-    std::vector<Choice> choices;    // per target, by wall time
+    std::vector<std::size_t> front;      // by wall time
+    std::vector<Choice> choices;         // per target, by wall time
+    std::vector<EqualAccuracyRow> equal; // per target: table against classic, interpolated
     std::string plot_message;
 };
 

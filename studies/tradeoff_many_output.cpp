@@ -109,6 +109,7 @@ void write_outputs(const ManyTradeoffOptions& opt, ManyTradeoffResult& r) {
             t["wall_ratio_reference_to_best"] = r.reference_wall_s / r.points[*c.best].wall_s;
         tg.push_back(std::move(t));
     }
+    j["equal_accuracy"] = equal_accuracy_json(r.equal);
 
     plot::Figure f;
     f.title = fmt::format("{}: {} error against wall time", r.scene, to_string(r.measure));

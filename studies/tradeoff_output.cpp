@@ -139,8 +139,12 @@ json result_json(const Scene& scene, const TradeoffOptions& opt, const TradeoffR
         {"length_scale", r.length_scale},
         {"cost_measure", "force_evals + jacobian_evals (contact force or table evaluations)"},
         {"collision_time_estimate", r.collision_time},
-        {"ladder", "dt = collision_time_estimate / 2^k, k = 1, 2, ...; a method stops before "
-                   "the step whose cost would exceed the reference's"},
+        {"ladder", opt.past_reference
+                       ? "dt = collision_time_estimate / 2^k, k = 1, 2, ..., max_rungs "
+                         "(--past-reference: not stopped at the reference's cost)"
+                       : "dt = collision_time_estimate / 2^k, k = 1, 2, ...; a method stops "
+                         "before the step whose cost would exceed the reference's"},
+        {"max_rungs", opt.quick ? std::min(opt.max_rungs, 5) : opt.max_rungs},
         {"instability_bound", opt.instability},
         {"timing", fmt::format("wall_s: median of {} repeat(s), every point run alone after the "
                                "parallel accuracy sweep",
@@ -157,6 +161,7 @@ json result_json(const Scene& scene, const TradeoffOptions& opt, const TradeoffR
         {"front", front_json(r, r.front)},
         {"front_wall", front_json(r, r.front_wall)},
         {"targets", targets},
+        {"equal_accuracy", equal_accuracy_json(r.equal)},
         {"methods", methods},
         {"plot", "tradeoff.png"},
         {"plot_message", r.plot_message},

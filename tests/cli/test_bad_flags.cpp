@@ -145,7 +145,7 @@ TEST_CASE("bad flags: tradeoff on a many-body scene") {
             {t + "--at 1", {"--at", "end_time", "got 1"}},
             {t + "--sample 0", {"--sample", "got 0"}},
             {t + "--sample 1", {"--sample", "end_time", "got 1"}},
-            {t + "--table-accuracy 1e-3", {"--table-accuracy", "many-body"}},
+            {t + "--table-accuracy 1", {"--table-accuracy", "[1e-9, 0.1]", "got 1"}},
             {t + "--target-error -1", {"--target-error", "-1"}},
         },
         {{"{gas}", demlab::test::source_path("tests/data/many/score_gas8.toml")}});

@@ -104,3 +104,43 @@ TEST_CASE("cheapest per target and the runner-up of another method", "[pareto]")
         CHECK_FALSE(cheapest_of(p, "rk4", 1e-6));
     }
 }
+
+TEST_CASE("cost at equal accuracy: interpolated in log error - log cost along the ladder",
+          "[pareto]") {
+    //  a second-order method: error 1e-2, 1e-4 at cost 10, 100 (coarse to fine);
+    //  a point of another method in between changes nothing
+    std::vector<ParetoPoint> p = {
+        {"a", 0.1, 1e-2, 10},
+        {"b", 0.05, 1e-3, 7},
+        {"a", 0.01, 1e-4, 100},
+        {"a", 0.001, 1e-6, 1000},
+    };
+    const EqualAccuracy e = cost_at(p, "a", 1e-3); // halfway in log error: sqrt(10 * 100)
+    CHECK(e.cost == Approx(std::sqrt(1000.0)).epsilon(1e-12));
+    CHECK_FALSE(e.bound);
+    CHECK(e.dt_coarse == 0.1);
+    CHECK(e.dt_fine == 0.01);
+    CHECK(cost_at(p, "a", 1e-4).cost == Approx(100)); // a measured point: its own cost
+    // the coarsest point already meets it: its cost, marked as an upper bound
+    const EqualAccuracy b = cost_at(p, "a", 0.05);
+    CHECK(b.cost == 10);
+    CHECK(b.bound);
+    CHECK(std::isnan(cost_at(p, "a", 1e-7).cost)); // never reached: no extrapolation
+    CHECK(std::isnan(cost_at(p, "c", 1e-2).cost)); // no such method
+}
+
+TEST_CASE("cost at equal accuracy: the first crossing in step order, failed points skipped",
+          "[pareto]") {
+    std::vector<ParetoPoint> p = {
+        {"a", 0.001, 1e-5, 80},     // listed first but the finest step
+        {"a", 0.1, 1e-1, 1},        //
+        {"a", 0.05, 1e-9, 2, true}, // failed: not a crossing
+        {"a", 0.01, 1e-3, 10},      // first to meet 2e-3, bracket with dt 0.1
+        {"a", 0.005, 3e-3, 15},     // error up again (phase-modulated): not used
+    };
+    const EqualAccuracy e = cost_at(p, "a", 2e-3);
+    CHECK(e.dt_coarse == 0.1);
+    CHECK(e.dt_fine == 0.01);
+    const double s = std::log(2e-3 / 1e-1) / std::log(1e-3 / 1e-1);
+    CHECK(e.cost == Approx(std::exp(s * std::log(10.0))).epsilon(1e-12));
+}

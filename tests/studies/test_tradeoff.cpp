@@ -168,3 +168,72 @@ TEST_CASE("tradeoff sets the cheapest table method against the cheapest classic 
     }
     CHECK(checked >= 2);
 }
+
+// Issue 19, item 4: past the reference's cost the ladders go on, and
+// `equal_accuracy` sets each method's cost interpolated to the target. On
+// Zhang & Whiten's example 1 the table method (the curve variant with the
+// gravity split: no motion table to build) reaches 1e-3 of the largest
+// overlap with several times fewer evaluations than velocity Verlet
+// (measured 8x with the motion table, docs/zhang-whiten-reproduction.md).
+TEST_CASE("tradeoff --past-reference: the table method reaches 1e-3 on Zhang-Whiten 1 with "
+          "fewer evaluations than verlet, costs interpolated to the target",
+          "[tradeoff]") {
+    const fs::path dir = fresh_dir("tradeoff-equal");
+    const std::string cmd =
+        "tradeoff " + source_path("data/scenes/zhang_whiten_1.toml") + " -o " + dir.string() +
+        " --methods verlet,table-curve-strang --max-rungs 12 --repeats 1 --threads 2 "
+        "--target-error 1e-3 --past-reference";
+    auto r = run_demlab(cmd);
+    INFO(r.output);
+    REQUIRE(r.status == 0);
+    const auto j = nlohmann::json::parse(slurp(dir / "tradeoff.json"));
+    REQUIRE(j["equal_accuracy"].size() == 1);
+    const auto& e = j["equal_accuracy"][0];
+    REQUIRE(e["table_by_evals"].is_object());
+    REQUIRE(e["classic_by_evals"].is_object());
+    CHECK(e["table_by_evals"]["method"] == "table-curve-strang");
+    CHECK(e["classic_by_evals"]["method"] == "verlet");
+    const double ratio = e["ratio_evals"].get<double>();
+    CHECK(ratio == Approx(e["classic_by_evals"]["cost"].get<double>() /
+                          e["table_by_evals"]["cost"].get<double>()));
+    CHECK(ratio > 4);
+    // each interpolated cost lies within its bracket's measured costs
+    // (tradeoff.json points: the front holds both methods' ok points only in
+    // part, so read the ladder back from tradeoff.csv)
+    std::istringstream csv(slurp(dir / "tradeoff.csv"));
+    std::string line;
+    std::getline(csv, line);
+    auto split = [](const std::string& l) {
+        std::vector<std::string> f;
+        std::stringstream ss(l);
+        for (std::string x; std::getline(ss, x, ',');)
+            f.push_back(x);
+        return f;
+    };
+    const auto head = split(line);
+    auto col = [&](const char* name) {
+        return static_cast<std::size_t>(std::find(head.begin(), head.end(), name) - head.begin());
+    };
+    const std::size_t im = col("method"), idt = col("dt"), ic = col("cost");
+    REQUIRE(ic < head.size());
+    int bracketed = 0;
+    while (std::getline(csv, line)) {
+        const auto f = split(line);
+        if (f.size() <= std::max({im, idt, ic})) continue;
+        for (const auto* side : {"table_by_evals", "classic_by_evals"}) {
+            const auto& s = e[side];
+            if (f[im] != s["method"].get<std::string>()) continue;
+            const double dt = std::stod(f[idt]), cost = std::stod(f[ic]);
+            if (dt == s["dt_coarse"].get<double>()) {
+                CHECK(cost <= s["cost"].get<double>());
+                ++bracketed;
+            }
+            if (dt == s["dt_fine"].get<double>()) {
+                CHECK(cost >= s["cost"].get<double>());
+                ++bracketed;
+            }
+        }
+    }
+    CHECK(bracketed == 4);
+    fs::remove_all(dir);
+}
