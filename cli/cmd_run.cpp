@@ -42,6 +42,7 @@ namespace {
 struct Args {
     std::string scene, method, dir, reference, startup = "rk4", restart = "never", gear = "auto";
     std::vector<std::string> tables; // --table: files instead of the cache
+    std::string table_cache;         // --table-cache: the cache folder ("" : build/tables)
     double dt = 0, sample = 0;
     double newton_tol = dem::Options{}.newton_tol;
     int newton_max_iter = dem::Options{}.newton_max_iter;
@@ -110,6 +111,7 @@ dem::Options options(const Args& a, const Scene& scene) {
     o.sample_dt = a.sample;
     o.newton_tol = a.newton_tol;
     o.newton_max_iter = a.newton_max_iter;
+    o.table_cache = a.table_cache;
     o.startup = a.startup == "low-order" ? dem::Startup::low_order : dem::Startup::rk4;
     o.restart = a.restart == "contact-change" ? dem::Restart::contact_change : dem::Restart::never;
     o.gear_variant = a.gear == "position"   ? dem::GearVariant::position
@@ -315,6 +317,9 @@ void add_run_command(CLI::App& app) {
                     "table methods: table files to use instead of the cache (demlab table "
                     "build), one per contact in scene order or one for all; each is checked "
                     "against its contact");
+    cmd->add_option("--table-cache", args->table_cache,
+                    "table methods: the folder of built tables, found there or built into it "
+                    "(default build/tables)");
     CLI::Option* sample = cmd->add_option("--sample", args->sample,
                                           "output sample interval, s (default: the scene's)");
     add_budget_flags(cmd, args->budget, true);
