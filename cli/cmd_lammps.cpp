@@ -9,8 +9,13 @@
 #include "common/output.hpp"
 #include "common/output_folder.hpp"
 #include "common/score.hpp"
+#include "dem/granular_setup.hpp"
+#include "dem/granular_table.hpp"
 #include "dem/read_result.hpp"
+#include "reference/many.hpp"
 #include "reference/solver.hpp"
+#include "reference/table_cache.hpp"
+#include "studies/tables_for.hpp"
 
 #include <CLI/CLI.hpp>
 #include <fmt/core.h>
@@ -19,13 +24,14 @@
 #include <cmath>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 
 namespace demlab::cli {
 namespace {
 
 struct ExportArgs {
-    std::string scene, dir;
+    std::string scene, dir, method = "verlet", table_cache;
     double dt = 0, skin = 0;
 };
 
@@ -43,13 +49,52 @@ void run_export(const ExportArgs& a) {
     check_dt(a.dt);
     if (!(a.skin >= 0 && std::isfinite(a.skin)))
         throw InputError(fmt::format("--skin: expected a length >= 0 (m), got {}", a.skin));
+    if (a.method != "verlet" && a.method != "table")
+        throw InputError(fmt::format("--method: expected verlet (fix nve/demlab) or table (fix "
+                                     "table/demlab with the tables), got '{}'",
+                                     a.method));
     const Scene scene0 = read_scene(a.scene);
     // Declared contacts with a target restitution: calibrated here as `demlab
     // run` calibrates them, so that both runs use the same damping value;
     // rules are calibrated by pair_style demlab itself (the same calibration).
-    const Scene scene =
-        scene0.detected ? scene0 : reference::calibrate(scene0, reference::Options{});
-    const LammpsInput in = lammps_input(scene, a.dt, a.skin);
+    Scene scene = scene0.detected ? scene0 : reference::calibrate(scene0, reference::Options{});
+    std::optional<LammpsTables> tables;
+    if (a.method == "table" && scene.detected) {
+        // The tables `demlab run --method table --dt DT` reads (built into
+        // the cache if missing), from the rules calibrated as the run
+        // calibrates them; pair_style demlab calibrates the same value and
+        // checks it against the table's.
+        scene = reference::calibrate_rules(std::move(scene), reference::Options{});
+        reference::TablePlan plan;
+        if (!a.table_cache.empty()) plan.cache_dir = a.table_cache;
+        const auto ts = studies::many_tables_for(scene, "table", a.dt, plan);
+        const dem::ManyTablePlan groups = dem::many_table_plan(scene, "table");
+        const dem::RuleTables rt = dem::rule_tables(scene);
+        tables.emplace();
+        tables->rule_file.assign(scene.rules.size(), "");
+        const auto place = [&](const std::vector<int>& rules, const std::vector<int>& group) {
+            for (std::size_t k = 0; k < rules.size(); ++k)
+                if (group[k] >= 0)
+                    tables->rule_file[static_cast<std::size_t>(rules[k])] =
+                        std::filesystem::absolute(
+                            ts->sources.at(static_cast<std::size_t>(group[k])))
+                            .lexically_normal()
+                            .string();
+        };
+        place(rt.body_rules, groups.body_group);
+        place(rt.wall_rules, groups.wall_group);
+    } else if (a.method == "table") {
+        // Declared contacts: one table per contact, as `demlab run --method
+        // table` prepares them (reference::prepare_tables).
+        reference::TablePlan plan;
+        if (!a.table_cache.empty()) plan.cache_dir = a.table_cache;
+        const auto ts = studies::tables_for(scene, "table", a.dt, plan);
+        tables.emplace();
+        for (const std::string& f : ts->sources)
+            tables->contact_file.push_back(
+                std::filesystem::absolute(f).lexically_normal().string());
+    }
+    const LammpsInput in = lammps_input(scene, a.dt, a.skin, tables ? &*tables : nullptr);
     const std::string dir = a.dir.empty() ? "out/" + scene.name + "-lammps" : a.dir;
     create_folder(dir, "-o");
     const std::filesystem::path p(dir);
@@ -93,11 +138,17 @@ void add_lammps_commands(CLI::App& app) {
     auto ea = std::make_shared<ExportArgs>();
     CLI::App* e = ex->add_subcommand(
         "lammps", "write a LAMMPS input and data file of a scene for demlab-lammps "
-                  "(pair_style demlab, fix nve/demlab: demlab's verlet)");
+                  "(pair_style demlab, fix nve/demlab: demlab's verlet; --method table: the "
+                  "table method)");
     e->add_option("SCENE", ea->scene, "scene file (TOML)")->required();
     e->add_option("--dt", ea->dt, "time step, s")->required();
     e->add_option("-o,--output", ea->dir, "output folder (default: out/<scene>-lammps)");
     e->add_option("--skin", ea->skin, "neighbour skin, m (default: 0.1 of the largest radius)");
+    e->add_option("--method", ea->method,
+                  "verlet (fix nve/demlab, default) or table (many-body scenes: the tables of "
+                  "`demlab run --method table`, fix table/demlab)");
+    e->add_option("--table-cache", ea->table_cache,
+                  "--method table: table cache folder (default build/tables)");
     e->callback([ea] { run_export(*ea); });
 
     CLI::App* im = app.add_subcommand("import", "read another code's output as a demlab result");

@@ -87,8 +87,32 @@ void check_supported(const Scene& s) {
 
 } // namespace
 
-LammpsInput lammps_input(const Scene& s, double dt, double skin) {
+LammpsInput lammps_input(const Scene& s, double dt, double skin, const LammpsTables* tables) {
     check_supported(s);
+    // `... table FILE` after a rule's law words (the table's law is checked
+    // against them by pair_style demlab and fix wall/demlab)
+    const auto table_file = [&](const std::string& f, const std::string& what) {
+        if (f.empty())
+            throw InputError(fmt::format("{}: --method table: {} covers no moving pair, so it "
+                                         "has no table",
+                                         prefix(s), what));
+        if (f.find_first_of(" \t\"'#$") != std::string::npos)
+            throw InputError(fmt::format("{}: --method table: the table file '{}' has a space, "
+                                         "quote, '#' or '$' in its path, which a LAMMPS input "
+                                         "cannot carry (give --table-cache another folder)",
+                                         prefix(s), f));
+        return " table " + f;
+    };
+    const auto table_of = [&](const ContactRule& r) {
+        if (!tables) return std::string();
+        return table_file(tables->rule_file.at(static_cast<std::size_t>(&r - s.rules.data())),
+                          r.where);
+    };
+    const auto contact_table = [&](const Contact& c) {
+        if (!tables) return std::string();
+        return table_file(tables->contact_file.at(static_cast<std::size_t>(&c - s.contacts.data())),
+                          "a declared contact");
+    };
     LammpsInput out;
     out.steps = count_of(s.end_time, dt, "--dt (steps to end_time)");
     const double ratio = s.sample_dt / dt;
@@ -128,7 +152,7 @@ LammpsInput lammps_input(const Scene& s, double dt, double skin) {
                 const std::string id = fmt::format("w{}", ++nwall);
                 walls += fmt::format("group {} id {}\n", id, a + 1);
                 walls += wall_fix(s, static_cast<std::size_t>(c.b), id, id,
-                                  law_words(c.law, std::nullopt, std::nullopt));
+                                  law_words(c.law, std::nullopt, std::nullopt) + contact_table(c));
                 continue;
             }
             const auto b = static_cast<std::size_t>(c.b);
@@ -140,8 +164,11 @@ LammpsInput lammps_input(const Scene& s, double dt, double skin) {
             const Contact* self = nullptr;
             for (std::size_t j = 0; j < n && !self; ++j)
                 self = pair[i * n + j];
+            // (a table pair: the table of one of its contacts, whose mass
+            // pair_style demlab does not check for a type of one atom)
             coeffs += fmt::format("pair_coeff {0} {0} {1}\n", i + 1,
-                                  self ? law_words(self->law, std::nullopt, std::nullopt)
+                                  self ? (tables ? contact_table(*self).substr(1)
+                                                 : law_words(self->law, std::nullopt, std::nullopt))
                                        : std::string("hertz k 1 # no pair: never touches"));
             for (std::size_t j = i + 1; j < n; ++j) {
                 const Contact* c = pair[i * n + j];
@@ -150,8 +177,9 @@ LammpsInput lammps_input(const Scene& s, double dt, double skin) {
                         "{}: bodies '{}' and '{}' have no [[contact]]; LAMMPS finds every "
                         "touching pair, so every pair of bodies needs one (or use a rule)",
                         prefix(s), s.bodies[i].id, s.bodies[j].id));
-                coeffs += fmt::format("pair_coeff {} {} {}\n", i + 1, j + 1,
-                                      law_words(c->law, std::nullopt, std::nullopt));
+                coeffs +=
+                    fmt::format("pair_coeff {} {} {}\n", i + 1, j + 1,
+                                law_words(c->law, std::nullopt, std::nullopt) + contact_table(*c));
             }
         }
     } else {
@@ -172,7 +200,8 @@ LammpsInput lammps_input(const Scene& s, double dt, double skin) {
                         prefix(s), ti, tj));
                 coeffs += fmt::format(
                     "pair_coeff {} {} {}\n", ti, tj,
-                    law_words(rule->law, rule->target_restitution, rule->calibration_speed));
+                    law_words(rule->law, rule->target_restitution, rule->calibration_speed) +
+                        table_of(*rule));
             }
         int nwall = 0;
         for (const ContactRule& r : s.rules) {
@@ -183,8 +212,9 @@ LammpsInput lammps_input(const Scene& s, double dt, double skin) {
                 group = id;
                 walls += fmt::format("group {} type {}\n", id, r.group_a + 1);
             }
-            walls += wall_fix(s, static_cast<std::size_t>(r.wall), id, group,
-                              law_words(r.law, r.target_restitution, r.calibration_speed));
+            walls +=
+                wall_fix(s, static_cast<std::size_t>(r.wall), id, group,
+                         law_words(r.law, r.target_restitution, r.calibration_speed) + table_of(r));
         }
     }
 
@@ -239,8 +269,14 @@ LammpsInput lammps_input(const Scene& s, double dt, double skin) {
         in += fmt::format("fix gravity all gravity {:.17g} vector {:.17g} {:.17g} {:.17g}\n", g,
                           s.gravity[0] / g, s.gravity[1] / g, s.gravity[2] / g);
     in += walls;
-    in += "# demlab's velocity Verlet (--method verlet): the forces see the predicted velocity\n";
-    in += "fix integrate all nve/demlab\n";
+    if (tables) {
+        in += "# demlab's table method (--method table): the tables' increments, eqs. 15-16\n";
+        in += "fix integrate all table/demlab\n";
+    } else {
+        in += "# demlab's velocity Verlet (--method verlet): the forces see the predicted "
+              "velocity\n";
+        in += "fix integrate all nve/demlab\n";
+    }
     in += fmt::format("timestep {:.17g}\nthermo {}\n", dt, out.dump_every);
     in += fmt::format("dump samples all custom {} dump.lammpstrj id mass radius x y z vx vy vz\n"
                       "dump_modify samples sort id format float %.17g\n",

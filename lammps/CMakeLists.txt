@@ -2,11 +2,12 @@
 # demlab-lammps that registers them (docs/lammps.md). Added by the root
 # CMakeLists.txt when DEMLAB_LAMMPS is on (Debian: liblammps-dev, with
 # libopenmpi-dev).
-add_library(demlab_lammps STATIC pair_demlab.cpp pair_law.cpp fix_nve_demlab.cpp
+add_library(demlab_lammps STATIC pair_demlab.cpp pair_demlab_table.cpp pair_law.cpp
+                          table_contact.cpp fix_nve_demlab.cpp fix_table_demlab.cpp
                           fix_wall_demlab.cpp)
 # compat/ first: Debian's LAMMPS headers need the fmt shim (compat/fmt/format.h).
 target_include_directories(demlab_lammps BEFORE PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/compat)
-target_link_libraries(demlab_lammps PUBLIC LAMMPS::lammps demlab_reference demlab_common
+target_link_libraries(demlab_lammps PUBLIC LAMMPS::lammps demlab_reference demlab_dem demlab_common
                       PRIVATE demlab_warnings)
 
 add_executable(demlab-lammps demlab_lammps.cpp)
@@ -43,6 +44,39 @@ if(BUILD_TESTING)
            COMMAND ${DEMLAB_PYTHON3} ${dir}/agreement.py ${exes} --np 1
                    --scene ${PROJECT_SOURCE_DIR}/data/scenes/peer_hertz_bounce.toml --dt 2e-6
                    --tol-x 1e-16 --tol-v 1e-13 --work ${CMAKE_CURRENT_BINARY_DIR}/bounce)
+  # The table method (pair_coeff ... table FILE, fix table/demlab) against
+  # `demlab run --method table`, both reading the tables of one cache
+  # (built by the first of these tests to run: they share the lock).
+  # Tolerances: about 30x the measured differences (docs/lammps.md).
+  set(tcache --method table --table-cache ${CMAKE_CURRENT_BINARY_DIR}/tables)
+  set(ttests)
+  foreach(np 1 2)
+    set(t "lammps: table method, periodic gas of 50, demlab-lammps on ${np} rank(s) = demlab run --method table")
+    add_test(NAME "${t}"
+             COMMAND ${DEMLAB_PYTHON3} ${dir}/agreement.py ${exes} ${tcache} --np ${np}
+                     --scene ${dir}/gas.toml --dt 2e-6 --box 0.012,0.012,0.012
+                     --tol-x 1e-12 --tol-v 1e-9 --work ${CMAKE_CURRENT_BINARY_DIR}/table-gas-${np})
+    list(APPEND ttests "${t}")
+  endforeach()
+  foreach(newton on off)
+    set(t "lammps: table method, polydisperse bed on a floor (scaled tables, table wall), 2 ranks, newton ${newton} = demlab run --method table")
+    set(off)
+    if(newton STREQUAL "off")
+      set(off --newton-off)
+    endif()
+    add_test(NAME "${t}"
+             COMMAND ${DEMLAB_PYTHON3} ${dir}/agreement.py ${exes} ${tcache} --np 2 ${off}
+                     --scene ${dir}/bed.toml --dt 2e-6 --box 0.01,0.01,0.02
+                     --tol-x 1e-12 --tol-v 1e-9 --work ${CMAKE_CURRENT_BINARY_DIR}/table-bed-${newton})
+    list(APPEND ttests "${t}")
+  endforeach()
+  set(t "lammps: table method, kuwabara-kono (each contact's impact speed kept across steps and ranks), 2 ranks = demlab run --method table")
+  add_test(NAME "${t}"
+           COMMAND ${DEMLAB_PYTHON3} ${dir}/agreement.py ${exes} ${tcache} --np 2
+                   --scene ${dir}/collide_kk.toml --dt 1e-6 --tol-x 1e-16 --tol-v 1e-13
+                   --work ${CMAKE_CURRENT_BINARY_DIR}/table-kk)
+  list(APPEND ttests "${t}")
+  set_tests_properties(${ttests} PROPERTIES RESOURCE_LOCK lammps_tables)
   add_test(NAME "lammps: pair_coeff tsuji restitution 0.8 gives 0.8 in a head-on collision"
            COMMAND ${DEMLAB_PYTHON3} ${dir}/restitution.py $<TARGET_FILE:demlab-lammps>
                    ${CMAKE_CURRENT_BINARY_DIR}/restitution)
@@ -52,13 +86,26 @@ if(BUILD_TESTING)
                    --work ${CMAKE_CURRENT_BINARY_DIR}/collide-elastic)
   set_tests_properties("lammps: four spheres on a floor, demlab-lammps on 2 rank(s) = demlab run --method verlet; its dump scores as the run"
                        "lammps: periodic gas of 50, demlab-lammps on 2 rank(s) = demlab run --method verlet"
+                       "lammps: table method, periodic gas of 50, demlab-lammps on 2 rank(s) = demlab run --method table"
+                       "lammps: table method, polydisperse bed on a floor (scaled tables, table wall), 2 ranks, newton on = demlab run --method table"
+                       "lammps: table method, polydisperse bed on a floor (scaled tables, table wall), 2 ranks, newton off = demlab run --method table"
+                       "lammps: table method, kuwabara-kono (each contact's impact speed kept across steps and ranks), 2 ranks = demlab run --method table"
                        PROPERTIES PROCESSORS 2)
   execute_process(COMMAND ${DEMLAB_PYTHON3} ${dir}/bad_input.py --list
                   OUTPUT_VARIABLE cases OUTPUT_STRIP_TRAILING_WHITESPACE COMMAND_ERROR_IS_FATAL ANY)
+  # the small tables of the table cases, built once (a fixture)
+  add_test(NAME "lammps: bad input: the tables of the table cases"
+           COMMAND ${DEMLAB_PYTHON3} ${dir}/bad_input.py --tables $<TARGET_FILE:demlab>
+                   ${CMAKE_CURRENT_BINARY_DIR}/bad_input)
+  set_tests_properties("lammps: bad input: the tables of the table cases"
+                       PROPERTIES FIXTURES_SETUP lammps_bad_tables)
   foreach(case IN LISTS cases)
     add_test(NAME "lammps: bad input: ${case}"
              COMMAND ${DEMLAB_PYTHON3} ${dir}/bad_input.py $<TARGET_FILE:demlab-lammps> ${case}
                      ${CMAKE_CURRENT_BINARY_DIR}/bad_input)
+    if(case MATCHES "^table:")
+      set_tests_properties("lammps: bad input: ${case}" PROPERTIES FIXTURES_REQUIRED lammps_bad_tables)
+    endif()
   endforeach()
   set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${dir}/bad_input.py)
 endif()

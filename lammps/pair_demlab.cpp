@@ -71,6 +71,12 @@ void PairDemlab::coeff(int narg, char** arg) {
     utils::bounds(FLERR, arg[0], 1, atom->ntypes, ilo, ihi, error);
     utils::bounds(FLERR, arg[1], 1, atom->ntypes, jlo, jhi, error);
     const std::vector<std::string> words(arg + 2, arg + narg);
+    if (table_word(words) < words.size()) {
+        coeff_table(ilo, ihi, jlo, jhi, words,
+                    fmt::format("pair_style demlab: pair_coeff {} {}", arg[0], arg[1]));
+        return;
+    }
+    force_pairs_ = true;
     PairLaw pl;
     try {
         pl = parse_pair_law(words);
@@ -111,6 +117,7 @@ void PairDemlab::init_style() {
         error->all(FLERR, std::string("pair_style demlab: a damped law depends on the velocities "
                                       "of the atoms of other processors: add comm_modify vel "
                                       "yes"));
+    if (!table_of_.empty()) init_tables();
     // The largest radius of each type now: the cutoff of a type pair.
     std::vector<double> local(static_cast<std::size_t>(n + 1), 0.0);
     for (int k = 0; k < atom->nlocal; ++k) {
@@ -151,7 +158,7 @@ double PairDemlab::init_one(int i, int j) {
         error->all(FLERR, fmt::format("pair_style demlab: no pair_coeff for atom types {} {} "
                                       "(demlab laws are not mixed: give pair_coeff {} {} LAW ...)",
                                       i, j, std::min(i, j), std::max(i, j)));
-    return max_rad_[static_cast<std::size_t>(i)] + max_rad_[static_cast<std::size_t>(j)];
+    return max_rad_[static_cast<std::size_t>(i)] + max_rad_[static_cast<std::size_t>(j)] + reach_;
 }
 
 // The force of one touching pair, as dem::pair_contact computes it.
@@ -247,6 +254,19 @@ void PairDemlab::loop_mixed(int eflag) {
 void PairDemlab::compute(int eflag, int vflag) {
     ev_init(eflag, vflag);
     const bool newton = force->newton_pair != 0;
+    if (!table_of_.empty()) {
+        if (speed_) {
+            if (newton)
+                table_loop<true, true>();
+            else
+                table_loop<false, true>();
+        } else if (newton) {
+            table_loop<true, false>();
+        } else {
+            table_loop<false, false>();
+        }
+        return;
+    }
     std::visit(
         [&](const auto& t) {
             using T = std::decay_t<decltype(t)>;

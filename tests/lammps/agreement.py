@@ -1,7 +1,9 @@
 #!/usr/bin/env python3
 """One agreement case of pair_style demlab (docs/lammps.md): export SCENE,
 run it with demlab-lammps on NP ranks and with `demlab run --method verlet`
-at the same step, and compare the trajectories (compare.py) within the
+(or, with --method table, the table method: pair_coeff ... table FILE and
+fix table/demlab against `demlab run --method table`, both reading the
+tables of --table-cache) at the same step, and compare the trajectories (compare.py) within the
 given tolerances. With --reference, also read the dump back (`demlab import
 lammps`) and check that it scores against demlab's reference as demlab's
 own run does (the same max_position to 1e-9 relative)."""
@@ -47,13 +49,24 @@ def main():
     p.add_argument("--tol-v", type=float, required=True)
     p.add_argument("--box", default="")
     p.add_argument("--reference", action="store_true")
+    p.add_argument("--method", default="verlet", choices=["verlet", "table"])
+    p.add_argument("--table-cache", default="",
+                   help="--method table: the table cache both runs read (built if missing)")
+    p.add_argument("--newton-off", action="store_true",
+                   help="run LAMMPS with newton off (pairs with ghosts computed on both ranks)")
     p.add_argument("--nve-sphere-identical", action="store_true",
                    help="also run with fix nve/sphere: the dump must be the same bytes")
     a = p.parse_args()
     a.demlab, a.lammps, a.scene = (os.path.abspath(x) for x in (a.demlab, a.lammps, a.scene))
     shutil.rmtree(a.work, ignore_errors=True)
     lmp = os.path.join(a.work, "lammps")
-    run([a.demlab, "export", "lammps", a.scene, "--dt", a.dt, "-o", lmp])
+    cache = ["--table-cache", os.path.abspath(a.table_cache)] if a.table_cache else []
+    method = ["--method", a.method] + (cache if a.method == "table" else [])
+    run([a.demlab, "export", "lammps", a.scene, "--dt", a.dt, "-o", lmp] + method)
+    if a.newton_off:
+        path = os.path.join(lmp, "in.lammps")
+        text = open(path).read().replace("units si\n", "units si\nnewton off\n", 1)
+        open(path, "w").write(text)
     run(mpi_prefix(a.mpirun, a.np) + [a.lammps, "-in", "in.lammps", "-log", "log.lammps",
                                       "-screen", "none"], cwd=lmp)
     dump = os.path.join(lmp, "dump.lammpstrj")
@@ -61,8 +74,7 @@ def main():
                   for line in open(os.path.join(lmp, "log.lammps"))
                   if "calibrated by the reference solver" in line]
     mine = os.path.join(a.work, "demlab")
-    cmd = [a.demlab, "run", a.scene, "--method", "verlet", "--dt", a.dt, "-o", mine,
-           "--trajectory", "csv"]
+    cmd = [a.demlab, "run", a.scene, "--dt", a.dt, "-o", mine, "--trajectory", "csv"] + method
     ref = os.path.join(a.work, "reference")
     if a.reference:
         run([a.demlab, "reference", a.scene, "-o", ref])

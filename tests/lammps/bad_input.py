@@ -3,7 +3,11 @@
 small LAMMPS input with one defect; demlab-lammps must stop with a LAMMPS
 error (`ERROR: ...`, a non-zero exit status) whose message names the
 style, the keyword and what was expected. `bad_input.py --list` prints the
-case names (one ctest entry each); `bad_input.py EXE CASE WORKDIR` runs one."""
+case names (one ctest entry each); `bad_input.py EXE CASE WORKDIR` runs one.
+The table cases read the small tables `bad_input.py --tables DEMLAB WORKDIR`
+builds into WORKDIR/tables (a ctest fixture, once): {T} in a case is that
+folder."""
+import math
 import os
 import subprocess
 import sys
@@ -72,6 +76,96 @@ CASES = {
                                   ["fix nve/demlab takes no arguments"]),
 }
 
+# The pair of BASE: two spheres of diameter 2 mm and density 2500 kg/m^3.
+MASS = 2500.0 * (4.0 * math.pi / 3.0 * 0.001 ** 3)
+M_EFF = 1.0 / (1.0 / MASS + 1.0 / MASS)
+# name: the `demlab table build` words of each table of the table cases
+TABLES = {
+    "tsuji": f"--law tsuji --k 819072.5 --a 0.07 --mass {M_EFF!r}",
+    "hertz": f"--law hertz --k 819072.5 --mass {M_EFF!r}",
+    "tsuji-heavy": f"--law tsuji --k 819072.5 --a 0.07 --mass {2 * M_EFF!r}",
+    "linear-heavy": f"--law linear --k 1000 --c 0.01 --mass {2 * M_EFF!r}",
+}
+TABLE = {"fix": "fix 1 all table/demlab"}
+COEFF = "pair_coeff * * tsuji k 819072.5 a 0.07 table {T}/"
+
+CASES.update({
+    "table: missing file": (
+        dict(TABLE, coeff=COEFF + "none.dlt"),
+        ["pair_style demlab: pair_coeff * *", "keyword 'table'", "motion table file",
+         "none.dlt"]),
+    "table: corrupt file": (
+        dict(TABLE, coeff=COEFF + "corrupt.dlt"),
+        ["pair_style demlab: pair_coeff * *", "keyword 'table'", "corrupt.dlt", "checksum"]),
+    "table: truncated file": (
+        dict(TABLE, coeff=COEFF + "truncated.dlt"),
+        ["pair_style demlab: pair_coeff * *", "keyword 'table'", "truncated.dlt"]),
+    "table: a curve file": (
+        dict(TABLE, coeff=COEFF + "curve.dlt"),
+        ["pair_style demlab: pair_coeff * *", "keyword 'table'", "curve.dlt", "motion"]),
+    "table: law does not match": (
+        dict(TABLE, coeff=COEFF + "hertz.dlt"),
+        ["pair_style demlab: pair_coeff * *", "hertz.dlt", "another law",
+         "law: table 'hertz', given 'tsuji'"]),
+    "table: parameter does not match": (
+        dict(TABLE, coeff="pair_coeff * * tsuji k 819072.5 a 0.08 table {T}/tsuji.dlt"),
+        ["pair_style demlab: pair_coeff * *", "parameter a: table 0.07, given 0.08"]),
+    "table: mass does not match": (
+        dict(TABLE, coeff="pair_coeff * * table {T}/tsuji-heavy.dlt"),
+        ["pair_style demlab: pair_coeff 1 1", "tsuji-heavy.dlt", "expected pairs whose "
+         "effective masses span the table's", "5.235987755982"]),
+    "table: mass does not match, law keeps the mass": (
+        dict(TABLE, coeff="pair_coeff * * table {T}/linear-heavy.dlt"),
+        ["pair_style demlab: pair_coeff 1 1", "linear-heavy.dlt", "expected pairs of the "
+         "table's effective mass", "law 'linear' depends on the effective mass"]),
+    "table: words after the file": (
+        dict(TABLE, coeff=COEFF + "tsuji.dlt extra"),
+        ["pair_style demlab: pair_coeff * *", "keyword 'table' expects one file name"]),
+    "table: without fix table/demlab": (
+        {"coeff": COEFF + "tsuji.dlt"},
+        ["pair_style demlab", "table pairs expect fix table/demlab"]),
+    "table: fix table/demlab without table pairs": (
+        TABLE, ["fix table/demlab", "expected pair_style demlab with table pairs"]),
+    "table: table and force pairs mixed": (
+        dict(TABLE, create=BASE["create"] + "\nset atom 2 type 2",
+             coeff="pair_coeff 1 1 table {T}/tsuji.dlt\npair_coeff 1 2 tsuji k 819072.5 a 0.07"
+                   "\npair_coeff 2 2 table {T}/tsuji.dlt"),
+        ["pair_style demlab", "table pairs and force pairs cannot be mixed"]),
+    "table: wall table of another law": (
+        dict(TABLE, coeff=COEFF + "tsuji.dlt",
+             fix="fix 1 all table/demlab\nfix w all wall/demlab 0 0 -0.005 0 0 1 tsuji k 1e6 "
+                 "a 0.07 table {T}/tsuji.dlt"),
+        ["fix wall/demlab", "tsuji.dlt", "parameter k: table 819072.5, given 1000000"]),
+    "table: without ghost velocities": (
+        dict(TABLE, coeff="pair_coeff * * table {T}/hertz.dlt", comm=""),
+        ["pair_style demlab", "table contact's rate", "comm_modify vel yes"]),
+})
+
+
+def build_tables(demlab, work):
+    """The tables of the table cases, in WORKDIR/tables (ctest fixture)."""
+    out = os.path.join(os.path.abspath(work), "tables")
+    os.makedirs(out, exist_ok=True)
+    for name, words in TABLES.items():
+        cmd = [demlab, "table", "build"] + words.split() + [
+            "--dt", "1e-6", "--vmax", "3", "--accuracy", "1e-3", "-o",
+            os.path.join(out, name + ".dlt")]
+        p = subprocess.run(cmd, capture_output=True, text=True)
+        if p.returncode != 0:
+            print(" ".join(cmd), "->", p.returncode, p.stdout, p.stderr)
+            return 1
+    cmd = [demlab, "table", "build"] + TABLES["tsuji"].split() + [
+        "--curve", "-o", os.path.join(out, "curve.dlt")]
+    if subprocess.run(cmd, capture_output=True).returncode != 0:
+        print(" ".join(cmd), "failed")
+        return 1
+    data = bytearray(open(os.path.join(out, "tsuji.dlt"), "rb").read())
+    data[-20] ^= 0x55  # one byte of the data: the checksum no longer holds
+    open(os.path.join(out, "corrupt.dlt"), "wb").write(bytes(data))
+    open(os.path.join(out, "truncated.dlt"), "wb").write(bytes(data[:len(data) // 2]))
+    print(f"tables in {out}: {', '.join(TABLES)}, curve, corrupt, truncated")
+    return 0
+
 
 def script(over):
     v = dict(BASE, **over)
@@ -87,11 +181,15 @@ def main():
     if sys.argv[1:] == ["--list"]:
         print(";".join(CASES))
         return 0
+    if sys.argv[1] == "--tables":
+        return build_tables(sys.argv[2], sys.argv[3])
     exe, name, work = sys.argv[1:4]
     exe, work = os.path.abspath(exe), os.path.abspath(work)
     over, words = CASES[name]
+    tables = os.path.join(work, "tables")
+    over = {k: v.replace("{T}", tables) for k, v in over.items()}
     os.makedirs(work, exist_ok=True)
-    path = os.path.join(work, "in." + name.replace(" ", "_").replace("/", "_"))
+    path = os.path.join(work, "in." + name.replace(" ", "_").replace("/", "_").replace(":", ""))
     with open(path, "w") as f:
         f.write(script(over))
     p = subprocess.run([exe, "-in", path, "-log", "none"], capture_output=True, text=True,
