@@ -76,6 +76,11 @@ if(BUILD_TESTING)
                    --scene ${dir}/collide_kk.toml --dt 1e-6 --tol-x 1e-16 --tol-v 1e-13
                    --work ${CMAKE_CURRENT_BINARY_DIR}/table-kk)
   list(APPEND ttests "${t}")
+  set(t "lammps: table method, kuwabara-kono gas of 125: 2 ranks (newton on, off) = 1 rank (the contacts' state crosses ranks and ghosts)")
+  add_test(NAME "${t}"
+           COMMAND ${DEMLAB_PYTHON3} ${dir}/table_ranks.py ${exes} --tol 1e-11
+                   --work ${CMAKE_CURRENT_BINARY_DIR}/table-ranks)
+  set_tests_properties("${t}" PROPERTIES PROCESSORS 2)
   set_tests_properties(${ttests} PROPERTIES RESOURCE_LOCK lammps_tables)
   add_test(NAME "lammps: pair_coeff tsuji restitution 0.8 gives 0.8 in a head-on collision"
            COMMAND ${DEMLAB_PYTHON3} ${dir}/restitution.py $<TARGET_FILE:demlab-lammps>

@@ -34,10 +34,15 @@ FixTableDemlab::FixTableDemlab(LAMMPS* lmp, int narg, char** arg) : Fix(lmp, nar
     time_integrate = 1;
     comm_reverse = 6;
     create_attribute = 1; // set_arrays for atoms created later
+    // The contact lists' migration (only used, and only allocated, when
+    // init finds a speed-dependent table: state_). Registered here: this
+    // LAMMPS's Atom::add_callback takes the fix being constructed.
+    maxexchange = 1 + 2 * max_partners;
+    atom->add_callback(Atom::GROW);
 }
 
 FixTableDemlab::~FixTableDemlab() {
-    if (callback_) atom->delete_callback(id, Atom::GROW);
+    atom->delete_callback(id, Atom::GROW);
     memory->destroy(sums_);
     memory->destroy(ncurrent_);
     memory->destroy(current_);
@@ -57,21 +62,15 @@ void FixTableDemlab::init() {
                                       "pairs (pair_coeff I J [LAW ...] table FILE): this fix "
                                       "steps the table method's increments, and other pair "
                                       "styles give forces (use fix nve/demlab for those)"));
-    state_ = pair->speed_dependent();
+    bool speed = pair->speed_dependent();
     for (int k = 0; k < modify->nfix; ++k)
         if (const auto* w = dynamic_cast<const FixWallDemlab*>(modify->fix[k]))
-            state_ = state_ || w->speed_dependent();
-    if (!state_) return;
-    // before comm->init, which sizes its buffers from these
-    comm_reverse = 1 + 2 * max_partners;
-    maxexchange = 1 + 2 * max_partners;
-    if (!callback_) {
-        grow_arrays(atom->nmax);
-        for (int i = 0; i < atom->nmax; ++i)
-            ncurrent_[i] = 0;
-        atom->add_callback(Atom::GROW);
-        callback_ = true;
-    }
+            speed = speed || w->speed_dependent();
+    if (!speed || state_) return;
+    state_ = true;
+    comm_reverse = 1 + 2 * max_partners; // before comm->init, which sizes its buffers
+    grow_arrays(atom->nmax);
+    std::fill(ncurrent_, ncurrent_ + atom->nmax, 0);
 }
 
 void FixTableDemlab::setup_pre_force(int vflag) {
@@ -176,26 +175,30 @@ void FixTableDemlab::unpack_reverse_comm(int n, int* list, double* buf) {
 }
 
 void FixTableDemlab::grow_arrays(int nmax) {
+    if (!state_) return;
     memory->grow(ncurrent_, nmax, "table/demlab:ncurrent");
     memory->grow(current_, nmax, 2 * max_partners, "table/demlab:current");
 }
 
 void FixTableDemlab::copy_arrays(int i, int j, int /*delflag*/) {
+    if (!state_) return;
     ncurrent_[j] = ncurrent_[i];
     std::copy(current_[i], current_[i] + 2 * ncurrent_[i], current_[j]);
 }
 
 void FixTableDemlab::set_arrays(int i) {
-    if (callback_) ncurrent_[i] = 0; // an atom created during the run: no contacts yet
+    if (state_) ncurrent_[i] = 0; // an atom created during the run: no contacts yet
 }
 
 int FixTableDemlab::pack_exchange(int i, double* buf) {
+    if (!state_) return 0;
     buf[0] = ncurrent_[i];
     std::copy(current_[i], current_[i] + 2 * ncurrent_[i], buf + 1);
     return 1 + 2 * ncurrent_[i];
 }
 
 int FixTableDemlab::unpack_exchange(int nlocal, double* buf) {
+    if (!state_) return 0;
     ncurrent_[nlocal] = static_cast<int>(buf[0]);
     std::copy(buf + 1, buf + 1 + 2 * ncurrent_[nlocal], current_[nlocal]);
     return 1 + 2 * ncurrent_[nlocal];

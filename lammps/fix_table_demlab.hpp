@@ -98,7 +98,7 @@ private:
     double** sums_ = nullptr;
     int nmax_ = 0;
     // contact state (state_: a speed-dependent table is in use)
-    bool state_ = false, callback_ = false;
+    bool state_ = false;
     int comm_lists_ = 0;         // reverse comm of the fresh lists
     int* ncurrent_ = nullptr;    // owned atoms, grown with atoms
     double** current_ = nullptr; // [atom][2 k]: partner, v_imp

@@ -20,7 +20,7 @@ bool same(double a, double b) {
 std::string build_line(const table::MotionTable& t) {
     std::string s = fmt::format("demlab table build --law {}", t.id.law);
     for (const auto& [name, value] : t.id.params)
-        s += fmt::format(" --{} {:.17g}", name, value);
+        s += fmt::format(" --{} {}", name, value);
     return s;
 }
 

@@ -14,7 +14,11 @@ tsuji for restitution 0.9, frictionless; dt = t_c/50). Per N and rank count:
   the same on the floor, fix nve/sphere (the same model up to LAMMPS's
   damping from e and its integrator: the cost, not the trajectory, is
   compared);
-- `demlab run SCENE --method verlet --threads T` (T = the rank count).
+- `demlab run SCENE --method verlet --threads T` (T = the rank count);
+- with --table, also the table method: `demlab export lammps --method
+  table` (pair_coeff ... table FILE, fix wall/demlab ... table FILE, fix
+  table/demlab) from the same settled state, and `demlab run --method
+  table` (one thread: the many-body table kernel has no threads).
 
 One demlab-lammps run settles the lattice for --warm steps (not timed; it
 ends with write_data); each timed LAMMPS run starts from that state and runs
@@ -25,7 +29,7 @@ The median of --repeat runs. Writes OUT/lammps_bed.csv and .md (default
 out/lammps-bed). Standard library only.
 
     scripts/peers/lammps_bed.py [--sizes 10000] [--ranks 1,2] [--steps 2000] [--warm 25000]
-        [--repeat 3] [--demlab build/release/demlab] [--lammps build/release/demlab-lammps]
+        [--repeat 3] [--table] [--demlab build/release/demlab] [--lammps build/release/demlab-lammps]
 """
 
 import argparse
@@ -103,6 +107,7 @@ def main():
     ap.add_argument("--steps", type=int, default=2000)
     ap.add_argument("--warm", type=int, default=25000)
     ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--table", action="store_true", help="also the table method")
     ap.add_argument("--demlab", default=os.path.join(ROOT, "build", "release", "demlab"))
     ap.add_argument("--lammps", default=os.path.join(ROOT, "build", "release", "demlab-lammps"))
     ap.add_argument("-o", "--output", default=os.path.join(ROOT, "out", "lammps-bed"))
@@ -129,8 +134,14 @@ def main():
         run([a.lammps, "-in", "in.settle", "-log", "none"], lmp)
         inputs = {"pair_style demlab": timed_input(exported, a.steps),
                   "pair_style granular": timed_input(granular_input(exported), a.steps)}
+        if a.table:
+            tdir = os.path.join(d, "lammps-table")
+            run([a.demlab, "export", "lammps", scene, "--dt", repr(dt), "-o", tdir, "--method",
+                 "table", "--table-cache", os.path.join(d, "tables")], d)
+            with open(os.path.join(tdir, "in.lammps")) as f:
+                inputs["pair_style demlab-table"] = timed_input(f.read(), a.steps)
         for name, text in inputs.items():
-            path = os.path.join(lmp, "in." + name.split()[1])
+            path = os.path.join(lmp, "in." + name.split()[1])  # in.demlab-table: the tables
             with open(path, "w") as f:
                 f.write(text)
         for np in [int(x) for x in a.ranks.split(",")]:
@@ -151,6 +162,17 @@ def main():
                     rates.append(json.load(f)["cost"]["particle_steps_per_s"])
             rows.append((n, np, "demlab run --method verlet (threads)", statistics.median(rates)))
             print(rows[-1], flush=True)
+            if a.table and np == 1:
+                rates = []
+                for _ in range(a.repeat):
+                    out = os.path.join(d, "demlab-table")
+                    run([a.demlab, "run", scene, "--method", "table", "--dt", repr(dt),
+                         "--table-cache", os.path.join(d, "tables"), "--trajectory", "none",
+                         "-o", out], d)
+                    with open(os.path.join(out, "summary.json")) as f:
+                        rates.append(json.load(f)["cost"]["particle_steps_per_s"])
+                rows.append((n, np, "demlab run --method table", statistics.median(rates)))
+                print(rows[-1], flush=True)
     with open(os.path.join(a.output, "lammps_bed.csv"), "w") as f:
         f.write("n,ranks,code,particle_steps_per_s\n")
         for r in rows:

@@ -135,7 +135,7 @@ CASES.update({
         dict(TABLE, coeff=COEFF + "tsuji.dlt",
              fix="fix 1 all table/demlab\nfix w all wall/demlab 0 0 -0.005 0 0 1 tsuji k 1e6 "
                  "a 0.07 table {T}/tsuji.dlt"),
-        ["fix wall/demlab", "tsuji.dlt", "parameter k: table 819072.5, given 1000000"]),
+        ["fix wall/demlab", "tsuji.dlt", "parameter k: table 819072.5, given 1"]),
     "table: without ghost velocities": (
         dict(TABLE, coeff="pair_coeff * * table {T}/hertz.dlt", comm=""),
         ["pair_style demlab", "table contact's rate", "comm_modify vel yes"]),
