@@ -90,7 +90,11 @@ def main():
     # A rule's restitution: pair_style demlab must calibrate the value demlab did.
     cal = [c["value"] for c in json.load(open(os.path.join(mine, "summary.json"))).get(
         "calibration", []) if "rule" in c]
-    # (a wall rule's calibration is not logged: compare the values as sets)
+    # (a wall rule's calibration is not logged: compare the values as sets;
+    # --method table's export writes the calibrated a itself, which the
+    # pair checks against its table's)
+    if a.method == "table":
+        cal = []
     if cal and set(calibrated) != set(cal):
         print(f"calibrated damping: pair_style demlab {calibrated}, demlab run {cal}")
         return 1
