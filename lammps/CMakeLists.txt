@@ -77,9 +77,6 @@ if(BUILD_TESTING)
            COMMAND ${DEMLAB_PYTHON3} ${dir}/agreement.py ${exes} ${tcache} --np 2
                    --scene ${dir}/collide_kk.toml --dt 1e-6 --tol-x 1e-16 --tol-v 1e-13
                    --work ${CMAKE_CURRENT_BINARY_DIR}/table-kk)
-  # Not yet run (docs/lammps.md): its tolerances are the four spheres' of
-  # the force pairs, unmeasured for the table method.
-  set_tests_properties("${t}" PROPERTIES DISABLED TRUE)
   list(APPEND ttests "${t}")
   set(t "lammps: table method, kuwabara-kono gas of 125: 2 ranks (newton on, off) = 1 rank (the contacts' state crosses ranks and ghosts)")
   add_test(NAME "${t}"
