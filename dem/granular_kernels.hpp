@@ -47,5 +47,5 @@ ManyResult many_gear(ManyRun<W, ForceEnd, Periodic, true>& run, const GearCoeffi
 // (granular.cpp, run_generic_typed).
 #define DEMLAB_FOR_EACH_MANY_GENERIC(X)                                                            \
     X(Linear, true, true)                                                                          \
-    X(PowerLaw, true, true) X(Tsuji, true, true) X(KuwabaraKono, true, true)                       \
-        X(General, true, true) X(Hertz, true, true)
+    X(PowerLaw, true, true)                                                                        \
+    X(Tsuji, true, true) X(KuwabaraKono, true, true) X(General, true, true) X(Hertz, true, true)
