@@ -24,6 +24,33 @@ fs::path fresh_dir(const std::string& name) {
     fs::remove_all(d);
     return d;
 }
+
+// tradeoff.csv as rows of fields, and the index of a header's column (the
+// header's size when absent).
+struct Csv {
+    std::vector<std::string> head;
+    std::vector<std::vector<std::string>> rows;
+    std::size_t col(const char* name) const {
+        return static_cast<std::size_t>(std::find(head.begin(), head.end(), name) - head.begin());
+    }
+};
+
+Csv read_csv(const fs::path& path) {
+    auto split = [](const std::string& l) {
+        std::vector<std::string> f;
+        std::stringstream ss(l);
+        for (std::string x; std::getline(ss, x, ',');)
+            f.push_back(x);
+        return f;
+    };
+    std::istringstream in(slurp(path));
+    Csv t;
+    std::string line;
+    if (std::getline(in, line)) t.head = split(line);
+    while (std::getline(in, line))
+        t.rows.push_back(split(line));
+    return t;
+}
 } // namespace
 
 TEST_CASE("tradeoff --quick on danby_elastic writes every documented file and key", "[tradeoff]") {
@@ -141,25 +168,13 @@ TEST_CASE("tradeoff sets the cheapest table method against the cheapest classic 
           Approx(tv["classic"]["cost"].get<double>() / tv["table"]["cost"].get<double>()));
     // Every ok point of each family meeting the target (tradeoff.csv) costs
     // at least as much as the one chosen.
-    std::istringstream csv(slurp(dir / "tradeoff.csv"));
-    std::string line;
-    std::getline(csv, line);
-    auto split = [](const std::string& l) {
-        std::vector<std::string> f;
-        std::stringstream ss(l);
-        for (std::string x; std::getline(ss, x, ',');)
-            f.push_back(x);
-        return f;
-    };
-    const auto head = split(line);
-    auto col = [&](const char* name) {
-        return static_cast<std::size_t>(std::find(head.begin(), head.end(), name) - head.begin());
-    };
+    const Csv csv = read_csv(dir / "tradeoff.csv");
+    const auto& head = csv.head;
+    auto col = [&](const char* name) { return csv.col(name); };
     const std::size_t im = col("method"), is = col("status"), ie = col("error"), ic = col("cost");
     REQUIRE(ic < head.size());
     int checked = 0;
-    while (std::getline(csv, line)) {
-        const auto f = split(line);
+    for (const auto& f : csv.rows) {
         if (f.size() <= std::max({im, is, ie, ic}) || f[is] != "ok" || f[ie].empty()) continue;
         if (!(std::stod(f[ie]) <= 1e-2)) continue;
         const bool table = f[im].rfind("table", 0) == 0;
@@ -200,25 +215,13 @@ TEST_CASE("tradeoff --past-reference: the table method reaches 1e-3 on Zhang-Whi
     // each interpolated cost lies within its bracket's measured costs
     // (tradeoff.json points: the front holds both methods' ok points only in
     // part, so read the ladder back from tradeoff.csv)
-    std::istringstream csv(slurp(dir / "tradeoff.csv"));
-    std::string line;
-    std::getline(csv, line);
-    auto split = [](const std::string& l) {
-        std::vector<std::string> f;
-        std::stringstream ss(l);
-        for (std::string x; std::getline(ss, x, ',');)
-            f.push_back(x);
-        return f;
-    };
-    const auto head = split(line);
-    auto col = [&](const char* name) {
-        return static_cast<std::size_t>(std::find(head.begin(), head.end(), name) - head.begin());
-    };
+    const Csv csv = read_csv(dir / "tradeoff.csv");
+    const auto& head = csv.head;
+    auto col = [&](const char* name) { return csv.col(name); };
     const std::size_t im = col("method"), idt = col("dt"), ic = col("cost");
     REQUIRE(ic < head.size());
     int bracketed = 0;
-    while (std::getline(csv, line)) {
-        const auto f = split(line);
+    for (const auto& f : csv.rows) {
         if (f.size() <= std::max({im, idt, ic})) continue;
         for (const auto* side : {"table_by_evals", "classic_by_evals"}) {
             const auto& s = e[side];
