@@ -1,5 +1,5 @@
 // One many-body run's state and bookkeeping, shared by its two time loops
-// (the splitting's in granular.cpp, the generic schemes' in
+// (the splitting's in granular_typed.hpp, the generic schemes' in
 // granular_generic.hpp): the bodies, the contact set and its rebuilds, the
 // episode statistics, the energies and their bound, and the samples.
 #pragma once
@@ -9,6 +9,7 @@
 #include "dem/driver.hpp"
 #include "dem/granular_reorder.hpp"
 #include "dem/granular_setup.hpp"
+#include "dem/schemes.hpp"
 
 #include <fmt/core.h>
 
@@ -72,6 +73,13 @@ double lowest_gravity_energy(const Scene& scene, const Bodies& B);
 
 /// The neighbour search's settings for a run.
 NeighbourSettings search_settings(const Scene& scene, const ManyOptions& opt);
+
+/// The run of law type W (granular_typed.hpp; instantiated once per law in a
+/// translation unit of its own, dem/CMakeLists.txt).
+template <class W>
+ManyResult run_law(const Scene& scene, const ManyOptions& opt, const SampleSink& sink,
+                   const RuleTables& rt, const Coefficients& coef, long nsteps, bool force_end,
+                   bool periodic);
 
 } // namespace granular_detail
 
