@@ -19,7 +19,8 @@
 // entry and history to its new slot; a contact that ended drops its entry;
 // a list rebuild that renumbers the pool moves the entries with it. Each
 // move applies to the state and to every history vector of the stepper
-// (visit_state), so a newborn spring's past is zero, as it was.
+// (visit_state); a newborn spring's history then restarts as a smooth
+// motion through its onset start (the steppers' restart).
 //
 // The Coulomb limit: a stage's force is the trial force -kt s - eta
 // sqrt(m kt) u truncated at mu Fn (as the splitting's); at each step's end
@@ -320,7 +321,7 @@ ManyResult run_generic_friction(ManyRun<W, ForceEnd, Periodic, true>& run, St& s
     // jump of ds/dt from 0 to u, to O(dt) only, and in stick that error
     // would stay in the spring to the contact's end); a spring outside the
     // cone is set to -Ft / kt (the slip rule). In the state and in the
-    // stepper.
+    // stepper (a multistep scheme's history of a newborn spring restarted).
     const EvalContext& es = run.e; // the state's velocities and angular velocities
     const auto truncate = [&](std::size_t q, const Friction& fr, const Touch& t, const Vec3& u,
                               double since) {
@@ -331,8 +332,17 @@ ManyResult run_generic_friction(ManyRun<W, ForceEnd, Periodic, true>& run, St& s
         double kt;
         if (granular_detail::coulomb(fr, t, proj, u, Ft, kt) && kt > 0)
             sp = -Ft / kt, changed = true;
+        const int b = static_cast<int>(base + q);
+        // a newborn spring's history restarts as a smooth motion through its
+        // start at the rate u (a multistep scheme's past holds the jump of
+        // ds/dt at the onset otherwise: first order, docs/friction.md)
+        if constexpr (requires { stepper.restart(0, Vec3(), Vec3(), dt); })
+            if (since >= 0) {
+                stepper.restart(b, sp, u, dt);
+                return;
+            }
         if constexpr (requires { stepper.set_velocity(0, Vec3(), dt); })
-            if (changed) stepper.set_velocity(static_cast<int>(base + q), sp, dt);
+            if (changed) stepper.set_velocity(b, sp, dt);
     };
     const auto clamp = [&](double now) {
         const std::size_t P = C.pairs.pool.size();

@@ -49,6 +49,18 @@ public:
     void set_velocity(int b, const Vec3& v, double dt) {
         r_[1][static_cast<std::size_t>(b)] = dt * v;
     }
+    /// Restarts entry b's Nordsieck vector as a smooth motion through
+    /// velocity v at the constant acceleration a (r1 = dt v, r2 = dt^2 a/2,
+    /// r3 = r4 = 0; the position r0 kept): for a state that starts between
+    /// steps (a frictional spring opened at the step's end), whose r2..r4
+    /// hold the jump of its rate at the onset otherwise.
+    void restart(int b, const Vec3& v, const Vec3& a, double dt) {
+        const auto u = static_cast<std::size_t>(b);
+        r_[1][u] = dt * v;
+        r_[2][u] = 0.5 * dt * dt * a;
+        r_[3][u].setZero();
+        r_[4][u].setZero();
+    }
     /// Room for at least n state entries (RungeKutta::grow).
     void grow(std::size_t n) {
         rk4_.grow(n);

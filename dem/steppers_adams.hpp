@@ -38,6 +38,21 @@ public:
                 f(e);
         f(count_), f(have_f_);
     }
+    /// Restarts entry b's history as a smooth motion through its current
+    /// velocity v at the constant rate a: past derivatives (v - j dt a, a).
+    /// For a state that starts between steps (a frictional spring opened at
+    /// the step's end, docs/friction.md): the history it had holds the jump
+    /// of its rate at the onset, which the Bashforth sum would carry for
+    /// `order` steps, an O(dt) error kept in a sticking spring.
+    void restart(int b, const Vec3& v, const Vec3& a, double dt) {
+        const auto u = static_cast<std::size_t>(b);
+        // the newest entry is this step's f after a corrector, the last step's before
+        const double t0 = have_f_ ? 0.0 : -dt;
+        for (std::size_t j = 0; j < hv_.size(); ++j) {
+            hv_[j][u] = v + (t0 - static_cast<double>(j) * dt) * a;
+            ha_[j][u] = a;
+        }
+    }
     /// Room for at least n state entries (RungeKutta::grow).
     void grow(std::size_t n) {
         rk4_.grow(n);

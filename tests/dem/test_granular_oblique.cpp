@@ -168,3 +168,36 @@ TEST_CASE("A generic scheme on an oblique frictional impact converges at its ord
         }
     }
 }
+
+// Near-normal incidence (3 degrees, Chung & Ooi's test 4 sphere): the
+// contact sticks from its onset to near its end, so the spring's start
+// stays in the rebound. A multistep scheme's history of a newborn spring
+// restarts as a smooth motion through its onset start (Adams: past rates u;
+// Gear: r2 = dt^2 u / 2, r3 = r4 = 0). Measured falls of the tangential
+// error from t_c/50 to t_c/400: ab2 84, ab4 110, abm4 833, gear 1012; with
+// the history of the jump of ds/dt at the onset kept instead (before the
+// restart) 16, 3.7, 12.6 and 12.0, about first order (docs/friction.md,
+// "Every scheme on friction"). The bound 24 is an order above 1.5.
+TEST_CASE("A multistep scheme restarts a newborn spring's history: second order at near-normal "
+          "incidence",
+          "[granular][friction][reference]") {
+    const Impact im = impact(3.0, 0.0);
+    const ob::Result ref = solve_reference(im);
+    REQUIRE(ref.contact);
+    const double tc = ref.separation - ref.onset;
+    const double end = ref.separation + 0.5 * tc;
+    for (const char* m : {"ab2", "ab4", "abm4", "gear"}) {
+        CAPTURE(m);
+        std::vector<double> tangential;
+        for (int per : {50, 100, 200, 400}) {
+            const After a = engine(im, tc / per, end, m);
+            tangential.push_back(
+                std::max(std::abs(a.vx - ref.after.va.x()), R * std::abs(a.w - ref.after.wa)) /
+                speed);
+        }
+        for (std::size_t k = 0; k < tangential.size(); ++k)
+            WARN(fmt::format("3 deg, {}: t_c/{}: tangential error {:.3e}", m, 50 << k,
+                             tangential[k]));
+        CHECK(tangential.front() / tangential.back() > 24);
+    }
+}
