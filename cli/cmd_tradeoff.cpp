@@ -10,6 +10,7 @@
 #include "common/scene.hpp"
 #include "studies/sweep.hpp"
 #include "studies/tradeoff.hpp"
+#include "studies/tradeoff_tangential.hpp"
 
 #include <CLI/CLI.hpp>
 #include <fmt/core.h>
@@ -49,6 +50,9 @@ void run_many_body(const Args& a, const Scene& scene) {
     if (!a.measure.empty()) opt.measure = studies::parse_many_measure(a.measure, "--measure");
     if (a.at_given && opt.measure != studies::ManyMeasure::position_at_t)
         throw InputError(fmt::format("--at: only with --measure position-at-T, not {}", a.measure));
+    if (a.sample_given && opt.measure == studies::ManyMeasure::tangential)
+        throw InputError("--sample: not with --measure tangential, which compares one state, at "
+                         "end_time, with the frictional reference's rebound");
     if (a.sample_given && !(std::isfinite(a.sample) && a.sample > 0 && a.sample <= scene.end_time))
         throw InputError(fmt::format("--sample: expected an interval in (0, end_time {:g} s], "
                                      "got {}",
@@ -79,6 +83,9 @@ void run(const Args& a) {
         throw InputError(fmt::format("--max-rungs: expected 1 ... 24, got {}", a.max_rungs));
     const Scene scene = read_scene(a.scene);
     if (scene.detected) return run_many_body(a, scene);
+    // a declared-pairs scene has no frictional engine or reference: this
+    // throws the InputError that says why (frictionless, or declared pairs)
+    if (a.measure == "tangential") studies::tangential_reference(scene, "--measure");
     for (const auto& [given, flag] : {std::pair{a.at_given, "--at"}, {a.sample_given, "--sample"}})
         if (given)
             throw InputError(fmt::format("{}: only for many-body scenes ([[fill]]); {} declares "
@@ -140,7 +147,9 @@ void add_tradeoff_command(CLI::App& app) {
     cmd->add_option("--measure", args->measure,
                     "position, restitution or overlap (default: position for multi-bounce "
                     "scenes, restitution or overlap for a single collision); many-body scenes: " +
-                        studies::many_measure_names() + " (default position-at-T)");
+                        studies::many_measure_names() +
+                        " (default position-at-T; tangential: one frictional impact against "
+                        "the frictional reference)");
     CLI::Option* at = cmd->add_option(
         "--at", args->at,
         "many-body scenes, --measure position-at-T: the time T, s (default: end_time)");

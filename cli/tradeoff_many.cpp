@@ -16,9 +16,11 @@ void tradeoff_many(const Scene& scene, const studies::ManyTradeoffOptions& opt) 
     int failed = 0;
     for (const auto& p : r.points)
         failed += !p.outcome.ok();
-    fmt::print("{}: {} points ({} failed), {} error, collision time {:.4g} s (the reference's "
-               "median episode); reference {:.3g} s, {} events{}\n",
+    const bool tangential = r.measure == studies::ManyMeasure::tangential;
+    fmt::print("{}: {} points ({} failed), {} error, collision time {:.4g} s ({}); reference "
+               "{:.3g} s, {} events{}\n",
                r.scene, r.points.size(), failed, studies::to_string(r.measure), r.collision_time,
+               tangential ? "the frictional reference's contact" : "the reference's median episode",
                r.reference_wall_s, r.reference_events, r.reference_cached ? " (cached)" : "");
     for (const auto& c : r.choices) {
         const std::string who = studies::tradeoff_many_detail::cheaper(r, c);

@@ -23,7 +23,7 @@
 namespace demlab::studies {
 namespace {
 
-constexpr std::array<std::pair<ManyMeasure, const char*>, 7> names{{
+constexpr std::array<std::pair<ManyMeasure, const char*>, 8> names{{
     {ManyMeasure::position_at_t, "position-at-T"},
     {ManyMeasure::energy, "energy"},
     {ManyMeasure::episode_restitution, "episode-restitution"},
@@ -31,6 +31,7 @@ constexpr std::array<std::pair<ManyMeasure, const char*>, 7> names{{
     {ManyMeasure::restitution, "restitution"},
     {ManyMeasure::max_overlap, "max-overlap"},
     {ManyMeasure::coordination, "coordination"},
+    {ManyMeasure::tangential, "tangential"},
 }};
 
 // Whether the reference folder was solved with these settings.
@@ -129,6 +130,42 @@ ManyTradeoffPoint measure_point(const Scene& scene, const ManyRecord& ref,
     return p;
 }
 
+// One engine run of a single frictional impact, its bodies at end_time
+// against the frictional reference's rebound (--measure tangential).
+ManyTradeoffPoint tangential_point(const Scene& scene, const TangentialReference& ref,
+                                   const std::string& method, double dt,
+                                   const ManyTradeoffOptions& opt) {
+    ManyTradeoffPoint p;
+    p.method = method;
+    p.dt = dt;
+    p.steps_per_collision = ref.duration / dt;
+    p.outcome = run_guarded([&](PointOutcome& o) {
+        dem::ManyOptions mo;
+        mo.method = method;
+        mo.dt = dt;
+        mo.sample_dt = scene.end_time;
+        mo.threads = 1;
+        std::vector<double> walls;
+        for (int k = 0; k < opt.repeats; ++k) {
+            bool last = false;
+            const auto sink = [&](const dem::ManySample& s) {
+                if (s.step == 0) return;
+                last = true;
+                p.tangential = tangential_errors(ref, s.id, s.vx, s.vy, s.wz);
+            };
+            dem::ManyResult m = dem::run_many(scene, mo, sink);
+            if (!last) o.fail(PointStatus::non_finite, "the run gave no state at end_time");
+            walls.push_back(m.result.cost.wall_s);
+            p.steps = m.result.cost.steps;
+            p.force_evals = m.result.cost.force_evals;
+        }
+        p.wall_s = median(walls);
+        p.error = p.tangential.tangential();
+        if (!std::isfinite(p.error)) o.fail(PointStatus::non_finite, "the measure is not finite");
+    });
+    return p;
+}
+
 } // namespace
 
 const char* to_string(ManyMeasure m) {
@@ -172,6 +209,8 @@ double many_measure_of(const ManyErrors& e, ManyMeasure m, double at) {
         return e.overlap_quantiles_rel;
     case ManyMeasure::coordination:
         return e.coordination_rel;
+    case ManyMeasure::tangential:
+        return nan;
     }
     return nan;
 }
@@ -188,7 +227,6 @@ ManyTradeoffResult run_many_tradeoff(const Scene& input, const ManyTradeoffOptio
     if (!(opt.at >= 0 && opt.at <= input.end_time))
         throw InputError(fmt::format("--at: expected a time in [0, end_time {:g} s], got {}",
                                      input.end_time, opt.at));
-    create_folder(opt.out_dir, "-o");
     auto say = [&](const std::string& s) {
         if (opt.verbose) fmt::print(stderr, "tradeoff: {}\n", s);
     };
@@ -200,15 +238,31 @@ ManyTradeoffResult run_many_tradeoff(const Scene& input, const ManyTradeoffOptio
     r.sample_interval = opt.sample > 0 ? opt.sample : input.sample_dt;
     // the engine runs the scene with its rules calibrated as the reference does
     const Scene scene = reference::calibrate_rules(input, opt.reference.base);
-    say("many-body reference (out_dir/reference)");
-    const Reference ref = reference_of(input, opt, r.sample_interval);
-    r.reference_wall_s = ref.record.result.cost.wall_s;
-    r.reference_steps = ref.record.result.cost.steps;
-    r.reference_events = ref.events;
-    r.reference_cached = ref.cached;
-    for (const Episode& e : ref.record.result.episodes)
-        r.reference_episodes += std::isfinite(e.separation);
-    r.collision_time = median_duration(ref.record.result.episodes);
+    const bool tangential = opt.measure == ManyMeasure::tangential;
+    Reference ref;
+    TangentialReference tref;
+    if (tangential) { // one impact against the frictional reference, one sample at the end
+        say("frictional reference (reference/oblique)");
+        tref = tangential_reference(scene, "--measure"); // before the folder: refusals first
+        create_folder(opt.out_dir, "-o");
+        r.sample_interval = input.end_time;
+        r.reference_wall_s = tref.wall_s;
+        r.reference_steps = tref.result.steps;
+        r.reference_events = static_cast<long>(tref.result.events.size());
+        r.reference_episodes = 1;
+        r.collision_time = tref.duration;
+    } else {
+        create_folder(opt.out_dir, "-o");
+        say("many-body reference (out_dir/reference)");
+        ref = reference_of(input, opt, r.sample_interval);
+        r.reference_wall_s = ref.record.result.cost.wall_s;
+        r.reference_steps = ref.record.result.cost.steps;
+        r.reference_events = ref.events;
+        r.reference_cached = ref.cached;
+        for (const Episode& e : ref.record.result.episodes)
+            r.reference_episodes += std::isfinite(e.separation);
+        r.collision_time = median_duration(ref.record.result.episodes);
+    }
     if (!(r.collision_time > 0))
         throw InputError(fmt::format("{}: the reference has no completed contact episode, so "
                                      "there is no collision to resolve; lengthen end_time",
@@ -226,8 +280,10 @@ ManyTradeoffResult run_many_tradeoff(const Scene& input, const ManyTradeoffOptio
             if (dt == last) continue;
             last = dt;
             say(fmt::format("{} dt {:.4g} s", m, dt));
-            r.points.push_back(measure_point(scene, ref.record, m, dt, r.collision_time, opt,
-                                             r.sample_interval, r.at));
+            r.points.push_back(tangential
+                                   ? tangential_point(scene, tref, m, dt, opt)
+                                   : measure_point(scene, ref.record, m, dt, r.collision_time, opt,
+                                                   r.sample_interval, r.at));
             const ManyTradeoffPoint& p = r.points.back();
             // unsupported here is a step the method refuses (its stages
             // move bodies past half the skin): finer steps may run

@@ -11,6 +11,7 @@
 #include "studies/equal_accuracy.hpp"
 #include "studies/pareto.hpp"
 #include "studies/run_point.hpp"
+#include "studies/tradeoff_tangential.hpp"
 
 #include <optional>
 #include <string>
@@ -28,7 +29,11 @@ namespace demlab::studies {
 ///  restitution:         largest relative difference of the 5/25/50/75/95%
 ///                       quantiles of the restitution distribution;
 ///  max-overlap:         the same for the maximum overlap;
-///  coordination:        |Z - Z_ref| / Z_ref of the mean coordination number.
+///  coordination:        |Z - Z_ref| / Z_ref of the mean coordination number;
+///  tangential:          a scene of one frictional impact only, against the
+///                       frictional reference: the rebound's tangential
+///                       velocity and spin error / the impact speed
+///                       (tradeoff_tangential.hpp).
 enum class ManyMeasure {
     position_at_t,
     energy,
@@ -36,14 +41,15 @@ enum class ManyMeasure {
     episode_overlap,
     restitution,
     max_overlap,
-    coordination
+    coordination,
+    tangential
 };
 const char* to_string(ManyMeasure m);
 /// The names above, comma-separated (for messages).
 std::string many_measure_names();
 /// Throws InputError naming `flag` for anything else.
 ManyMeasure parse_many_measure(const std::string& text, const std::string& flag);
-/// The measure of a score.
+/// The measure of a score (NaN for tangential, which is not one of a score's).
 double many_measure_of(const ManyErrors& e, ManyMeasure m, double at);
 
 struct ManyTradeoffOptions {
@@ -69,6 +75,7 @@ struct ManyTradeoffPoint {
     PointOutcome outcome;
     double error = nan; // the chosen measure
     ManyErrors errors;
+    TangentialErrors tangential{}; // --measure tangential only
     long steps = 0, force_evals = 0;
     double wall_s = nan;
     bool on_front = false;

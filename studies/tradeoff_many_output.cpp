@@ -31,38 +31,50 @@ std::string points_csv(const ManyTradeoffResult& r) {
     std::string s = "method,dt,steps_per_collision,status,measure,error,position_at_t,"
                     "max_position,time_to_overlap_scale,growth_rate,energy,episode_restitution,"
                     "episode_overlap,restitution_quantiles,max_overlap_quantiles,coordination,"
-                    "episodes_matched,unmatched_run,unmatched_reference,steps,force_evals,wall_s,"
+                    "tangential_velocity,spin,normal_velocity,episodes_matched,unmatched_run,"
+                    "unmatched_reference,steps,force_evals,wall_s,"
                     "events,on_front,message\n";
     auto out = std::back_inserter(s);
     for (const ManyTradeoffPoint& p : r.points) {
         const ManyErrors& e = p.errors;
         const bool ok = p.outcome.ok() || std::isfinite(e.summary.max_position);
         auto m = [&](ManyMeasure k) { return ok ? num(many_measure_of(e, k, r.at)) : ""; };
+        // --measure tangential: the rebound's parts against the frictional reference
+        const bool tg = r.measure == ManyMeasure::tangential && p.outcome.ok();
+        const TangentialErrors& te = p.tangential;
         fmt::format_to(
-            out, "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},,{},{}\n",
+            out,
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},,{},{}\n",
             p.method, p.dt, p.steps_per_collision, status_name(p.outcome), to_string(r.measure),
             num(p.error), m(ManyMeasure::position_at_t), num(e.summary.max_position),
             num(e.time_to_overlap_scale), num(e.growth_rate), m(ManyMeasure::energy),
             m(ManyMeasure::episode_restitution), m(ManyMeasure::episode_overlap),
             m(ManyMeasure::restitution), m(ManyMeasure::max_overlap), m(ManyMeasure::coordination),
+            tg ? num(te.velocity) : "", tg ? num(te.spin) : "", tg ? num(te.normal) : "",
             e.match.pairs.size(), e.match.unmatched_run, e.match.unmatched_reference, p.steps,
             p.force_evals, num(p.wall_s), p.on_front ? 1 : 0, csv_text(p.outcome.message));
     }
     // the reference as a point: no error against itself, its cost
-    fmt::format_to(
-        out, "reference,,,ok,{},,,,,,,,,,,,,,,{},,{},{},0,\"event-driven, CVODE per cluster\"\n",
-        to_string(r.measure), r.reference_steps, r.reference_wall_s, r.reference_events);
+    fmt::format_to(out, "reference,,,ok,{},,,,,,,,,,,,,,,,,,{},,{},{},0,\"{}\"\n",
+                   to_string(r.measure), r.reference_steps, r.reference_wall_s, r.reference_events,
+                   r.measure == ManyMeasure::tangential ? "event-driven frictional impact, CVODE"
+                                                        : "event-driven, CVODE per cluster");
     return s;
 }
 
 nlohmann::json point_json(const ManyTradeoffResult& r, std::size_t i) {
     const ManyTradeoffPoint& p = r.points[i];
-    return {{"method", p.method},
-            {"dt", p.dt},
-            {"steps_per_collision", p.steps_per_collision},
-            {"error", json_number(p.error)},
-            {"wall_s", json_number(p.wall_s)},
-            {"force_evals", p.force_evals}};
+    nlohmann::json j = {{"method", p.method},
+                        {"dt", p.dt},
+                        {"steps_per_collision", p.steps_per_collision},
+                        {"error", json_number(p.error)},
+                        {"wall_s", json_number(p.wall_s)},
+                        {"force_evals", p.force_evals}};
+    if (r.measure == ManyMeasure::tangential && p.outcome.ok())
+        j["tangential"] = {{"velocity", p.tangential.velocity},
+                           {"spin", p.tangential.spin},
+                           {"normal_velocity", p.tangential.normal}};
+    return j;
 }
 
 } // namespace
@@ -84,11 +96,17 @@ void write_outputs(const ManyTradeoffOptions& opt, ManyTradeoffResult& r) {
     j["cost_measure"] =
         "wall time, s (the reference's and the engine's evaluations differ in kind)";
     j["collision_time"] = r.collision_time;
-    j["collision_time_source"] = "the reference's median episode duration";
+    j["collision_time_source"] = r.measure == ManyMeasure::tangential
+                                     ? "the frictional reference's contact duration"
+                                     : "the reference's median episode duration";
     j["sample_interval"] = r.sample_interval;
     j["reference"] = {{"wall_s", r.reference_wall_s}, {"events", r.reference_events},
                       {"steps", r.reference_steps},   {"episodes", r.reference_episodes},
                       {"cached", r.reference_cached}, {"folder", "reference"}};
+    if (r.measure == ManyMeasure::tangential) { // solved in memory: reference/oblique
+        j["reference"]["folder"] = nullptr;
+        j["reference"]["solver"] = "reference/oblique (one frictional impact)";
+    }
     auto& pts = j["points"] = nlohmann::json::array();
     for (std::size_t i = 0; i < r.points.size(); ++i) {
         nlohmann::json pj = point_json(r, i);

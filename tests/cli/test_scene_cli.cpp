@@ -279,8 +279,8 @@ double number_after(const std::string& text, const std::string& section, const s
     return std::stod(text.substr(at + label.size(), 32));
 }
 
-const char* bundled[] = {"zhang_whiten_1", "zhang_whiten_2", "danby_elastic",
-                         "danby_damped",   "settled_bed",    "granular_gas"};
+const char* bundled[] = {"zhang_whiten_1", "zhang_whiten_2", "danby_elastic",   "danby_damped",
+                         "settled_bed",    "granular_gas",   "oblique_friction"};
 
 } // namespace
 

@@ -1,15 +1,18 @@
 // A quick trade-off run on a small scene writes every documented file and
 // key (docs/tradeoff.md); bad flags exit 2.
+#include "common/closed_forms.hpp"
 #include "support.hpp"
 
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace fs = std::filesystem;
@@ -239,4 +242,70 @@ TEST_CASE("tradeoff --past-reference: the table method reaches 1e-3 on Zhang-Whi
     }
     CHECK(bracketed == 4);
     fs::remove_all(dir);
+}
+
+// --measure tangential: one oblique frictional impact (data/scenes/
+// oblique_friction.toml, Chung & Ooi's test-4 sphere at 20 degrees) scored
+// against the frictional reference by the rebound's tangential velocity
+// and spin (docs/tradeoff.md, "The tangential measure").
+TEST_CASE("tradeoff --measure tangential: a frictional impact's ladder against the frictional "
+          "reference",
+          "[tradeoff][friction]") {
+    const fs::path dir = fresh_dir("tradeoff-tangential");
+    const std::string scene = source_path("data/scenes/oblique_friction.toml");
+    auto r = run_demlab("tradeoff " + scene + " -o " + dir.string() +
+                        " --measure tangential --methods verlet,abm4 --max-rungs 7");
+    INFO(r.output);
+    REQUIRE(r.status == 0);
+    CHECK(r.output.find("tangential error") != std::string::npos);
+
+    // the collision time is the reference's contact: the sphere's normal
+    // motion is Hertz's (a wall's tangential force does not change it)
+    const auto j = nlohmann::json::parse(slurp(dir / "tradeoff.json"));
+    CHECK(j["measure"] == "tangential");
+    CHECK(j["reference"]["folder"].is_null());
+    const double R = 0.0025, m = 4000 * 4.0 / 3.0 * M_PI * R * R * R;
+    const double vn = 3.664801221065043, k = 26748319431.24626;
+    CHECK(j["collision_time"].get<double>() ==
+          Approx(demlab::closed_form::power_collision_time(m, k, 1.5, vn)).epsilon(1e-4));
+
+    const Csv t = read_csv(dir / "tradeoff.csv");
+    std::vector<std::pair<double, double>> verlet; // (steps per collision, error)
+    int abm4 = 0;
+    for (const auto& row : t.rows) {
+        if (row.at(0) == "reference") continue;
+        CHECK(row.at(t.col("measure")) == "tangential");
+        if (row.at(t.col("status")) != "ok") continue;
+        // the error is the larger of the tangential velocity's and the spin's
+        const double e = std::stod(row.at(t.col("error")));
+        const double vt = std::stod(row.at(t.col("tangential_velocity")));
+        const double spin = std::stod(row.at(t.col("spin")));
+        CHECK(e == std::max(vt, spin));
+        CHECK(std::stod(row.at(t.col("normal_velocity"))) >= 0);
+        if (row.at(0) == "verlet")
+            verlet.emplace_back(std::stod(row.at(t.col("steps_per_collision"))), e);
+        abm4 += row.at(0) == "abm4";
+    }
+    CHECK(abm4 >= 3);
+    REQUIRE(verlet.size() == 7); // 2 ... 128 steps per collision
+    // verlet converges: from 16 to 128 steps per collision by more than a
+    // first-order fall (8; measured 43), to below 1e-4 of the impact speed
+    CHECK(verlet[3].first == Approx(16).epsilon(0.01));
+    CHECK(verlet[3].second / verlet[6].second > 16);
+    CHECK(verlet[6].second < 1e-4);
+    fs::remove_all(dir);
+
+    // a frictionless scene, and a frictional one that is not one impact:
+    // exit 2 naming --measure, before any folder is made
+    for (const auto& [bad, why] :
+         {std::pair{source_path("data/scenes/danby_elastic.toml"), "no contact has friction"},
+          {source_path("tests/data/many/box27.toml"), "no contact has friction"},
+          {source_path("data/scenes/pile.toml"), "contact rules, not one"}}) {
+        auto b = run_demlab("tradeoff " + bad + " -o " + dir.string() + " --measure tangential");
+        INFO(b.output);
+        CHECK(b.status == 2);
+        CHECK(b.output.find("--measure tangential") != std::string::npos);
+        CHECK(b.output.find(why) != std::string::npos);
+        CHECK_FALSE(fs::exists(dir));
+    }
 }
