@@ -57,7 +57,7 @@ ManyTablePlan many_table_plan(const Scene& scene, const std::string& method);
 std::vector<std::string> check_many_tables(const ManyTablePlan& plan, const table::TableSet& ts,
                                            bool curve, double dt);
 
-/// The table methods' many-body kernel (granular_table.cpp), one per law
+/// The table methods' many-body kernel (granular_table_loop.hpp), one per law
 /// type, end rule and periodicity; the tables in run.opt.tables.
 template <class W, bool ForceEnd, bool Periodic>
 ManyResult many_table(ManyRun<W, ForceEnd, Periodic>& run, TableMethod m);

@@ -1,6 +1,7 @@
 // The many-body run of one law type (granular.cpp's run_many dispatches to
 // run_law<W>): the splitting schemes' time loop, the generic families and the
-// table methods, for the scene's end rule and periodicity. Included only by
+// table methods' kernel (granular_table_loop.hpp), for the scene's end rule
+// and periodicity. Included only by
 // the per-law translation units that dem/CMakeLists.txt generates (one
 // explicit instantiation each), so that the six laws' force loops compile in
 // parallel rather than in one file.
@@ -12,7 +13,7 @@
 #include "dem/granular_generic.hpp"
 #include "dem/granular_kernels.hpp"
 #include "dem/granular_run.hpp"
-#include "dem/granular_table.hpp"
+#include "dem/granular_table_loop.hpp"
 #include "dem/omp.hpp"
 #include "dem/schemes.hpp"
 

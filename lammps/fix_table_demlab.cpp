@@ -104,7 +104,7 @@ void FixTableDemlab::initial_integrate(int /*vflag*/) {
     const int* mask = atom->mask;
     if (state_) promote(); // the last force computation's contacts, before atoms move
     const double h = dtv_, half = 0.5 * h * h, ftm2v = force->ftm2v;
-    // demlab: X += V h + dX_c + g h^2/2, V += dV_c + g h (dem/granular_table.cpp,
+    // demlab: X += V h + dX_c + g h^2/2, V += dV_c + g h (dem/granular_table_loop.hpp,
     // update), with a = f/m in place of g
     for (int i = 0; i < atom->nlocal; ++i) {
         if (!(mask[i] & groupbit)) continue;

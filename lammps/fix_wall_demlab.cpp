@@ -126,7 +126,7 @@ void FixWallDemlab::post_force(int /*vflag*/) {
         law_);
 }
 
-// The table wall: the many-body kernel's body-wall pass (dem/granular_table.cpp,
+// The table wall: the many-body kernel's body-wall pass (dem/granular_table_loop.hpp,
 // TableLoop::pass) on the group's atoms, an infinite plane.
 void FixWallDemlab::init_table() {
     const int f = modify->find_fix_by_style("^table/demlab$");

@@ -1,7 +1,7 @@
 // pair_style demlab's table contacts (pair_demlab.hpp): `pair_coeff I J
 // [LAW ...] table FILE`, and the pass over the neighbour list that gives
 // each touching (or touching within the step) pair's table increment to
-// fix table/demlab: the many-body table kernel's pass (dem/granular_table.cpp,
+// fix table/demlab: the many-body table kernel's pass (dem/granular_table_loop.hpp,
 // TableLoop::pass, the paper's method without -strang), operation for
 // operation, on LAMMPS's half list.
 #include "common/errors.hpp"

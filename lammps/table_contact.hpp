@@ -2,7 +2,7 @@
 // LAMMPS: a motion table read from a file `demlab table build` (or `demlab
 // run --method table`'s cache) wrote, checked against the law pair_coeff or
 // fix wall/demlab names, and the step of one contact, as the many-body
-// table kernel takes it (dem/granular_table.cpp, TableLoop::increment).
+// table kernel takes it (dem/granular_table_loop.hpp, TableLoop::increment).
 //
 // The motion table needs no state per contact: its increment over a step is
 // a function of the contact's overlap and rate at the step's start alone

@@ -1,4 +1,4 @@
-// The table methods' many-body kernel (granular_table.hpp): Zhang & Whiten's
+// The table methods' many-body kernel (many_table, granular_table.hpp): Zhang & Whiten's
 // velocity summation over the contact set. Per step, from the state at its
 // start:
 //   1. every candidate pair's overlap x, unit normal n and rate v; its
@@ -15,6 +15,9 @@
 // 6) and apply a body pair's increment along its normal at the step's
 // midpoint of free flight (docs/table-method.md, "Many bodies"). One pass over the pairs per step,
 // one thread. The classic schemes' loops are untouched: this file is their only user of the tables.
+// Included by granular_typed.hpp alone: each law's translation unit
+// instantiates the kernels of its law.
+#pragma once
 #include "dem/granular_table.hpp"
 
 #include "common/errors.hpp"
@@ -31,7 +34,7 @@
 
 namespace demlab::dem {
 
-namespace {
+namespace granular_table_detail {
 
 // A pair's table and how its states scale onto it.
 template <class Lookup>
@@ -294,7 +297,7 @@ ManyResult table_loop(ManyRun<W, ForceEnd, Periodic>& run, const ManyTablePlan& 
     return r;
 }
 
-} // namespace
+} // namespace granular_table_detail
 
 template <class W, bool ForceEnd, bool Periodic>
 ManyResult many_table(ManyRun<W, ForceEnd, Periodic>& run, TableMethod m) {
@@ -319,8 +322,10 @@ ManyResult many_table(ManyRun<W, ForceEnd, Periodic>& run, TableMethod m) {
                                                         table::normalise(G.law, G.m_ref).k_over_m));
             ptrs.push_back(own.back().get());
         }
-        return m.strang ? table_loop<W, ForceEnd, Periodic, true>(run, plan, ptrs)
-                        : table_loop<W, ForceEnd, Periodic, false>(run, plan, ptrs);
+        return m.strang
+                   ? granular_table_detail::table_loop<W, ForceEnd, Periodic, true>(run, plan, ptrs)
+                   : granular_table_detail::table_loop<W, ForceEnd, Periodic, false>(run, plan,
+                                                                                     ptrs);
     }
     std::vector<std::unique_ptr<MotionLookup>> own;
     std::vector<const MotionLookup*> ptrs;
@@ -328,13 +333,9 @@ ManyResult many_table(ManyRun<W, ForceEnd, Periodic>& run, TableMethod m) {
         own.push_back(std::make_unique<MotionLookup>(ts.motion[g], run.dt));
         ptrs.push_back(own.back().get());
     }
-    return m.strang ? table_loop<W, ForceEnd, Periodic, true>(run, plan, ptrs)
-                    : table_loop<W, ForceEnd, Periodic, false>(run, plan, ptrs);
+    return m.strang
+               ? granular_table_detail::table_loop<W, ForceEnd, Periodic, true>(run, plan, ptrs)
+               : granular_table_detail::table_loop<W, ForceEnd, Periodic, false>(run, plan, ptrs);
 }
-
-#define DEMLAB_INSTANTIATE(W, F, P)                                                                \
-    template ManyResult many_table<W, F, P>(ManyRun<W, F, P>&, TableMethod);
-DEMLAB_FOR_EACH_MANY(DEMLAB_INSTANTIATE)
-#undef DEMLAB_INSTANTIATE
 
 } // namespace demlab::dem
