@@ -149,4 +149,25 @@ CurveState curve_state(const Curve& c, double t) {
     return curve_state(c, curve_segment(c, t), t);
 }
 
+CurveSamples derive_samples(const Curve& c) {
+    CurveSamples s;
+    s.phase.reserve(c.t.size());
+    s.acc.reserve(c.t.size());
+    for (std::size_t i = 0; i < c.t.size(); ++i) {
+        s.phase.push_back(c.form.phase(c.x[i], c.v[i]));
+        s.acc.push_back(-c.form.force(c.x[i], c.v[i]));
+    }
+    return s;
+}
+
+const CurveSamples& SampleCache::derive(const Curve& c) const {
+    Slot& s = *slot_;
+    const std::lock_guard<std::mutex> lock(s.m);
+    if (!s.ready.load(std::memory_order_relaxed)) {
+        s.samples = derive_samples(c);
+        s.ready.store(true, std::memory_order_release);
+    }
+    return s.samples;
+}
+
 } // namespace demlab::table

@@ -13,8 +13,10 @@
 #pragma once
 #include "common/laws.hpp"
 
+#include <atomic>
 #include <cmath>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -98,6 +100,47 @@ Normalisation normalise(const Law& law, double m_eff);
 /// impact speed falls, so no finite family covers slow impacts).
 Normalisation normalise_family(const Law& law, double m_eff);
 
+struct Curve;
+/// Per sample of a curve, what its lookups read besides t, x, v
+/// (dem/table_curve.hpp): the phase angle NormalForm::phase, increasing, and
+/// the acceleration -NormalForm::force. Derived from the samples, never
+/// stored in the file.
+struct CurveSamples {
+    std::vector<double> phase, acc;
+};
+CurveSamples derive_samples(const Curve& c);
+
+/// A curve's CurveSamples, derived on the first use and kept with the curve
+/// for every later lookup, of this run and of every run that shares the
+/// loaded curve (a family's members that no contact reads are never
+/// derived). Thread-safe. A copy of the curve starts without them (it may be
+/// changed); the curve must not be changed after its first use.
+class SampleCache {
+public:
+    SampleCache() : slot_(std::make_unique<Slot>()) {}
+    SampleCache(const SampleCache&) : SampleCache() {}
+    SampleCache& operator=(const SampleCache&) {
+        slot_ = std::make_unique<Slot>();
+        return *this;
+    }
+    SampleCache(SampleCache&&) noexcept = default;
+    SampleCache& operator=(SampleCache&&) noexcept = default;
+    ~SampleCache() = default;
+    const CurveSamples& get(const Curve& c) const {
+        if (slot_->ready.load(std::memory_order_acquire)) return slot_->samples;
+        return derive(c);
+    }
+
+private:
+    struct Slot {
+        std::atomic<bool> ready{false};
+        std::mutex m;
+        CurveSamples samples;
+    };
+    const CurveSamples& derive(const Curve& c) const;
+    std::unique_ptr<Slot> slot_;
+};
+
 /// The normalised single-contact solution, sampled at t[i] from onset
 /// (t = 0, x = 0, v = 1) to the end of the contact (x = 0, or zero force for
 /// end rule "force"). Between samples the state is the cubic Hermite
@@ -110,8 +153,10 @@ struct Curve {
     double rtol = 0;               // CVODE relative tolerance of the integration
     double interp_error = 0;       // measured max |interpolant - integration| (x and v)
     double build_seconds = 0;
+    SampleCache cache; // the derived CurveSamples (see SampleCache)
     double restitution() const { return ended ? -v.back() : std::nan(""); }
     double t_end() const { return t.back(); }
+    const CurveSamples& samples() const { return cache.get(*this); }
 };
 
 /// The curve's state at time t (normalised): the cubic Hermite interpolant

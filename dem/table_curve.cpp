@@ -6,33 +6,27 @@
 namespace demlab::dem {
 
 CurveLookup::CurveLookup(std::shared_ptr<const table::Curve> curve, double k_over_m)
-    : c_(std::move(curve)), km_(k_over_m), alpha_(c_->form.alpha) {
-    phase_.reserve(c_->t.size());
-    acc_.reserve(c_->t.size());
-    for (std::size_t i = 0; i < c_->t.size(); ++i) {
-        phase_.push_back(c_->form.phase(c_->x[i], c_->v[i]));
-        acc_.push_back(-c_->form.force(c_->x[i], c_->v[i]));
-    }
+    : c_(std::move(curve)), km_(k_over_m), alpha_(c_->form.alpha) {}
+
+table::CurveState CurveLookup::state(const table::CurveSamples& d, std::size_t i, double t) const {
+    return table::curve_state(*c_, i, t, [&d](std::size_t k) { return d.acc[k]; });
 }
 
-table::CurveState CurveLookup::state(std::size_t i, double t) const {
-    return table::curve_state(*c_, i, t, [this](std::size_t k) { return acc_[k]; });
-}
-
-double CurveLookup::time_at_phase(double ph) const {
+double CurveLookup::time_at_phase(const table::CurveSamples& d, double ph) const {
     const table::Curve& c = *c_;
+    const std::vector<double>& phase = d.phase;
     if (ph <= 0) return 0;
-    if (ph >= phase_.back()) return c.t.back();
-    const auto it = std::upper_bound(phase_.begin(), phase_.end(), ph);
-    const std::size_t i = static_cast<std::size_t>(it - phase_.begin()) - 1;
+    if (ph >= phase.back()) return c.t.back();
+    const auto it = std::upper_bound(phase.begin(), phase.end(), ph);
+    const std::size_t i = static_cast<std::size_t>(it - phase.begin()) - 1;
     double lo = c.t[i], hi = c.t[i + 1];
-    const double p0 = phase_[i], p1 = phase_[i + 1];
+    const double p0 = phase[i], p1 = phase[i + 1];
     double t = lo + (hi - lo) * (ph - p0) / (p1 - p0);
     const table::NormalForm& f = c.form;
     const double q = 0.5 * (alpha_ + 1);
     // Newton on phase(t) - ph, kept inside the bracket [lo, hi].
     for (int k = 0; k < 12; ++k) {
-        const table::CurveState s = state(i, t);
+        const table::CurveState s = state(d, i, t);
         const double xp = std::max(s.x, 0.0);
         const double X = std::pow(xp, q);
         const double g = std::atan2(X, s.v) - ph;
@@ -53,23 +47,24 @@ double CurveLookup::time_at_phase(double ph) const {
 
 TableStep CurveLookup::step(double x, double v, double h) const {
     const table::Curve& c = *c_;
+    const table::CurveSamples& d = c.samples();
     if (x <= 0) {
         if (v <= 0 || x + v * h <= 0) return {{}, TableStep::free_motion};
         // Free flight to onset, then the curve from t* = 0 with v0 = v.
         const double s = h + x / v; // time in contact
         const double L = std::pow(v * v / km_, 1 / (alpha_ + 1));
-        const table::CurveState e = state(s * v / L);
+        const table::CurveState e = state(d, s * v / L);
         return {{v * (e.v - 1), L * e.x - v * s}, TableStep::ok};
     }
     const double ph = std::atan2(std::sqrt(km_ * std::pow(x, alpha_ + 1)), v);
-    if (ph > phase_.back()) {
+    if (ph > d.phase.back()) {
         // Past the end: for end rule "force" the contact is over (the force
         // would pull); otherwise the curve never reached this phase.
         if (c.ended) return {{}, TableStep::free_motion};
         return {{}, TableStep::off_curve};
     }
-    const double tn = time_at_phase(ph);
-    const table::CurveState sn = state(tn);
+    const double tn = time_at_phase(d, ph);
+    const table::CurveState sn = state(d, tn);
     double v0;
     if (std::abs(std::cos(ph)) >= M_SQRT1_2 && sn.v != 0)
         v0 = v / sn.v;
@@ -77,7 +72,7 @@ TableStep CurveLookup::step(double x, double v, double h) const {
         v0 = std::sqrt(km_ * std::pow(x / sn.x, alpha_ + 1));
     const double L = std::pow(v0 * v0 / km_, 1 / (alpha_ + 1));
     const double dts = h * v0 / L;
-    const table::CurveState s1 = state(tn + dts);
+    const table::CurveState s1 = state(d, tn + dts);
     return {{v0 * (s1.v - sn.v), L * (s1.x - sn.x - sn.v * dts)}, TableStep::ok};
 }
 

@@ -40,21 +40,26 @@ public:
     /// contact the curve could not follow); the caller reports it.
     TableStep step(double x, double v, double h) const;
     /// t* on the curve where the phase equals `phase` (0 .. phase at the end).
-    double time_at_phase(double phase) const;
+    double time_at_phase(double phase) const { return time_at_phase(c_->samples(), phase); }
     const table::Curve& curve() const { return *c_; }
     double k_over_m() const { return km_; }
 
 private:
-    /// table::curve_state with the samples' accelerations computed once
-    /// (the same values, without the law's powers at every call).
-    table::CurveState state(std::size_t i, double t) const;
-    table::CurveState state(double t) const { return state(table::curve_segment(*c_, t), t); }
+    // The samples' phases and accelerations come from the curve's
+    // SampleCache (table_file.hpp): derived once per loaded curve, on its
+    // first use, not per lookup or per run (a family's 17 members cost a
+    // run 7.5 million instructions when every lookup derived its own).
+    double time_at_phase(const table::CurveSamples& d, double phase) const;
+    /// table::curve_state with the samples' accelerations from `d` (the same
+    /// values, without the law's powers at every call).
+    table::CurveState state(const table::CurveSamples& d, std::size_t i, double t) const;
+    table::CurveState state(const table::CurveSamples& d, double t) const {
+        return state(d, table::curve_segment(*c_, t), t);
+    }
 
     std::shared_ptr<const table::Curve> c_;
     double km_;
     double alpha_;
-    std::vector<double> phase_; // phase of every sample, increasing
-    std::vector<double> acc_;   // -force at every sample
 };
 
 } // namespace demlab::dem
