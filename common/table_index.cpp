@@ -109,6 +109,8 @@ MotionIndex::MotionIndex(const MotionTable& t)
     if (g.v_power != 1)
         throw InputError("motion table: the contact grid's rate axis must be uniform in v "
                          "(v_power 1)");
+    if (!contact_.plain_v()) // contact_cell relies on it
+        throw InputError("motion table: the contact grid's rate axis must be uniform in v");
     if (t.x_sep.size() != static_cast<std::size_t>(g.v.n))
         throw InputError("motion table: one separation edge per rate node expected");
     // table_covers: with first = x_of(max(0, u at node (bx - margin))) for

@@ -23,6 +23,10 @@
 #include <cstring>
 #include <vector>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace demlab::table {
 
 /// The cell of a state in a grid: node indices (ix, iv) of its lower corner
@@ -52,6 +56,17 @@ public:
         const int ix = clamp_cell(u, axes_.x.n), iv = clamp_cell(w, axes_.v.n);
         return {ix, iv, u - ix, w - iv};
     }
+    /// cell(x, v) for a grid whose rate axis is plain v (the contact grid,
+    /// which MotionIndex checks) and a state with x >= 0 and v >= the axis'
+    /// lower end (MotionIndex::inside): the same value, without the test of
+    /// the rate axis' kind and of a negative node on the hot path (u and w
+    /// are then > -1, which truncates to 0 as the clamp would).
+    GridCell cell_plain_v(double x, double v) const {
+        const double u = node(x_, x, true), w = v * v_.k + v_.c;
+        const int ix = clamp_top(u, axes_.x.n), iv = clamp_top(w, axes_.v.n);
+        return {ix, iv, u - ix, w - iv};
+    }
+    bool plain_v() const { return v_.p == 1; }
     /// The cell's polynomial at (s, r): interpolate's value up to
     /// rounding (Horner in s per power of r, then in r; (dv, dx) as a pair).
     Increment interpolate(const GridCell& c) const {
@@ -88,15 +103,30 @@ private:
         case 1:
             return y * n.k + n.c;
         case 2:
-            return std::sqrt(y * n.k);
+            return root(y * n.k);
         case 4:
-            return std::sqrt(std::sqrt(y * n.k));
+            return root(root(y * n.k));
         default:
             return x_axis ? (axes_.u_of(y) - axes_.x.lo) / axes_.x.step
                           : (axes_.w_of(y) - axes_.v.lo) / axes_.v.step;
         }
     }
 
+    /// std::sqrt's value without its errno branch (the build keeps
+    /// -fmath-errno, so std::sqrt tests its argument and may call libm):
+    /// sqrtsd, correctly rounded like std::sqrt.
+    static double root(double y) {
+#if defined(__SSE2__)
+        return _mm_cvtsd_f64(_mm_sqrt_sd(_mm_setzero_pd(), _mm_set_sd(y)));
+#else
+        return std::sqrt(y);
+#endif
+    }
+    /// clamp_cell for u > -1 (truncation gives >= 0).
+    static int clamp_top(double u, int n) {
+        const int i = static_cast<int>(u);
+        return i > n - 2 ? n - 2 : i;
+    }
     /// table::stencil's cell: truncation, clamped to [0, n - 2].
     static int clamp_cell(double u, int n) {
         const int i = static_cast<int>(u);
@@ -125,6 +155,9 @@ public:
     /// table_covers decides), from its cell: ix at least the first
     /// covered cell of its rate row of cells.
     bool covered(const GridCell& c) const { return c.ix >= first_[c.iv]; }
+    /// The contact grid's cell of a state inside it with x > 0 (contact().cell,
+    /// its rate axis plain v).
+    GridCell contact_cell(double x, double v) const { return contact_.cell_plain_v(x, v); }
     bool inside(double x, double v) const { return x <= x_max_ && v >= v_lo_ && v <= v_hi_; }
     const GridIndex& contact() const { return contact_; }
     const GridIndex& onset() const { return onset_; }

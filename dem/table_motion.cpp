@@ -100,7 +100,7 @@ TableStep MotionLookup::speed_table_step(double x, double v, double& v_imp) cons
         return {index_->onset().interpolate(1 + x / (v * h), v), TableStep::ok};
     }
     if (index_->inside(x, v)) {
-        const table::GridCell c = index_->contact().cell(x, v);
+        const table::GridCell c = index_->contact_cell(x, v);
         if (index_->covered(c)) return {index_->contact().interpolate(c), TableStep::ok};
     }
     return from_family(x, v, v_imp);

@@ -39,7 +39,7 @@ public:
             return {index_->onset().interpolate(1 + x / (v * h), v), TableStep::ok};
         }
         if (index_->inside(x, v)) {
-            const table::GridCell c = index_->contact().cell(x, v);
+            const table::GridCell c = index_->contact_cell(x, v);
             if (index_->covered(c)) return {index_->contact().interpolate(c), TableStep::ok};
         }
         return from_curve(x, v);

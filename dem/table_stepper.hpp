@@ -38,14 +38,16 @@ class TableStepper {
 public:
     /// lookups[c]: the lookup of scene contact c.
     TableStepper(const Sys& sys, std::vector<const Lookup*> lookups, double dt)
-        : lookups_(std::move(lookups)), dt_(dt), dV_(static_cast<std::size_t>(sys.n)),
-          dX_(static_cast<std::size_t>(sys.n)) {
+        : lookups_(std::move(lookups)), dt_(dt), dV_(static_cast<std::size_t>(sys.n), Vec3::Zero()),
+          dX_(static_cast<std::size_t>(sys.n), Vec3::Zero()) {
         if constexpr (Speed) impact_.assign(lookups_.size(), 0.0);
     }
 
     void reset(const Sys&, const State&) {} // no history
     DEMLAB_HOT void step(const Sys& sys, State& s, double dt) {
-        for (int i = 0; i < sys.n; ++i)
+        // The free bodies' sums are cleared by the update that reads them
+        // (below); the fixed bodies' here (they receive increments, never read).
+        for (int i = sys.nfree; i < sys.n; ++i)
             dV_[i].setZero(), dX_[i].setZero();
         ++sys.rhs_evals; // one evaluation of every contact per step
         const Vec3 g = sys.gravity;
@@ -68,8 +70,11 @@ public:
                         return lookup_step(*lookups_[slot], k.overlap, k.rate, dt);
                 }();
                 if (r.status == TableStep::ok) {
-                    p.g.apply(dV_.data(), -p.m * r.inc.dv, k.n);
-                    p.g.apply(dX_.data(), -p.m * r.inc.dx, k.n);
+                    // -m read once: the first store could alias p.m for the
+                    // compiler, which then loads and negates it twice
+                    const double mn = -p.m;
+                    p.g.apply(dV_.data(), mn * r.inc.dv, k.n);
+                    p.g.apply(dX_.data(), mn * r.inc.dx, k.n);
                 } else if (r.status == TableStep::off_curve) {
                     off_curve(sys, p.g, t, k);
                 } else if constexpr (Speed) {
@@ -85,6 +90,7 @@ public:
                 s.x[i] += s.v[i] * dt + dX_[i] + (0.5 * dt * dt) * g;
                 s.v[i] += dV_[i] + dt * g;
             }
+            dV_[i].setZero(), dX_[i].setZero();
         }
     }
 

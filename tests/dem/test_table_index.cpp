@@ -73,6 +73,9 @@ bool check_contact_state(const table::MotionTable& t, const table::MotionIndex& 
     bool now = ix.inside(x, v);
     if (now) {
         const table::GridCell c = ix.contact().cell(x, v);
+        // the stepper's contact_cell (rate axis known plain) is the same cell, bit for bit
+        const table::GridCell d = ix.contact_cell(x, v);
+        CHECK((d.ix == c.ix && d.iv == c.iv && d.s == c.s && d.r == c.r));
         const table::Grid& g = t.contact;
         const bool same =
             check_cell(c, g, (g.u_of(x) - g.x.lo) / g.x.step, (v - g.v.lo) / g.v.step);
