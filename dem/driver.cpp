@@ -56,12 +56,18 @@ void put_interpolated(Trajectory& tr, const std::vector<int>& scene_index, doubl
                  h11 = s3 - s2;
     const double d00 = 6 * s2 - 6 * s, d10 = 3 * s2 - 4 * s + 1, d01 = -6 * s2 + 6 * s,
                  d11 = 3 * s2 - 2 * s;
-    std::vector<Vec3> x(s0.x.size()), v(s0.v.size());
-    for (std::size_t i = 0; i < x.size(); ++i) {
-        x[i] = h00 * s0.x[i] + h10 * dt * s0.v[i] + h01 * s1.x[i] + h11 * dt * s1.v[i];
-        v[i] = (d00 * s0.x[i] + d01 * s1.x[i]) / dt + d10 * s0.v[i] + d11 * s1.v[i];
+    // Straight into the trajectory, as put_sample stores a sample: no
+    // temporaries (two allocations per sample were half of a short run's
+    // cost, e.g. a 159-step run of Zhang & Whiten's example 1).
+    const std::size_t n = s0.x.size(), base = tr.x.size();
+    tr.t.push_back(t);
+    tr.x.resize(base + n);
+    tr.v.resize(base + n);
+    for (std::size_t i = 0; i < n; ++i) {
+        const auto j = base + static_cast<std::size_t>(scene_index[i]);
+        tr.x[j] = h00 * s0.x[i] + h10 * dt * s0.v[i] + h01 * s1.x[i] + h11 * dt * s1.v[i];
+        tr.v[j] = (d00 * s0.x[i] + d01 * s1.x[i]) / dt + d10 * s0.v[i] + d11 * s1.v[i];
     }
-    put_sample(tr, scene_index, t, x, v);
 }
 
 void throw_blow_up(const RunSetup& rs, long step, double t, const std::vector<std::string>& ids,
