@@ -114,7 +114,8 @@ CurveSamples derive_samples(const Curve& c);
 /// for every later lookup, of this run and of every run that shares the
 /// loaded curve (a family's members that no contact reads are never
 /// derived). Thread-safe. A copy of the curve starts without them (it may be
-/// changed); the curve must not be changed after its first use.
+/// changed); the curve must not be changed after its first use, nor used
+/// after it was moved from.
 class SampleCache {
 public:
     SampleCache() : slot_(std::make_unique<Slot>()) {}
