@@ -73,6 +73,10 @@ void check_supported(const Scene& s) {
     if (s.dimension != 3)
         throw InputError(fmt::format("{}: a {}-D scene; the export writes 3-D scenes only",
                                      prefix(s), s.dimension));
+    if (const std::string why = per_pair_refusal(s, "export lammps (one pair_coeff per pair of "
+                                                    "atom types)");
+        !why.empty())
+        throw InputError(why);
     if (s.frictional())
         throw InputError(fmt::format("{}: the scene has friction (mu > 0); pair_style demlab is "
                                      "frictionless",

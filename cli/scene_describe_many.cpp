@@ -73,6 +73,17 @@ void describe_rule(const Scene& s, const ContactRule& r, double m_typ, double v)
                info.name, info.formula, params,
                end_rule(r.law) == EndRule::overlap ? "overlap" : "force");
     describe_friction(s, r.friction, r.model);
+    if (r.per_pair_radius)
+        fmt::print("    several radii: k and kt above are for R* = {:.10g} m; each pair takes "
+                   "k = 4/3 E* sqrt(R*) and kt = 8 G* sqrt(R*) at its own R* (verlet, se)\n",
+                   r.model->r_eff);
+    if (!r.pairings.empty()) {
+        fmt::print("    several materials: one law per material pair (verlet, se), above the "
+                   "first; all {}:\n",
+                   r.pairings.size());
+        for (const HertzMindlin& p : r.pairings)
+            describe_friction(s, p.tangential(), p);
+    }
     if (r.target_restitution)
         fmt::print("    restitution target {:g} (one calibration serves every pair)\n",
                    *r.target_restitution);

@@ -12,6 +12,7 @@
 #include <limits>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace demlab {
@@ -87,9 +88,24 @@ struct ContactRule {
     std::optional<double> target_restitution{};
     std::optional<double> calibration_speed{};
     /// Derived from materials (`model = "hertz-mindlin"`): every pair the
-    /// rule covers has the one material pair and the one R* stored here, so
-    /// law and friction hold for each of them (scene_material.cpp).
+    /// rule covers has the one material pair stored here, and (unless
+    /// per_pair_radius) the one R* stored here, so law and friction hold for
+    /// each of them (scene_material.cpp).
     std::optional<HertzMindlin> model{};
+    /// With `model`: the rule covers bodies of several radii, so its pairs
+    /// differ in R*. law, friction and model->r_eff are then those of one
+    /// pair (the first two bodies found); each pair's stiffnesses are the
+    /// model's at its own R*, k = 4/3 E* sqrt(R*) and kt = 8 G* sqrt(R*),
+    /// which the many-body engine's splitting schemes compute per pair
+    /// (docs/friction.md, "Polydisperse materials"); every other solver
+    /// refuses such a rule (per_pair_refusal).
+    bool per_pair_radius = false;
+    /// With `model`, when a side of the rule holds bodies of several
+    /// materials: every material pair the rule covers (each with R* =
+    /// model->r_eff), from which the many-body engine runs one law and
+    /// friction per material pair (dem/granular_setup.cpp, rule_tables);
+    /// empty when the rule covers one material pair (then `model` is it).
+    std::vector<HertzMindlin> pairings{};
     std::string where; // how messages name it: "FILE:LINE: [[contact]] rule \"...\""
     /// True when the rule covers bodies of groups ga and gb (either way round).
     bool covers(int ga, int gb) const {
@@ -122,9 +138,20 @@ struct Scene {
     bool frictional() const {
         for (const Contact& c : contacts)
             if (c.friction.active()) return true;
-        for (const ContactRule& r : rules)
+        for (const ContactRule& r : rules) {
             if (r.friction.active()) return true;
+            for (const HertzMindlin& p : r.pairings)
+                if (p.pairing.friction > 0) return true;
+        }
         return false;
+    }
+
+    /// The first rule whose parameters vary per pair (per_pair_radius, or
+    /// several material pairs), or null.
+    const ContactRule* per_pair_rule() const {
+        for (const ContactRule& r : rules)
+            if (r.per_pair_radius || !r.pairings.empty()) return &r;
+        return nullptr;
     }
 
     const std::string& id_b(const Contact& c) const { return id_b(c.key()); }
@@ -138,6 +165,12 @@ struct Scene {
     /// "A-B", how messages and golden figures name a pair.
     std::string pair_name(const PairKey& k) const { return id_a(k) + "-" + id_b(k); }
 };
+
+/// Empty, or why `what` (a solver or method, as the message names it)
+/// cannot run the scene: it has a rule whose parameters vary per pair
+/// (ContactRule::per_pair_radius, ContactRule::pairings), which only the
+/// many-body engine's splitting schemes serve.
+std::string per_pair_refusal(const Scene& scene, std::string_view what);
 
 /// Reads and validates a scene file; throws InputError naming file, line,
 /// key and what was expected. `max_memory_bytes` bounds the estimated

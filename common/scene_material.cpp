@@ -233,46 +233,28 @@ void derive_contact_model(const Draft& draft, const ContactDecl& c, Contact& out
 void derive_rule_model(const Draft& draft, const ContactDecl& c, ContactRule& out) {
     const Scene& s = draft.scene;
     const bool wall = out.kind == ContactRule::Kind::bodies_with_wall;
-    // The first body of each side and the first that differs from it in
-    // material or radius: one stiffness per rule needs one of each per side.
+    // The first body of each side and the materials of each side. Law and
+    // friction are the first pair's; bodies of several radii make the rule
+    // per_pair_radius (the engine scales each pair to its R*), several
+    // materials give it one pairing per material pair (`pairings`).
     const auto in = [](int want, const Body& b) { return want < 0 || want == b.group; };
     int first[2] = {-1, -1};
+    std::vector<int> materials[2];
     for (std::size_t i = 0; i < s.bodies.size(); ++i)
         for (int side = 0; side < (wall ? 1 : 2); ++side) {
             const Body& b = s.bodies[i];
             if (!in(side == 0 ? out.group_a : out.group_b, b)) continue;
             const int bi = static_cast<int>(i);
             const int m = needed_material(draft, c, bi, false);
+            std::vector<int>& ms = materials[side];
+            if (std::find(ms.begin(), ms.end(), m) == ms.end()) ms.push_back(m);
             int& f = first[side];
             if (f < 0) {
                 f = bi;
                 continue;
             }
-            const Body& F = s.bodies[static_cast<std::size_t>(f)];
-            const std::string which =
-                (side == 0 ? out.group_a : out.group_b) < 0
-                    ? std::string("any body")
-                    : fmt::format("group \"{}\"", s.groups[static_cast<std::size_t>(
-                                                      side == 0 ? out.group_a : out.group_b)]);
-            if (m != F.material)
-                fail(s.source, c.model_line,
-                     fmt::format("{}: key 'model': the rule covers {} of two materials, {} "
-                                 "(\"{}\") and {} (\"{}\"); a detected rule derives one set of "
-                                 "parameters, so expected one material per side (give each "
-                                 "material its own group and one rule per pair of groups)",
-                                 c.context, which, side_name(draft, f, false),
-                                 s.materials[static_cast<std::size_t>(F.material)].id,
-                                 side_name(draft, bi, false),
-                                 s.materials[static_cast<std::size_t>(m)].id));
-            if (b.radius != F.radius)
-                fail(s.source, c.model_line,
-                     fmt::format("{}: key 'model': the rule covers {} of different radii, {} "
-                                 "({} m) and {} ({} m); the stiffnesses 4/3 E* sqrt(R*) and "
-                                 "8 G* sqrt(R*) depend on each pair's R*, and a detected rule "
-                                 "has one of each, so expected one radius per side (a [[fill]] "
-                                 "with a single radius), or give 'law' with its parameters",
-                                 c.context, which, side_name(draft, f, false), F.radius,
-                                 side_name(draft, bi, false), b.radius));
+            if (b.radius != s.bodies[static_cast<std::size_t>(f)].radius)
+                out.per_pair_radius = true;
         }
     const Body& A = s.bodies[static_cast<std::size_t>(first[0])];
     int mb = 0;
@@ -280,6 +262,7 @@ void derive_rule_model(const Draft& draft, const ContactDecl& c, ContactRule& ou
     if (wall) {
         mb = needed_material(draft, c, out.wall, true);
         r_eff = A.radius;
+        materials[1] = {mb};
     } else {
         const Body& B = s.bodies[static_cast<std::size_t>(first[1])];
         mb = B.material;
@@ -289,6 +272,34 @@ void derive_rule_model(const Draft& draft, const ContactDecl& c, ContactRule& ou
     out.law = hm.normal(c.end);
     out.friction = hm.tangential();
     out.model = hm;
+    if (materials[0].size() == 1 && materials[1].size() == 1) return;
+    for (const int ma : materials[0])
+        for (const int mc : materials[1]) {
+            const auto same = [&](const HertzMindlin& p) {
+                return std::minmax(p.pairing.material_a, p.pairing.material_b) ==
+                       std::minmax(ma, mc);
+            };
+            if (std::none_of(out.pairings.begin(), out.pairings.end(), same))
+                out.pairings.push_back(derived(draft, c, ma, mc, r_eff));
+        }
 }
 
 } // namespace demlab::scene_detail
+
+namespace demlab {
+
+std::string per_pair_refusal(const Scene& scene, std::string_view what) {
+    const ContactRule* r = scene.per_pair_rule();
+    if (!r) return {};
+    return fmt::format("{}: key 'model': {} cannot run this rule: it covers bodies of several "
+                       "{}, so its {} differ per pair, which only the many-body engine's "
+                       "splitting schemes compute (demlab run --method verlet or se; "
+                       "docs/friction.md, \"Polydisperse materials\"); give the rule one {} per "
+                       "side, or 'law' with its parameters",
+                       r->where, what, r->per_pair_radius ? "radii" : "materials",
+                       r->per_pair_radius ? "stiffnesses 4/3 E* sqrt(R*) and 8 G* sqrt(R*)"
+                                          : "parameters (E*, G*, restitution, friction)",
+                       r->per_pair_radius ? "radius" : "material");
+}
+
+} // namespace demlab

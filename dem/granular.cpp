@@ -157,6 +157,26 @@ ManyResult run_typed(const Scene& scene, const ManyOptions& opt, const SampleSin
     return many_table(run, *table);
 }
 
+// A scene whose stiffnesses vary per pair (a model rule over several radii,
+// ContactRule::per_pair_radius) on a splitting scheme: the law PerPairTsuji,
+// compiled once per friction like the generic families (the force-end clamp
+// always on, its floor this run's, and the periodic images always applied;
+// the same bits as loops compiled for the scene's own end rule and
+// periodicity): two instantiations of the splitting loop in all.
+ManyResult run_per_pair(const Scene& scene, const ManyOptions& opt, const SampleSink& sink,
+                        const RuleTables& rt, const KickDriftKick& kdk, long nsteps,
+                        bool force_end) {
+    const double floor = force_end ? 0.0 : -INFINITY;
+    if (scene.frictional()) {
+        ManyRun<PerPairTsuji, true, true, true> run(scene, opt, sink, rt, nsteps);
+        run.e.force_floor = floor;
+        return run_splitting(run, kdk);
+    }
+    ManyRun<PerPairTsuji, true, true> run(scene, opt, sink, rt, nsteps);
+    run.e.force_floor = floor;
+    return run_splitting(run, kdk);
+}
+
 } // namespace
 
 std::string bodies_in_contact(const BodyNames& names, const Bodies& B, const ContactLayer& C,
@@ -217,6 +237,10 @@ ManyResult run_many(const Scene& scene, const ManyOptions& opt, const SampleSink
     if (const std::string why = many_body_refusal(opt.method); !why.empty()) throw InputError(why);
     if (const std::string why = friction_refusal(scene, opt.method); !why.empty())
         throw InputError(why);
+    const auto* kdk = std::get_if<const KickDriftKick*>(&find_entry(opt.method)->coefficients);
+    if (!kdk) // the generic families and the table methods take one law per rule
+        if (const std::string why = per_pair_refusal(scene, "--method " + opt.method); !why.empty())
+            throw InputError(why);
     if (!(std::isfinite(opt.dt) && opt.dt > 0))
         throw InputError(fmt::format("--dt: expected a time step > 0 s, got {}", opt.dt));
     if (opt.dt > scene.end_time)
@@ -243,6 +267,7 @@ ManyResult run_many(const Scene& scene, const ManyOptions& opt, const SampleSink
     const bool force_end = std::visit([](const auto& l) { return l.end == EndRule::force; }, law);
     const bool periodic = scene.box && scene.box->any_periodic();
     const long n = static_cast<long>(steps);
+    if (rt.per_pair) return run_per_pair(scene, opt, sink, rt, **kdk, n, force_end);
     return std::visit(
         [&](const auto& l) {
             using W = std::decay_t<decltype(l)>;

@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <type_traits>
 #include <vector>
 
 namespace demlab::dem {
@@ -158,7 +159,26 @@ struct Touch {
     // pool slot, or negative when this evaluation opened it
     std::int32_t slot = no_episode;
     double dvx = 0, dvy = 0, dvz = 0; // the relative velocity the forces see (i's minus j's)
+    // the pair's stiffness scale under a PerPairTsuji law (sqrt(R*), which
+    // multiplies k and kt); 1 under every other law, where it folds away
+    double s = 1;
 };
+
+/// The normal law of a run whose stiffnesses vary per pair (a
+/// `model = "hertz-mindlin"` rule over bodies of several radii,
+/// ContactRule::per_pair_radius): tsuji with k = k_unit s per pair, s the
+/// pair's entry of PairSet::scale (sqrt(R*) for a model rule: k_unit = 4/3
+/// E*; 1 for a rule of its own law: k_unit = its k). Only the splitting
+/// schemes are compiled for it (granular.cpp, run_per_pair), so no other
+/// loop carries the scale.
+struct PerPairTsuji {
+    double k = 0; // k_unit: N/m^1.5 per sqrt(m) for a model rule, N/m^1.5 otherwise
+    double a = 0;
+    EndRule end = EndRule::overlap;
+    Tsuji at(double s) const { return Tsuji{.k = k * s, .a = a, .end = end}; }
+};
+template <class L>
+inline constexpr bool per_pair_law = std::is_same_v<L, PerPairTsuji>;
 
 /// Body pair c: true when touching, and then `touched(Touch)` is called.
 /// With Track, updates the pair's track and a completed episode goes to
@@ -206,9 +226,15 @@ template <class L, bool ForceEnd, bool Periodic, bool Track, class Touched>
         S.last[k] = d2;
     }
     const double m = 1.0 / (B.inv_m[i] + B.inv_m[j]);
-    double F = law.force(ov, rate, m);
+    double F, s = 1;
+    if constexpr (per_pair_law<L>) {
+        s = S.scale[k];
+        F = law.at(s).force(ov, rate, m);
+    } else {
+        F = law.force(ov, rate, m);
+    }
     if constexpr (ForceEnd) F = std::max(F, e.force_floor);
-    touched(Touch{i, j, nx, ny, nz, ov, F, m, slot, dvx, dvy, dvz});
+    touched(Touch{i, j, nx, ny, nz, ov, F, m, slot, dvx, dvy, dvz, s});
     return true;
 }
 
@@ -257,9 +283,15 @@ template <class L, bool ForceEnd, bool Track, class Touched>
             S, k, log, e, [&] { return S.last[k]; }, ov, rate);
         S.last[k] = ov;
     }
-    double F = law.force(ov, rate, B.m[i]);
+    double F, s = 1;
+    if constexpr (per_pair_law<L>) {
+        s = S.scale[k];
+        F = law.at(s).force(ov, rate, B.m[i]);
+    } else {
+        F = law.force(ov, rate, B.m[i]);
+    }
     if constexpr (ForceEnd) F = std::max(F, e.force_floor);
-    touched(Touch{i, w, nx, ny, nz, ov, F, B.m[i], slot, e.vx[i], e.vy[i], e.vz[i]});
+    touched(Touch{i, w, nx, ny, nz, ov, F, B.m[i], slot, e.vx[i], e.vy[i], e.vz[i], s});
     return true;
 }
 

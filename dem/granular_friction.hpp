@@ -114,6 +114,15 @@ tangential(const EvalContext& e, PairSet<Key>& S, TrackLog& log, const Friction&
     mx = -m * wx / w, my = -m * wy / w, mz = -m * wz / w;
 }
 
+// The friction a touching contact runs: the rule's, or under a PerPairTsuji
+// law (granular_forces.hpp) the rule's with kt scaled to the pair, kt_unit s
+// (kt = 8 G* sqrt(R*) for a model rule).
+[[gnu::always_inline]] inline Friction pair_friction(const Friction& fr, const Touch& t) {
+    Friction f = fr;
+    f.kt *= t.s;
+    return f;
+}
+
 } // namespace granular_detail
 
 /// Body pair k of a frictional run (always tracked: only the splitting
@@ -139,7 +148,11 @@ pair_force_friction(const EvalContext& e, PairSet<Candidate>& S, std::size_t k, 
                                        ki[4] + kj[4], ki[5] + kj[5], t, d);
         granular_detail::slip_velocity(t.dvx, t.dvy, t.dvz, ki[6] + kj[6], ki[7] + kj[7],
                                        ki[8] + kj[8], t, p);
-        granular_detail::tangential(e, S, log, fr, t, d, p, fx, fy, fz, cx, cy, cz);
+        if constexpr (per_pair_law<L>)
+            granular_detail::tangential(e, S, log, granular_detail::pair_friction(fr, t), t, d, p,
+                                        fx, fy, fz, cx, cy, cz);
+        else
+            granular_detail::tangential(e, S, log, fr, t, d, p, fx, fy, fz, cx, cy, cz);
         if (fr.rolling_mu > 0) {
             const double ri = B.r[i], rj = B.r[j];
             granular_detail::rolling(fr, t, ri * rj / (ri + rj), e.wx[i] - e.wx[j],
@@ -168,7 +181,11 @@ wall_force_friction(const EvalContext& e, PairSet<WallCandidate>& S, std::size_t
         double d[3], p[3];
         granular_detail::slip_velocity(ki[0], ki[1], ki[2], ki[3], ki[4], ki[5], t, d);
         granular_detail::slip_velocity(t.dvx, t.dvy, t.dvz, ki[6], ki[7], ki[8], t, p);
-        granular_detail::tangential(e, S, log, fr, t, d, p, fx, fy, fz, cx, cy, cz);
+        if constexpr (per_pair_law<L>)
+            granular_detail::tangential(e, S, log, granular_detail::pair_friction(fr, t), t, d, p,
+                                        fx, fy, fz, cx, cy, cz);
+        else
+            granular_detail::tangential(e, S, log, fr, t, d, p, fx, fy, fz, cx, cy, cz);
         if (fr.rolling_mu > 0)
             granular_detail::rolling(fr, t, B.r[i], e.wx[i], e.wy[i], e.wz[i], B.inv_I[i], e.dt, mx,
                                      my, mz);

@@ -101,6 +101,11 @@ struct PairSet {
     // set; empty in a frictionless run, which pays nothing for them)
     std::vector<Spring> spring;
     bool springs = false;
+    // per pair, in a run whose stiffnesses vary per pair (PerPairTsuji):
+    // the scale of its rule's k and kt, sqrt(R*) (1 for a rule of its own
+    // law); recomputed from the radii with every new key array
+    // (pair_scales), so neither carried nor saved. Empty in every other run.
+    std::vector<double> scale;
 
     std::size_t size() const { return keys.size(); }
     bool open(std::size_t k) const { return episode[k] != no_episode; }
@@ -164,7 +169,8 @@ struct PairSet {
     std::size_t bytes() const {
         return keys.capacity() * sizeof(Key) + rule.capacity() + last.capacity() * sizeof(double) +
                episode.capacity() * sizeof(std::int32_t) + pool.capacity() * sizeof(OpenEpisode) +
-               free_slots.capacity() * sizeof(std::int32_t) + spring.capacity() * sizeof(Spring);
+               free_slots.capacity() * sizeof(std::int32_t) + spring.capacity() * sizeof(Spring) +
+               scale.capacity() * sizeof(double);
     }
 
 private:

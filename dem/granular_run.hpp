@@ -73,6 +73,42 @@ double lowest_gravity_energy(const Scene& scene, const Bodies& B);
 /// The neighbour search's settings for a run.
 NeighbourSettings search_settings(const Scene& scene, const ManyOptions& opt);
 
+/// The model of rule r for its pairing p (RuleTables::body_pairing; -1:
+/// the rule's own).
+inline const HertzMindlin& rule_model(const ContactRule& r, int p) {
+    return p < 0 ? *r.model : r.pairings[static_cast<std::size_t>(p)];
+}
+
+/// The many-body law of rule r, pairing p, for a run of law type W. A
+/// pairing's law is the model's for its materials (a model rule's law is
+/// tsuji). Under PerPairTsuji a model rule gives its k per unit sqrt(R*),
+/// 4/3 E* (the pair's scale sqrt(R*) completes it, granular_forces.hpp),
+/// any other rule its own k.
+template <class W>
+auto rule_law(const ContactRule& r, int p) {
+    if constexpr (std::is_same_v<W, PerPairTsuji> || std::is_same_v<W, Tsuji>) {
+        const Tsuji& own = std::get<Tsuji>(r.law);
+        const Tsuji t = p < 0 ? own : rule_model(r, p).normal(own.end);
+        if constexpr (std::is_same_v<W, Tsuji>)
+            return t;
+        else
+            return PerPairTsuji{.k = r.model ? 4.0 / 3.0 * rule_model(r, p).pairing.e_star : t.k,
+                                .a = t.a,
+                                .end = t.end};
+    } else {
+        return many_law(std::get<W>(r.law));
+    }
+}
+/// The friction of rule r, pairing p; under PerPairTsuji a model rule's kt
+/// per unit sqrt(R*), 8 G*.
+template <class W>
+Friction rule_friction(const ContactRule& r, int p) {
+    Friction f = p < 0 ? r.friction : rule_model(r, p).tangential();
+    if constexpr (std::is_same_v<W, PerPairTsuji>)
+        if (r.model) f.kt = 8.0 * rule_model(r, p).pairing.g_star;
+    return f;
+}
+
 } // namespace granular_detail
 
 template <class W, bool ForceEnd, bool Periodic, bool Fric = false>
@@ -86,19 +122,22 @@ public:
           clock0(std::chrono::steady_clock::now()), B(arrange_bodies(sc)), names(sc.bodies),
           skin(skin_of(sc, o)), search(granular_detail::search_settings(sc, o)) {
         out.threads = have_openmp ? opt.threads : 1;
-        for (int r : rt.body_rules)
-            sys.laws.push_back(many_law(std::get<W>(scene.rules[static_cast<std::size_t>(r)].law)));
-        for (int r : rt.wall_rules)
-            sys.wall_laws.push_back(
-                many_law(std::get<W>(scene.rules[static_cast<std::size_t>(r)].law)));
+        for (std::size_t v = 0; v < rt.body_rules.size(); ++v)
+            sys.laws.push_back(granular_detail::rule_law<W>(
+                scene.rules[static_cast<std::size_t>(rt.body_rules[v])], rt.body_pairing[v]));
+        for (std::size_t v = 0; v < rt.wall_rules.size(); ++v)
+            sys.wall_laws.push_back(granular_detail::rule_law<W>(
+                scene.rules[static_cast<std::size_t>(rt.wall_rules[v])], rt.wall_pairing[v]));
         sys.walls = wall_arrays(scene);
         sys.g = scene.gravity;
         sys.threads = opt.threads;
         if constexpr (Fric) {
-            for (int r : rt.body_rules)
-                sys.frictions.push_back(scene.rules[static_cast<std::size_t>(r)].friction);
-            for (int r : rt.wall_rules)
-                sys.wall_frictions.push_back(scene.rules[static_cast<std::size_t>(r)].friction);
+            for (std::size_t v = 0; v < rt.body_rules.size(); ++v)
+                sys.frictions.push_back(granular_detail::rule_friction<W>(
+                    scene.rules[static_cast<std::size_t>(rt.body_rules[v])], rt.body_pairing[v]));
+            for (std::size_t v = 0; v < rt.wall_rules.size(); ++v)
+                sys.wall_frictions.push_back(granular_detail::rule_friction<W>(
+                    scene.rules[static_cast<std::size_t>(rt.wall_rules[v])], rt.wall_pairing[v]));
             for (const auto* fs : {&sys.frictions, &sys.wall_frictions})
                 for (const Friction& f : *fs)
                     sys.rolling = sys.rolling || f.rolling_mu > 0;
@@ -113,6 +152,11 @@ public:
             C.torques = true;
             C.pairs.springs = C.walls.springs = true;
         }
+        if (rt.slots > 1) // the rules look bodies up by group and material
+            for (int k = 0; k < B.n; ++k) {
+                const auto u = static_cast<std::size_t>(k);
+                B.group[u] = rt.class_of(scene.bodies[static_cast<std::size_t>(B.id[u])]);
+            }
         rebuild(0.0);
         out.rebuilds = 0; // the first build is not a rebuild
         e = {&B, B.vx.data(), B.vy.data(), B.vz.data(), 0.0, dt};
@@ -303,14 +347,14 @@ private:
             const double R =
                 B.r[static_cast<std::size_t>(c.i)] + B.r[static_cast<std::size_t>(c.j)];
             const double ov = R - std::sqrt(C.pairs.last[k]);
-            en.elastic += sys.law_of(C.pairs, k).energy(ov);
+            en.elastic += energy(C.pairs, k, sys.law_of(C.pairs, k), ov);
             if constexpr (Fric)
                 en.elastic += spring_energy(C.pairs, k, sys.friction_of(C.pairs, k), ov);
             ++en.contacts;
         }
         for (std::size_t k = 0; k < C.walls.size(); ++k) {
             if (!C.walls.open(k)) continue;
-            en.elastic += sys.wall_law_of(C.walls, k).energy(C.walls.last[k]);
+            en.elastic += energy(C.walls, k, sys.wall_law_of(C.walls, k), C.walls.last[k]);
             if constexpr (Fric)
                 en.elastic +=
                     spring_energy(C.walls, k, sys.wall_friction_of(C.walls, k), C.walls.last[k]);
@@ -319,16 +363,28 @@ private:
         return en;
     }
 
+    // The elastic energy of pair k of S at overlap ov (a PerPairTsuji law
+    // at the pair's scale).
+    template <class Key>
+    static double energy(const PairSet<Key>& S, std::size_t k, const L& law, double ov) {
+        if constexpr (per_pair_law<L>)
+            return law.at(S.scale[k]).energy(ov);
+        else
+            return law.energy(ov);
+    }
+
     // The energy held in a tangential spring, kt(x) |s|^2 / 2 (exact for the
     // linear spring; for mindlin, the energy of the spring at its present
-    // stiffness).
+    // stiffness; kt at the pair's scale under a PerPairTsuji law).
     template <class Key>
     static double spring_energy(const PairSet<Key>& S, std::size_t k, const Friction& fr,
                                 double ov) {
         const std::int32_t slot = S.episode[k];
         if (slot < 0 || !fr.active()) return 0.0;
         const Spring& s = S.spring[static_cast<std::size_t>(slot)];
-        return 0.5 * fr.stiffness(ov) * (s.x * s.x + s.y * s.y + s.z * s.z);
+        Friction f = fr;
+        if constexpr (per_pair_law<L>) f.kt *= S.scale[k];
+        return 0.5 * f.stiffness(ov) * (s.x * s.x + s.y * s.y + s.z * s.z);
     }
 
     // sample k is the state at the step nearest its time

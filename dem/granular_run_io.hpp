@@ -71,7 +71,7 @@ long ManyRun<W, ForceEnd, Periodic, Fric>::load(ByteReader& r) {
         if (b.fixed() != (k >= B.nfree)) r.mismatch("body order");
         B.r[u] = b.radius, B.m[u] = b.mass, B.inv_m[u] = b.fixed() ? 0.0 : 1.0 / b.mass;
         if constexpr (Fric) B.inv_I[u] = inverse_inertia(b);
-        B.group[u] = b.group;
+        B.group[u] = rt.class_of(b);
     }
     const auto np = r.get<std::uint64_t>();
     if (np > (std::uint64_t{1} << 40)) r.mismatch("contact set");
@@ -107,6 +107,7 @@ long ManyRun<W, ForceEnd, Periodic, Fric>::load(ByteReader& r) {
     };
     if (!rules_ok(C.pairs, sys.laws.size()) || !rules_ok(C.walls, sys.wall_laws.size()))
         r.mismatch("contact set");
+    pair_scales(rt, B, C); // derived from the radii, not saved
     if (opt.threads > 1) index_layer(C, B.n, opt.threads);
     out.rebuilds = static_cast<long>(r.get<std::int64_t>());
     r.get(sys.pair_evals), r.get(sorted_t), r.get(out.sorts);

@@ -2,6 +2,7 @@
 #include "dem/granular_setup.hpp"
 
 #include "common/errors.hpp"
+#include "common/geometry.hpp"
 #include "common/law_registry.hpp"
 
 #include <fmt/core.h>
@@ -15,10 +16,16 @@ namespace demlab::dem {
 
 RuleTables rule_tables(const Scene& scene) {
     RuleTables t;
-    t.groups = static_cast<int>(scene.groups.size()) + 1;
+    t.group_count = static_cast<int>(scene.groups.size()) + 1;
+    for (const ContactRule& rule : scene.rules)
+        if (!rule.pairings.empty()) t.slots = static_cast<int>(scene.materials.size()) + 1;
+    t.groups = t.group_count * t.slots;
     const auto G = static_cast<std::size_t>(t.groups);
     t.pair.assign(G * G, no_rule);
     t.wall.assign(scene.walls.size() * G, no_rule);
+    // class c (shifted by one) -> its group and material
+    const auto group_of = [&](int c1) { return c1 % t.group_count - 1; };
+    const auto material_of = [&](int c1) { return c1 / t.group_count - 1; };
     const ContactRule* first = nullptr;
     for (std::size_t r = 0; r < scene.rules.size(); ++r) {
         const ContactRule& rule = scene.rules[r];
@@ -39,29 +46,78 @@ RuleTables rule_tables(const Scene& scene) {
             throw InputError(fmt::format("{}: key 'restitution': the damping must be calibrated "
                                          "before the run (the command line does it)",
                                          rule.where));
-        const auto in = [&](int want, int g) { return want < 0 || want == g; };
-        if (rule.kind == ContactRule::Kind::body_pairs) {
-            if (t.body_rules.size() >= no_rule)
-                throw InputError(fmt::format("{}: more than {} body-pair rules", rule.where,
-                                             static_cast<int>(no_rule)));
-            const auto v = static_cast<std::uint8_t>(t.body_rules.size());
-            t.body_rules.push_back(static_cast<int>(r));
-            for (int ga = -1; ga < t.groups - 1; ++ga)
-                for (int gb = -1; gb < t.groups - 1; ++gb)
-                    if (rule.covers(ga, gb))
-                        t.pair[static_cast<std::size_t>((ga + 1) * t.groups + gb + 1)] = v;
+        const bool body = rule.kind == ContactRule::Kind::body_pairs;
+        std::vector<int>& rules = body ? t.body_rules : t.wall_rules;
+        std::vector<int>& pairings = body ? t.body_pairing : t.wall_pairing;
+        // the table value of the rule's pairing p (-1: its own law), made
+        // at its first use
+        std::vector<int> value(rule.pairings.size() + 1, -1);
+        const auto value_of = [&](int p) {
+            int& v = value[static_cast<std::size_t>(p + 1)];
+            if (v >= 0) return static_cast<std::uint8_t>(v);
+            if (rules.size() >= no_rule)
+                throw InputError(fmt::format("{}: more than {} {} rules and material pairings",
+                                             rule.where, static_cast<int>(no_rule),
+                                             body ? "body-pair" : "wall"));
+            v = static_cast<int>(rules.size());
+            rules.push_back(static_cast<int>(r));
+            pairings.push_back(p);
+            (body ? t.body_model : t.wall_model).push_back(rule.model.has_value());
+            return static_cast<std::uint8_t>(v);
+        };
+        // the pairing of the materials of classes ca, cb (shifted by one)
+        const auto pairing = [&](int ma, int mb) {
+            if (rule.pairings.empty()) return -1;
+            for (std::size_t p = 0; p < rule.pairings.size(); ++p) {
+                const MaterialPairing& q = rule.pairings[p].pairing;
+                if (std::minmax(q.material_a, q.material_b) == std::minmax(ma, mb))
+                    return static_cast<int>(p);
+            }
+            return -2; // not a pair of this rule's materials: the class pair has no body
+        };
+        if (body) {
+            for (int a = 0; a < t.groups; ++a)
+                for (int b = 0; b < t.groups; ++b) {
+                    if (!rule.covers(group_of(a), group_of(b))) continue;
+                    const int p = pairing(material_of(a), material_of(b));
+                    if (p == -2) continue;
+                    t.pair[static_cast<std::size_t>(a * t.groups + b)] = value_of(p);
+                }
         } else {
-            if (t.wall_rules.size() >= no_rule)
-                throw InputError(fmt::format("{}: more than {} wall rules", rule.where,
-                                             static_cast<int>(no_rule)));
-            const auto v = static_cast<std::uint8_t>(t.wall_rules.size());
-            t.wall_rules.push_back(static_cast<int>(r));
-            for (int g = -1; g < t.groups - 1; ++g)
-                if (in(rule.group_a, g))
-                    t.wall[static_cast<std::size_t>(rule.wall * t.groups + g + 1)] = v;
+            const int mw = scene.walls[static_cast<std::size_t>(rule.wall)].material;
+            for (int a = 0; a < t.groups; ++a) {
+                if (!(rule.group_a < 0 || rule.group_a == group_of(a))) continue;
+                const int p = pairing(material_of(a), mw);
+                if (p == -2) continue;
+                t.wall[static_cast<std::size_t>(rule.wall * t.groups + a)] = value_of(p);
+            }
         }
     }
+    t.per_pair = scene.per_pair_rule() != nullptr;
     return t;
+}
+
+void pair_scales(const RuleTables& rules, const Bodies& B, ContactLayer& C) {
+    if (!rules.per_pair) return;
+    const auto of = [](const std::vector<std::uint8_t>& rule, std::size_t k) {
+        return rule.empty() ? std::size_t{0} : static_cast<std::size_t>(rule[k]);
+    };
+    PairSet<Candidate>& P = C.pairs;
+    P.scale.resize(P.size());
+    for (std::size_t k = 0; k < P.size(); ++k) {
+        const auto i = static_cast<std::size_t>(P.keys[k].i);
+        const auto j = static_cast<std::size_t>(P.keys[k].j);
+        // R* as common/pair_values derives it for a listed pair, so that
+        // k = 4/3 E* sqrt(R*) has the bits of HertzMindlin::k()
+        P.scale[k] =
+            rules.body_model[of(P.rule, k)] ? std::sqrt(effective_radius(B.r[i], B.r[j])) : 1.0;
+    }
+    PairSet<WallCandidate>& W = C.walls;
+    W.scale.resize(W.size());
+    for (std::size_t k = 0; k < W.size(); ++k)
+        W.scale[k] = rules.wall_model[of(W.rule, k)]
+                         ? std::sqrt(B.r[static_cast<std::size_t>(W.keys[k].body)])
+                         : 1.0;
 }
 
 Bodies arrange_bodies(const Scene& scene) {
@@ -163,6 +219,7 @@ void rebuild_contacts(const Scene& scene, const RuleTables& rules, NeighbourSear
         }
     }
     C.walls.carry(wk, wr);
+    pair_scales(rules, B, C);
     if (threads > 1) index_layer(C, B.n, threads);
 }
 

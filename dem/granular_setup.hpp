@@ -17,12 +17,28 @@ namespace demlab::dem {
 
 inline constexpr std::uint8_t no_rule = 255;
 
-/// Which rule covers a pair of groups, and a body of a group against a
-/// wall (no_rule: none). Groups are stored shifted by one (0: no group).
+/// Which rule covers a pair of body classes, and a body of a class against
+/// a wall (no_rule: none). A body's class is its group, or, when a model
+/// rule covers several materials (ContactRule::pairings), its group and
+/// material (class_of: what Bodies::group holds); classes are stored
+/// shifted by one (0: no group, no material).
 struct RuleTables {
-    int groups = 0;                          // Scene::groups.size() + 1
-    std::vector<std::uint8_t> pair, wall;    // [ga * groups + gb], [w * groups + g]
+    int groups = 0;                          // classes: (Scene::groups.size() + 1) x slots
+    int group_count = 0;                     // Scene::groups.size() + 1
+    int slots = 1;                           // Scene::materials.size() + 1 with pairings, else 1
+    std::vector<std::uint8_t> pair, wall;    // [ca * groups + cb], [w * groups + c]
     std::vector<int> body_rules, wall_rules; // Scene::rules indices, by table value
+    // by table value: the rule's pairing (ContactRule::pairings index) the
+    // value stands for, or -1 for the rule's own law and friction
+    std::vector<int> body_pairing, wall_pairing;
+    int class_of(const Body& b) const {
+        return b.group + (slots > 1 ? group_count * (b.material + 1) : 0);
+    }
+    // Some rule's stiffness varies per pair (ContactRule::per_pair_radius):
+    // the run's law is PerPairTsuji, and by table value whether a rule is
+    // a model rule (its pairs scaled by sqrt(R*)) or not (by 1).
+    bool per_pair = false;
+    std::vector<std::uint8_t> body_model, wall_model;
     std::uint8_t of_pair(int ga, int gb) const {
         return pair[static_cast<std::size_t>((ga + 1) * groups + gb + 1)];
     }
@@ -32,7 +48,8 @@ struct RuleTables {
 };
 
 /// Throws InputError when a rule's law cannot run here (mixed law types or
-/// end rules, an uncalibrated target restitution).
+/// end rules, an uncalibrated target restitution, more than 254 rules and
+/// material pairings).
 RuleTables rule_tables(const Scene& scene);
 
 /// Bodies in memory order, with positions wrapped into the periodic axes.
@@ -49,6 +66,12 @@ double skin_of(const Scene& scene, const ManyOptions& opt);
 /// (index_layer).
 void rebuild_contacts(const Scene& scene, const RuleTables& rules, NeighbourSearch& search,
                       const Bodies& B, double skin, ContactLayer& C, int threads);
+
+/// With rules.per_pair: each pair's stiffness scale (PairSet::scale) from
+/// the radii of its bodies, sqrt(R*) for a model rule (a wall: sqrt(r)),
+/// else 1. Follows every new key array (rebuild_contacts, a loaded
+/// checkpoint).
+void pair_scales(const RuleTables& rules, const Bodies& B, ContactLayer& C);
 
 /// Throws NumericalError naming the body, axis and time when a free body
 /// has left a closed axis or its state is not finite; with `wrap`, also

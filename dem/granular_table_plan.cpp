@@ -71,6 +71,9 @@ bool same_law(const Law& a, const Law& b) {
 } // namespace
 
 ManyTablePlan many_table_plan(const Scene& scene, const std::string& method) {
+    // one table per law shape: a rule whose parameters vary per pair has none
+    if (const std::string why = per_pair_refusal(scene, "--method " + method); !why.empty())
+        throw InputError(why);
     const RuleTables rt = rule_tables(scene);
     // masses of the bodies by group (free ones; a fixed body's pairs have
     // the other body's mass), and each group's largest speed

@@ -493,6 +493,10 @@ Result ManyRun::go(ManyReport* report) {
 } // namespace
 
 Result solve_many(const Scene& scene, const ManyOptions& opt, ManyReport* report) {
+    if (const std::string why = per_pair_refusal(scene, "the many-body reference (one law per "
+                                                        "rule)");
+        !why.empty())
+        throw InputError(why);
     if (scene.frictional())
         throw InputError(fmt::format("{}: key 'mu': the many-body reference is frictionless "
                                      "(docs/many-reference.md); `demlab run` runs friction",

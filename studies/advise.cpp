@@ -129,6 +129,9 @@ MethodAdvice scan(const std::string& method, const std::vector<SingleContact>& c
 
 AdviseResult run_advise(const Scene& scene, const AdviseOptions& opt) {
     check_options(opt);
+    // its single contacts take one law per rule
+    if (const std::string why = per_pair_refusal(scene, "demlab advise"); !why.empty())
+        throw InputError(why);
     const std::vector<std::string> methods = chosen_methods(scene, opt);
     auto say = [&](const std::string& s) {
         if (opt.verbose) fmt::print(stderr, "advise: {}\n", s);

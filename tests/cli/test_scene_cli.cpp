@@ -257,14 +257,6 @@ const std::vector<InvalidCase> invalid_cases = {
     {"model_wall_without_material",
      28,
      {"key 'model'", "wall \"floor\" ([[wall]], line", "has no 'material'"}},
-    {"model_polydisperse_rule",
-     24,
-     {"[[contact]] rule \"all-body-pairs\": key 'model'", "of different radii",
-      "one radius per side", "or give 'law'"}},
-    {"model_two_materials_rule",
-     39,
-     {"key 'model'", "covers any body of two materials", "(\"glass\")", "(\"steel\")",
-      "one rule per pair of groups"}},
 
 };
 

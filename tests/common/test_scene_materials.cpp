@@ -6,6 +6,7 @@
 // in the test. Each refused input has its own file in tests/data/invalid/.
 #include "common/closed_forms.hpp"
 #include "common/errors.hpp"
+#include "common/geometry.hpp"
 #include "common/scene.hpp"
 #include "common/scene_builder.hpp"
 
@@ -412,6 +413,75 @@ model = "hertz-mindlin"
         const double E1 = i == 2 ? 2.0e11 : 4.8e10, nu1 = i == 2 ? 0.3 : 0.2;
         check_against_liggghts(r.law, r.friction, want[i].m, want[i].R, E1, nu1, want[i].E2,
                                want[i].nu2, want[i].e);
+    }
+}
+
+TEST_CASE("a detected hertz-mindlin rule over several radii or materials varies per pair") {
+    // a fill's radius range: per_pair_radius, the law the first pair's
+    const Scene poly = parse(header3 + glass + R"(
+[[fill]]
+prefix = "g"
+count = 8
+region = { min = [0.0, 0.0, 0.0], max = [0.01, 0.01, 0.01] }
+radius = { min = 0.0008, max = 0.0012 }
+material = "glass"
+
+[[contact]]
+rule = "all-body-pairs"
+model = "hertz-mindlin"
+)");
+    REQUIRE(poly.rules.size() == 1);
+    const ContactRule& r = poly.rules[0];
+    CHECK(r.per_pair_radius);
+    CHECK(r.pairings.empty());
+    CHECK(r.model->r_eff ==
+          Approx(effective_radius(poly.bodies[0].radius, poly.bodies[1].radius)).epsilon(1e-15));
+    CHECK(poly.per_pair_rule() == &r);
+    CHECK(per_pair_refusal(poly, "X").find("X cannot run this rule: it covers bodies of several "
+                                           "radii") != std::string::npos);
+    // two materials in one group: one pairing per material pair, each as
+    // LIGGGHTS derives it; one radius, so not per_pair_radius
+    const Scene two = parse(header3 + glass + steel + R"(
+[[material_pair]]
+materials = ["glass", "steel"]
+restitution = 0.6
+friction = 0.25
+
+[[fill]]
+prefix = "g"
+count = 8
+region = { min = [0.0, 0.0, 0.0], max = [0.01, 0.01, 0.01] }
+radius = 0.001
+material = "glass"
+
+[[fill]]
+prefix = "s"
+count = 8
+region = { min = [0.02, 0.0, 0.0], max = [0.03, 0.01, 0.01] }
+radius = 0.001
+material = "steel"
+
+[[contact]]
+rule = "all-body-pairs"
+model = "hertz-mindlin"
+)");
+    const ContactRule& q = two.rules.at(0);
+    CHECK_FALSE(q.per_pair_radius);
+    REQUIRE(q.pairings.size() == 3);
+    CHECK(two.frictional());
+    struct Want {
+        double E1, nu1, E2, nu2, e, mu;
+    };
+    const Want want[] = {{4.8e10, 0.2, 4.8e10, 0.2, 0.9, 0.35},
+                         {4.8e10, 0.2, 2.0e11, 0.3, 0.6, 0.25},
+                         {2.0e11, 0.3, 2.0e11, 0.3, 0.7, 0.2}};
+    for (std::size_t i = 0; i < 3; ++i) {
+        CAPTURE(i);
+        const HertzMindlin& p = q.pairings[i];
+        CHECK(p.r_eff == 0.0005);
+        CHECK(p.pairing.friction == want[i].mu);
+        check_against_liggghts(p.normal(EndRule::overlap), p.tangential(), 1e-5, 0.0005, want[i].E1,
+                               want[i].nu1, want[i].E2, want[i].nu2, want[i].e);
     }
 }
 
