@@ -87,7 +87,8 @@ void describe_rule(const Scene& s, const ContactRule& r, double m_typ, double v)
     if (r.target_restitution)
         fmt::print("    restitution target {:g} (one calibration serves every pair)\n",
                    *r.target_restitution);
-    if (const auto* l = std::get_if<Tsuji>(&r.law); l && !r.target_restitution)
+    if (const auto* l = std::get_if<Tsuji>(&r.law);
+        l && !r.target_restitution && r.pairings.empty())
         fmt::print("    restitution {:.6g} for every pair (closed form exp(-pi a/sqrt(5 - a^2)))\n",
                    closed_form::tsuji_restitution_claim(l->a));
     if (!(m_typ > 0)) return;

@@ -94,7 +94,8 @@ struct ContactRule {
     std::optional<HertzMindlin> model{};
     /// With `model`: the rule covers bodies of several radii, so its pairs
     /// differ in R*. law, friction and model->r_eff are then those of one
-    /// pair (the first two bodies found); each pair's stiffnesses are the
+    /// pair (the first body found on each side; for a rule over all pairs,
+    /// the first body twice); each pair's stiffnesses are the
     /// model's at its own R*, k = 4/3 E* sqrt(R*) and kt = 8 G* sqrt(R*),
     /// which the many-body engine's splitting schemes compute per pair
     /// (docs/friction.md, "Polydisperse materials"); every other solver

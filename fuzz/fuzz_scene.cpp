@@ -71,8 +71,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
             if (!usable(c.m_eff) || !usable(c.r_eff) || !usable(c.friction) ||
                 !usable_model(c.law, c.friction, c.model))
                 std::abort();
-        for (const auto& r : s.rules)
+        for (const auto& r : s.rules) {
             if (!usable(r.friction) || !usable_model(r.law, r.friction, r.model)) std::abort();
+            if ((r.per_pair_radius || !r.pairings.empty()) && !r.model) std::abort();
+            for (const auto& p : r.pairings) // each material pair of a model rule
+                if (!usable_model(p.normal(demlab::EndRule::overlap), p.tangential(), p))
+                    std::abort();
+        }
         // materials: in range where referenced, constants as the reader promises
         const auto materials = static_cast<int>(s.materials.size());
         for (const auto& m : s.materials)

@@ -434,8 +434,8 @@ model = "hertz-mindlin"
     const ContactRule& r = poly.rules[0];
     CHECK(r.per_pair_radius);
     CHECK(r.pairings.empty());
-    CHECK(r.model->r_eff ==
-          Approx(effective_radius(poly.bodies[0].radius, poly.bodies[1].radius)).epsilon(1e-15));
+    // the first body of each side: of an all-body-pairs rule, the first body twice
+    CHECK(r.model->r_eff == effective_radius(poly.bodies[0].radius, poly.bodies[0].radius));
     CHECK(poly.per_pair_rule() == &r);
     CHECK(per_pair_refusal(poly, "X").find("X cannot run this rule: it covers bodies of several "
                                            "radii") != std::string::npos);

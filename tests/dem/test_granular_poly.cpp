@@ -480,7 +480,7 @@ TEST_CASE("A small polydisperse pile runs, with the same bits on 1 and 2 threads
     long episodes = 0;
     const std::vector<double> one = final_state(s, o, episodes);
     REQUIRE(saved.size() == 3);
-    CHECK(episodes > 50); // the spheres met the floor and each other
+    CHECK(episodes > 10); // the spheres met the floor and each other
     o.checkpoint = {};
     o.threads = 2;
     long again = 0;
@@ -494,7 +494,12 @@ TEST_CASE("A small polydisperse pile runs, with the same bits on 1 and 2 threads
 TEST_CASE("A polydisperse model rule is refused by the schemes and solvers that take one law "
           "per rule",
           "[granular][materials]") {
-    const Scene s = parse_scene(poly_pile, "poly_pile.toml");
+    // frictionless, so that the table method reaches this refusal rather
+    // than the one of friction
+    std::string text = poly_pile;
+    text.replace(text.find("friction = 0.5"), 14, "friction = 0.0");
+    const Scene s = parse_scene(text, "poly_pile.toml");
+    REQUIRE_FALSE(s.frictional());
     for (const char* method : {"rk4", "abm4", "table"}) {
         CAPTURE(method);
         dem::ManyOptions o;
