@@ -102,6 +102,10 @@ ManyResult run_many(const Scene& scene, const ManyOptions& opt, const SampleSink
     if (const std::string why = many_body_refusal(opt.method); !why.empty()) throw InputError(why);
     if (const std::string why = friction_refusal(scene, opt.method); !why.empty())
         throw InputError(why);
+    const auto* kdk = std::get_if<const KickDriftKick*>(&find_entry(opt.method)->coefficients);
+    if (!kdk) // the generic families and the table methods take one law per rule
+        if (const std::string why = per_pair_refusal(scene, "--method " + opt.method); !why.empty())
+            throw InputError(why);
     if (!(std::isfinite(opt.dt) && opt.dt > 0))
         throw InputError(fmt::format("--dt: expected a time step > 0 s, got {}", opt.dt));
     if (opt.dt > scene.end_time)
@@ -128,6 +132,8 @@ ManyResult run_many(const Scene& scene, const ManyOptions& opt, const SampleSink
     const bool force_end = std::visit([](const auto& l) { return l.end == EndRule::force; }, law);
     const bool periodic = scene.box && scene.box->any_periodic();
     const long n = static_cast<long>(steps);
+    if (rt.per_pair)
+        return granular_detail::run_per_pair(scene, opt, sink, rt, **kdk, n, force_end);
     return std::visit(
         [&](const auto& l) {
             using W = std::decay_t<decltype(l)>;
