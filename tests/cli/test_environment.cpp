@@ -64,9 +64,13 @@ TEST_CASE("environment: --threads above 4 x the hardware threads is capped with 
 }
 
 TEST_CASE("environment: threads that cannot be created leave the jobs to those running") {
-    // Under a 30 MB address-space limit only a few 8 MB thread stacks fit:
-    // before, std::thread's std::system_error ended in "terminate called"
-    // (exit 134); now the threads started take every job.
+    // With 1 GB thread stacks (glibc sizes a thread's stack by the stack
+    // limit) under a 2.5 GB address-space limit only two or three threads
+    // fit, and the heap keeps room to spare whatever the executable's size
+    // (a 30 MB limit with 8 MB stacks left the heap of two threads' jobs to
+    // the size of the binary): before, std::thread's std::system_error ended
+    // in "terminate called" (exit 134); now the threads started take every
+    // job.
 #if defined(__SANITIZE_ADDRESS__)
     constexpr bool asan = true;
 #elif defined(__has_feature)
@@ -76,7 +80,7 @@ TEST_CASE("environment: threads that cannot be created leave the jobs to those r
 #endif
     if (asan) {
         // AddressSanitizer reserves terabytes of shadow address space at
-        // start-up, so no ASan build starts under a 30 MB limit at all.
+        // start-up, so no ASan build starts under an address-space limit.
         WARN("skipped under AddressSanitizer: the address-space limit stops the process itself");
         return;
     }
@@ -87,7 +91,8 @@ TEST_CASE("environment: threads that cannot be created leave the jobs to those r
     const std::string study = "study danby --quick --sweep nfm --methods verlet --threads " +
                               std::to_string(want) + " -o ";
     REQUIRE(run_demlab(study + free_out.string()).status == 0);
-    const auto r = shell("ulimit -v 30000; \"$DEMLAB\" " + study + out.string() + " >/dev/null");
+    const auto r = shell("ulimit -s 1000000; ulimit -v 2500000; \"$DEMLAB\" " + study +
+                         out.string() + " >/dev/null");
     INFO(r.output);
     CHECK(r.status == 0);
     CHECK(r.output.find("terminate") == std::string::npos);
