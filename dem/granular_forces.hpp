@@ -94,7 +94,7 @@ struct EvalContext {
     const double *wx = nullptr, *wy = nullptr, *wz = nullptr; // angular velocities they see
     // The least normal force under ForceEnd: 0 (the force-end rule's clamp),
     // or -inf when a loop compiled with ForceEnd runs an overlap-end scene
-    // (the generic families: granular.cpp, run_generic_typed), for which
+    // (the generic families: granular_typed.hpp, run_generic_typed), for which
     // max(F, -inf) is F exactly.
     double force_floor = 0;
 };
@@ -169,7 +169,7 @@ struct Touch {
 /// ContactRule::per_pair_radius): tsuji with k = k_unit s per pair, s the
 /// pair's entry of PairSet::scale (sqrt(R*) for a model rule: k_unit = 4/3
 /// E*; 1 for a rule of its own law: k_unit = its k). Only the splitting
-/// schemes are compiled for it (granular.cpp, run_per_pair), so no other
+/// schemes are compiled for it (granular_per_pair.cpp), so no other
 /// loop carries the scale.
 struct PerPairTsuji {
     double k = 0; // k_unit: N/m^1.5 per sqrt(m) for a model rule, N/m^1.5 otherwise

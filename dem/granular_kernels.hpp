@@ -4,7 +4,7 @@
 // parallel), with ForceEnd and Periodic on: exact for every scene (the
 // floor of the force-end clamp is a run's value, granular_forces.hpp
 // EvalContext; a non-periodic axis has image 0). The splitting schemes
-// run in granular.cpp.
+// run in granular_typed.hpp.
 #pragma once
 #include "dem/granular_run.hpp"
 #include "dem/schemes.hpp"
@@ -44,7 +44,7 @@ ManyResult many_gear(ManyRun<W, ForceEnd, Periodic, true>& run, const GearCoeffi
 
 // X(law, true, true) for every law type: the generic families, compiled
 // with the force-end clamp and the periodic images on for every scene
-// (granular.cpp, run_generic_typed).
+// (granular_typed.hpp, run_generic_typed).
 #define DEMLAB_FOR_EACH_MANY_GENERIC(X)                                                            \
     X(Linear, true, true)                                                                          \
     X(PowerLaw, true, true)                                                                        \

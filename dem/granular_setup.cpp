@@ -65,7 +65,7 @@ RuleTables rule_tables(const Scene& scene) {
             (body ? t.body_model : t.wall_model).push_back(rule.model.has_value());
             return static_cast<std::uint8_t>(v);
         };
-        // the pairing of the materials of classes ca, cb (shifted by one)
+        // the pairing of materials ma, mb (-1: none; -2: not this rule's)
         const auto pairing = [&](int ma, int mb) {
             if (rule.pairings.empty()) return -1;
             for (std::size_t p = 0; p < rule.pairings.size(); ++p) {

@@ -47,8 +47,8 @@ public:
 private:
     // The samples' phases and accelerations come from the curve's
     // SampleCache (table_file.hpp): derived once per loaded curve, on its
-    // first use, not per lookup or per run (a family's 17 members cost a
-    // run 7.5 million instructions when every lookup derived its own).
+    // first use, not per lookup or per run (a family's members that no
+    // contact reads are never derived; docs/table-method.md, section 10).
     double time_at_phase(const table::CurveSamples& d, double phase) const;
     /// table::curve_state with the samples' accelerations from `d` (the same
     /// values, without the law's powers at every call).
