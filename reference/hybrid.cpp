@@ -17,6 +17,7 @@ Model::Model(const Scene& scene)
       gravity_(scene.gravity) {
     for (const Body& b : scene.bodies) {
         inv_m_.push_back(b.fixed() ? 0.0 : 1.0 / b.mass);
+        inv_i_.push_back(b.fixed() ? 0.0 : 1.0 / (0.4 * b.mass * b.radius * b.radius));
         moves_.push_back(b.fixed() ? 0 : 1);
         X_.push_back(b.x);
     }
@@ -30,6 +31,8 @@ Model::Model(const Scene& scene)
         const Body& A = scene.bodies[c.a];
         p.m = c.m_eff;
         p.end = end_rule(c.law);
+        p.fr = c.friction;
+        frictional_ = frictional_ || c.friction.active();
         if (p.wall) {
             const Wall& w = scene.walls[c.b];
             p.R = A.radius;
@@ -93,6 +96,14 @@ void Model::initial_state(double* y) const {
             y[(nb_ + i) * dim_ + k] = b.v[k];
         }
     }
+    if (!frictional_) return;
+    for (int i = 0; i < nb_; ++i)
+        for (int k = 0; k < 3; ++k)
+            y[ow() + 3 * i + k] = scene_.bodies[i].w[k];
+    for (std::size_t i = 0; i < pairs.size(); ++i)
+        for (int k = 0; k < 3; ++k)
+            y[os() + 3 * static_cast<long>(i) + k] = pairs[i].s0[k];
+    y[oe()] = y[oe() + 1] = 0;
 }
 
 namespace {
@@ -156,6 +167,7 @@ int Model::rhs(const double* y, double* yd) {
                 ab[k] -= F * inv_m_[p.b] * c.n[k];
         }
     });
+    if (finite && frictional_) friction_rhs(y, yd);
     return finite ? 0 : -1;
 }
 
@@ -168,11 +180,12 @@ double Model::engagement(const Pair& p, const L& law, const double* y) const {
     return e;
 }
 
-void Model::roots(const double* y, double* g) const {
+void Model::roots(const double* y, double* g) {
     each([&](int i, const Pair& p, const auto& law) {
         g[2 * i] = engagement(p, law, y) - p.guard;
         g[2 * i + 1] = p.arm == Arm::none ? 1.0 : kin(p, y).v - p.rate_guard;
     });
+    if (frictional_) friction_roots(y, g + 2 * pairs.size());
 }
 
 int Model::guard_boundaries(const double* y) {
@@ -228,6 +241,7 @@ void Model::directions(int* dir) const {
         dir[2 * i] = p.mode == Mode::contact ? -1 : 1;
         dir[2 * i + 1] = p.arm == Arm::min ? 1 : p.arm == Arm::none ? 0 : -1;
     }
+    if (frictional_) friction_directions(dir + 2 * pairs.size());
 }
 
 double Model::overlap_accel(int pair, const double* y, const double* yd) const {
@@ -344,6 +358,24 @@ void Model::tolerance_scales(double* s) const {
             s[i * dim_ + k] = len[i];
             s[(nb_ + i) * dim_ + k] = V;
         }
+    if (!frictional_) return;
+    // Friction: a spin by speed_scale over the radius, a spring by its
+    // pair's length (its overlap scale in contact), the works by the
+    // kinetic energy of all bodies at speed_scale.
+    double M = 0;
+    for (int i = 0; i < nb_; ++i) {
+        const Body& b = scene_.bodies[i];
+        for (int k = 0; k < 3; ++k)
+            s[ow() + 3 * i + k] = speed_scale / b.radius;
+        if (!b.fixed()) M += b.mass;
+    }
+    for (std::size_t i = 0; i < pairs.size(); ++i) {
+        const Pair& p = pairs[i];
+        const double L = p.mode == Mode::contact && p.overlap_scale > 0 ? p.overlap_scale : p.R;
+        for (int k = 0; k < 3; ++k)
+            s[os() + 3 * static_cast<long>(i) + k] = L;
+    }
+    s[oe()] = s[oe() + 1] = M * speed_scale * speed_scale;
 }
 
 double Model::overlap_estimate(int pair, double speed) const {

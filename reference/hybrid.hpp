@@ -22,7 +22,20 @@
 //             pair, maximum or minimum overlap of a contact), else 1;
 //             minus the pair's rate_guard (0 unless set: the many-body
 //             reference's restarts at a closest approach, many_cluster.cpp).
+//
+// Frictional clusters of the many-body reference (a Contact with mu > 0)
+// extend the state (hybrid_friction.cpp, docs/many-reference.md,
+// "Friction"): y = [u, v, w_0 .. w_{n-1} (3 each), s_0 .. s_{p-1} (3 each),
+// W_n, W_t], the bodies' angular velocities, each pair's tangential spring
+// in the current tangent plane (0 while free), and the work done on the
+// bodies by all normal and all tangential forces (energy balance); and
+// each pair gets two more root functions, after the 2 p above:
+//   g[2p + 2i]     = the mode switch: stick -> slip (mu Fn - |T|) or slip
+//                    -> stick (the slip-continuation function), else 1;
+//   g[2p + 2i + 1] = the law's force (damped laws with the overlap end
+//                    rule: the contact unloads while it pulls), else 1.
 #pragma once
+#include "common/friction.hpp"
 #include "common/laws.hpp"
 #include "common/scene.hpp"
 
@@ -34,6 +47,11 @@
 namespace demlab::reference::detail {
 
 enum class Mode : unsigned char { free, contact };
+
+/// The tangential mode of a frictional contact (reference/oblique_model's,
+/// in 3-D): the spring follows the contact points (stick), sits on the slip
+/// limit mu Fn / kt(x) (slip), or is 0 while a damped law pulls (unloaded).
+enum class Slide : unsigned char { stick, slip, unloaded };
 
 /// What the second root function of a pair watches (the overlap rate v).
 enum class Arm : unsigned char {
@@ -94,6 +112,28 @@ struct Pair {
     // falling, 2x that level, so that the rate root starts below 0 and the
     // approach being passed does not fire again (see many_cluster.cpp).
     double rate_guard = 0;
+    // Friction (frictional models only): the contact's tangential half, its
+    // mode, the spring's direction in slip while the spring is still 0 (a
+    // contact that slides from its onset), the spring at the start (a
+    // contact handed over from the last window) and the switching roots'
+    // guards, 1e-13 of the contact's force and speed scales (oblique_model).
+    Friction fr;
+    Slide slide = Slide::stick;
+    Vec3 e = Vec3::Zero();
+    Vec3 s0 = Vec3::Zero();
+    double guard_force = 0, guard_speed = 0;
+};
+
+/// A frictional contact's kinematics and forces at a state.
+struct Tangent {
+    Kin k;
+    Vec3 ndot = Vec3::Zero(); // rate of the normal (0 against a wall)
+    Vec3 u = Vec3::Zero();    // tangential slip velocity of the contact points (a's minus b's)
+    Vec3 s = Vec3::Zero();    // the spring, projected onto the tangent plane
+    double F = 0, Fn = 0, kt = 0;
+    Vec3 T = Vec3::Zero();   // the stick (trial) force -kt s (on a)
+    Vec3 Ft = Vec3::Zero();  // the force of the current mode (on a)
+    Vec3 dir = Vec3::Zero(); // slip: the spring's direction (Ft = -mu Fn dir)
 };
 
 template <class L>
@@ -114,12 +154,18 @@ public:
 
     int dimension() const { return dim_; }
     int bodies() const { return nb_; }
-    long size() const { return 2L * nb_ * dim_; }
+    long size() const {
+        return 2L * nb_ * dim_ +
+               (frictional_ ? 3L * (nb_ + static_cast<long>(pairs.size())) + 2 : 0);
+    }
+    /// Root functions: 2 per pair, 4 with friction.
+    int root_count() const { return static_cast<int>(pairs.size()) * (frictional_ ? 4 : 2); }
+    bool frictional() const { return frictional_; }
 
     void initial_state(double* y) const;
     /// 0 on success; -1 (unrecoverable) with `failure` set on a non-finite force.
     int rhs(const double* y, double* ydot);
-    void roots(const double* y, double* g) const;
+    void roots(const double* y, double* g);
     /// Root directions for the current modes and arms (CVodeSetRootDirection).
     void directions(int* dir) const;
 
@@ -159,6 +205,32 @@ public:
     /// "A-B, A-floor" for the pairs in contact.
     std::string in_contact() const;
 
+    // Friction (hybrid_friction.cpp; frictional models only).
+    Vec3 spin(const double* y, int body) const { return load3(y + ow() + 3 * body); }
+    Vec3 spring(const double* y, int pair) const { return load3(y + os() + 3 * pair); }
+    /// W_n, W_t: the work of the normal and the tangential forces on the bodies.
+    double work_normal(const double* y) const { return y[oe()]; }
+    double work_tangential(const double* y) const { return y[oe() + 1]; }
+    Tangent tangent(int pair, const double* y) const;
+    /// The slip-continuation function (> 0: slip goes on), ydot the rhs at y.
+    double slip_rate(int pair, const double* y, const double* ydot) const;
+    /// At onset: the spring born (0), the mode from the leading terms a
+    /// moment delta after onset; the guards from the pair's overlap scale.
+    void spring_onset(int pair, double* y, double delta);
+    /// At separation: the spring dropped.
+    void spring_drop(int pair, double* y);
+    /// The stick limit reached: the spring truncated to the slip limit,
+    /// slip when the slip-continuation function is positive (true).
+    bool stick_limit(int pair, double* y);
+    /// Slip ends: stick with the spring at the slip limit.
+    void slip_end(int pair, double* y);
+    /// The law's force fell to 0 (unloaded) or rose from it (stick, s = 0).
+    void force_zero(int pair, double* y);
+    /// The friction roots' directions (dir + 2 p).
+    void friction_directions(int* dir) const;
+    /// The velocity tolerance scale (the guards' speed scale).
+    double speed_scale = 1;
+
     std::vector<Pair> pairs;
     long rhs_evals = 0;
     long force_evals = 0;
@@ -166,6 +238,12 @@ public:
     std::string failure;
 
 private:
+    static Vec3 load3(const double* p) { return {p[0], p[1], p[2]}; }
+    long ow() const { return 2L * nb_ * dim_; }
+    long os() const { return ow() + 3L * nb_; }
+    long oe() const { return os() + 3L * static_cast<long>(pairs.size()); }
+    void friction_rhs(const double* y, double* yd) const;
+    void friction_roots(const double* y, double* g);
     Vec3 load(const double* p) const {
         return dim_ == 3 ? Vec3(p[0], p[1], p[2]) : Vec3(p[0], p[1], 0.0);
     }
@@ -185,6 +263,9 @@ private:
     int nb_ = 0;
     Vec3 gravity_ = Vec3::Zero();
     std::vector<double> inv_m_;
+    std::vector<double> inv_i_; // 1 / (2/5 m r^2), 0 for a fixed body
+    bool frictional_ = false;
+    std::vector<double> scratch_; // a right-hand side for the slip roots
     std::vector<char> moves_;
     std::vector<Vec3> X_; // absolute positions at the last restart
     std::vector<Law> laws_;

@@ -9,14 +9,14 @@ int rhs_cb(sunrealtype, N_Vector y, N_Vector yd, void* data) {
     return static_cast<Model*>(data)->rhs(N_VGetArrayPointer(y), N_VGetArrayPointer(yd));
 }
 int roots_cb(sunrealtype, N_Vector y, sunrealtype* g, void* data) {
-    static_cast<const Model*>(data)->roots(N_VGetArrayPointer(y), g);
+    static_cast<Model*>(data)->roots(N_VGetArrayPointer(y), g);
     return 0;
 }
 } // namespace
 
 Integrator::Integrator(bool bdf, Model& model, const sun::Vector& y0, const sun::Vector& atol,
                        double rtol, long max_steps, SUNContext ctx, const sun::Where& where)
-    : bdf_(bdf), nroots_(2 * static_cast<int>(model.pairs.size())), where_here_(where),
+    : bdf_(bdf), nroots_(model.root_count()), where_here_(where),
       mem_(bdf ? CV_BDF : CV_ADAMS, ctx, where) {
     // CVODE's messages are captured by sun::Cvode, never printed; the text
     // of the last error joins the exception message.

@@ -103,7 +103,9 @@ public:
             xa_.push_back(b.x);
             va_.push_back(b.fixed() ? Vec3::Zero() : b.v);
             ga_.push_back(b.fixed() ? Vec3::Zero() : scene.gravity);
+            wa_.push_back(b.fixed() ? Vec3::Zero() : b.w);
         }
+        frictional_ = scene.frictional();
         ta_.assign(static_cast<std::size_t>(n_), 0.0);
         // 0.05 r_min: the components of a bouncing bed are then the bodies
         // that collide, not the ~all of a bed within 0.2 R of each other
@@ -121,11 +123,32 @@ private:
     int pair_rule(int i, int j) const {
         return pair_rule_[(scene_.bodies[i].group + 1) * G_ + scene_.bodies[j].group + 1];
     }
-    const Law& law_of(const PairKey& k) const {
+    const ContactRule& rule_of(const PairKey& k) const {
         const int g = scene_.bodies[k.a].group + 1;
         const int r = k.wall ? wall_rule_[k.b * G_ + g] : pair_rule(k.a, k.b);
-        return scene_.rules[static_cast<std::size_t>(r)].law;
+        return scene_.rules[static_cast<std::size_t>(r)];
     }
+    const Law& law_of(const PairKey& k) const { return rule_of(k).law; }
+    // The energy an open contact stores: its law's, and its spring's.
+    double stored(const PairKey& key, const OpenContact& c) const {
+        const double x0 = c.x0;
+        double e = std::visit([x0](const auto& l) { return l.energy(x0); }, law_of(key));
+        const Friction& fr = rule_of(key).friction;
+        if (fr.active()) e += 0.5 * fr.stiffness(x0) * c.s.squaredNorm();
+        return e;
+    }
+    // A body's kinetic energy, spin included.
+    double kinetic(int i) const {
+        const Body& b = scene_.bodies[i];
+        if (b.fixed()) return 0;
+        return 0.5 * b.mass * v_[i].squaredNorm() +
+               (frictional_ ? 0.2 * b.mass * b.radius * b.radius * wa_[i].squaredNorm() : 0.0);
+    }
+    // Friction lets a Mindlin spring gain energy while the contact loads
+    // (1/2 kt'(x) v |s|^2, at most about mu^2 of the normal elastic energy)
+    // and spin turn into translation: the windows' energy bounds take
+    // twice the energy (docs/many-reference.md, "Friction").
+    double energy_factor() const { return frictional_ ? 2.0 : 1.0; }
     void positions(double T);
     double window(double T, double t_next);
     void sample(double t);
@@ -144,6 +167,8 @@ private:
     // Anchors: body i flies in closed form from (ta, xa, va) under ga.
     std::vector<double> ta_;
     std::vector<Vec3> xa_, va_, ga_;
+    std::vector<Vec3> wa_; // spins: constant in flight
+    bool frictional_ = false;
     std::vector<Vec3> x_, v_; // the state at the current time
     std::map<PairKey, OpenContact> open_;
     // The clusters of the last window, by their first body.
@@ -220,14 +245,14 @@ void ManyRun::sample(double t) {
         const Body& b = scene_.bodies[i];
         if (b.fixed()) continue;
         e.kinetic += 0.5 * b.mass * v_[i].squaredNorm();
+        if (frictional_) e.rotational += 0.2 * b.mass * b.radius * b.radius * wa_[i].squaredNorm();
         e.gravity -= b.mass * scene_.gravity.dot(x_[i]);
     }
     for (const auto& [key, c] : open_) {
-        const double x0 = c.x0; // clang 14 lambdas cannot capture structured bindings
-        e.elastic += std::visit([x0](const auto& l) { return l.energy(x0); }, law_of(key));
+        e.elastic += stored(key, c);
         ++e.contacts;
     }
-    const double total = e.kinetic + e.gravity + e.elastic;
+    const double total = e.kinetic + e.rotational + e.gravity + e.elastic;
     if (std::isnan(e0_)) e0_ = total;
     e.dissipated = e0_ - total;
     energy_.push_back(e);
@@ -267,15 +292,12 @@ void ManyRun::split(const std::vector<Candidate>& cands, double W, UnionFind& uf
             const Body& b = scene_.bodies[i];
             if (b.fixed()) continue;
             const int r = parts.find(i);
-            E[r] += 0.5 * b.mass * v_[i].squaredNorm();
+            E[r] += energy_factor() * kinetic(i);
             M[r] += b.mass;
             mmin[r] = std::min(mmin[r], b.mass);
         }
-        for (const auto& [key, c] : open_) {
-            const double x0 = c.x0; // clang 14 lambdas cannot capture structured bindings
-            E[parts.find(key.a)] +=
-                std::visit([x0](const auto& l) { return l.energy(x0); }, law_of(key));
-        }
+        for (const auto& [key, c] : open_)
+            E[parts.find(key.a)] += energy_factor() * stored(key, c);
         for (int r = 0; r < n_; ++r) {
             if (!(M[r] > 0)) {
                 u[r] = 0;
@@ -333,14 +355,12 @@ double ManyRun::window(double T, double t_next) {
         const Body& b = scene_.bodies[i];
         if (b.fixed()) continue;
         const int r = uf.find(i);
-        E[r] += 0.5 * b.mass * v_[i].squaredNorm();
+        E[r] += energy_factor() * kinetic(i);
         M[r] += b.mass;
         mmin[r] = std::min(mmin[r], b.mass);
     }
-    for (const auto& [key, c] : open_) {
-        const double x0 = c.x0; // clang 14 lambdas cannot capture structured bindings
-        E[uf.find(key.a)] += std::visit([x0](const auto& l) { return l.energy(x0); }, law_of(key));
-    }
+    for (const auto& [key, c] : open_)
+        E[uf.find(key.a)] += energy_factor() * stored(key, c);
     double span = std::numeric_limits<double>::infinity();
     for (int r = 0; r < n_; ++r) {
         if (!(M[r] > 0)) continue;
@@ -411,9 +431,11 @@ double ManyRun::window(double T, double t_next) {
     std::map<int, std::unique_ptr<Live>> next;
     for (std::size_t k = 0; k < members.size(); ++k) {
         const std::vector<int>& m = members[k];
-        std::vector<Vec3> xs, vs;
-        for (const int i : m)
+        std::vector<Vec3> xs, vs, ws;
+        for (const int i : m) {
             xs.push_back(x_[i]), vs.push_back(v_[i]);
+            if (frictional_) ws.push_back(wa_[i]);
+        }
         // The cluster of the last window goes on when it has the same
         // bodies and pairs (its CVODE keeps its step size and order);
         // otherwise a new one starts from the state at T.
@@ -424,7 +446,7 @@ double ManyRun::window(double T, double t_next) {
             ++counts_.continued;
         } else {
             keep = std::make_unique<Live>(
-                Live{m, pairs[k], std::make_unique<Cluster>(shared_, m, xs, vs, pairs[k])});
+                Live{m, pairs[k], std::make_unique<Cluster>(shared_, m, xs, vs, ws, pairs[k])});
         }
         Cluster& cl = *keep->cluster;
         cl.run(T, t1);
@@ -437,6 +459,7 @@ double ManyRun::window(double T, double t_next) {
             ta_[i] = t1;
             xa_[i] = cl.position(static_cast<int>(q));
             va_[i] = cl.velocity(static_cast<int>(q));
+            if (frictional_) wa_[i] = cl.spin(static_cast<int>(q));
             check_travel(i, T, t1);
         }
         for (const ClusterPair& p : pairs[k])
@@ -485,6 +508,9 @@ Result ManyRun::go(ManyReport* report) {
         report->counts = counts_;
         report->open = static_cast<long>(open_.size());
         report->episodes = static_cast<long>(res_.episodes.size()) - report->open;
+        if (frictional_) report->spin = wa_;
+        report->work_normal = shared_.work_normal;
+        report->work_tangential = shared_.work_tangential;
     }
     if (!opt_.keep_episodes) res_.episodes.clear(), res_.events.clear();
     return std::move(res_);
@@ -497,10 +523,20 @@ Result solve_many(const Scene& scene, const ManyOptions& opt, ManyReport* report
                                                         "rule)");
         !why.empty())
         throw InputError(why);
-    if (scene.frictional())
-        throw InputError(fmt::format("{}: key 'mu': the many-body reference is frictionless "
-                                     "(docs/many-reference.md); `demlab run` runs friction",
-                                     scene.source));
+    for (const ContactRule& r : scene.rules) {
+        if (!r.friction.active()) continue;
+        if (r.friction.rolling_mu > 0)
+            throw InputError(fmt::format(
+                "{}: {}: key 'rolling_mu': the many-body reference has no rolling resistance "
+                "(docs/many-reference.md, \"Friction\"); `demlab run` runs it",
+                scene.source, r.where));
+        if (r.friction.damping > 0)
+            throw InputError(fmt::format(
+                "{}: {}: key 'tangential_damping': the many-body reference has no tangential "
+                "dashpot (docs/many-reference.md, \"Friction\"); give tangential_damping = 0, "
+                "or score with `demlab run` against a run at a finer step",
+                scene.source, r.where));
+    }
     const Scene s = calibrate_rules(scene, opt.base);
     ManyRun run(s, opt);
     return run.go(report);

@@ -1,5 +1,6 @@
 // The event-driven reference for many-body scenes (Scene::detected: [[fill]]
-// blocks, contacts by detection), frictionless. docs/many-reference.md.
+// blocks, contacts by detection), with friction (Coulomb springs, no
+// tangential damping or rolling resistance). docs/many-reference.md.
 //
 // Time is cut into windows. At the start of each the bodies' candidate
 // pairs (centre distance < R + skin, and bodies within r + skin of a wall)
@@ -45,7 +46,9 @@ struct ManyOptions {
 
 /// Energies of the whole scene at a sample (energy.csv, as the engine's).
 struct ManyEnergy {
-    double t = 0, kinetic = 0, gravity = 0, elastic = 0, dissipated = 0;
+    // kinetic: translation; rotational: spins (frictional scenes); elastic:
+    // the normal laws' energy and the springs' 1/2 kt(x) |s|^2
+    double t = 0, kinetic = 0, rotational = 0, gravity = 0, elastic = 0, dissipated = 0;
     long contacts = 0;
 };
 
@@ -59,9 +62,10 @@ struct ManyCounts {
     long restarts = 0, root_returns = 0, zero_root_restarts = 0, guarded_boundaries = 0;
     long guarded_rates = 0; // restarts of a free pair at its closest approach (Pair::rate_guard)
     long refined_roots = 0;
-    double steps = 0;        // CVODE steps of every cluster (many_budget.hpp)
-    double body_steps = 0;   // CVODE steps x the cluster's bodies, summed
-    double body_windows = 0; // windows x bodies (the candidate grid's work)
+    long friction_switches = 0; // stick -> slip, slip -> stick, truncations, unloading
+    double steps = 0;           // CVODE steps of every cluster (many_budget.hpp)
+    double body_steps = 0;      // CVODE steps x the cluster's bodies, summed
+    double body_windows = 0;    // windows x bodies (the candidate grid's work)
     double skin = 0;
 };
 
@@ -69,10 +73,17 @@ struct ManyReport {
     std::vector<ManyEnergy> energy;
     ManyCounts counts;
     long episodes = 0, open = 0; // completed and still open at the end
+    // Frictional scenes: every body's angular velocity at end_time, and the
+    // work of all normal and all tangential contact forces on the bodies
+    // (integrated with the state: the energy balance is kinetic +
+    // rotational + gravity's potential - the works = its initial value).
+    std::vector<Vec3> spin;
+    double work_normal = 0, work_tangential = 0;
 };
 
 /// Solves a many-body scene (rules calibrated first: calibrate_rules).
-/// Throws InputError for friction (key 'mu'), a budget that would be
+/// Throws InputError for tangential damping or rolling resistance (keys
+/// 'tangential_damping', 'rolling_mu'), a budget that would be
 /// exceeded (--max-events) or a cluster that spans a periodic box, and
 /// NumericalError (time, bodies) on a CVODE failure.
 Result solve_many(const Scene& scene, const ManyOptions& opt, ManyReport* report);

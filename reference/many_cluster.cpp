@@ -1,5 +1,6 @@
 #include "reference/many_cluster.hpp"
 
+#include "common/closed_forms.hpp"
 #include "common/errors.hpp"
 #include "common/pair_values.hpp"
 #include "reference/integrator.hpp"
@@ -17,7 +18,8 @@ namespace {
 // wall of the scene (so that wall indices stay the scene's), one declared
 // contact per candidate pair with its rule's law.
 Scene sub_scene(const Scene& scene, const std::vector<int>& bodies, const std::vector<Vec3>& x,
-                const std::vector<Vec3>& v, const std::vector<ClusterPair>& pairs) {
+                const std::vector<Vec3>& v, const std::vector<Vec3>& w,
+                const std::vector<ClusterPair>& pairs) {
     Scene s;
     s.name = scene.name;
     s.source = scene.source;
@@ -30,6 +32,7 @@ Scene sub_scene(const Scene& scene, const std::vector<int>& bodies, const std::v
         Body b = scene.bodies[static_cast<std::size_t>(bodies[k])];
         b.x = x[k];
         b.v = v[k];
+        if (!w.empty()) b.w = w[k];
         s.bodies.push_back(std::move(b));
     }
     for (const ClusterPair& p : pairs) {
@@ -38,6 +41,7 @@ Scene sub_scene(const Scene& scene, const std::vector<int>& bodies, const std::v
         c.b = p.b;
         c.b_is_wall = p.wall;
         c.law = scene.rules[static_cast<std::size_t>(p.rule)].law;
+        c.friction = scene.rules[static_cast<std::size_t>(p.rule)].friction;
         const PairValues pv = pair_values(s, c.key());
         c.m_eff = pv.m_eff;
         c.r_eff = pv.r_eff;
@@ -49,15 +53,16 @@ Scene sub_scene(const Scene& scene, const std::vector<int>& bodies, const std::v
 
 struct Cluster::Impl {
     Impl(ManyShared& sh, std::vector<int> b, const std::vector<Vec3>& x, const std::vector<Vec3>& v,
-         const std::vector<ClusterPair>& pairs)
-        : shared(sh), bodies(std::move(b)), sub(sub_scene(sh.scene, bodies, x, v, pairs)),
+         const std::vector<Vec3>& w, const std::vector<ClusterPair>& pairs)
+        : shared(sh), bodies(std::move(b)), sub(sub_scene(sh.scene, bodies, x, v, w, pairs)),
           model(sub), where{[this] { return t_base + (integ ? integ->current_time() : 0.0); },
                             [this] { return model.in_contact(); }, nullptr,
                             [this] { return t_base; }},
           ctx(where), y(model.size(), ctx.get(), where), yd(model.size(), ctx.get(), where),
-          atol(model.size(), ctx.get(), where), info(2 * model.pairs.size()),
-          dir(2 * model.pairs.size()), g(2 * model.pairs.size()), decided(model.pairs.size()) {
+          atol(model.size(), ctx.get(), where), info(static_cast<std::size_t>(model.root_count())),
+          dir(info.size()), g(info.size()), decided(model.pairs.size()) {
         y.get()->ops->nvwrmsnorm = sun::weighted_max_norm;
+        model.speed_scale = sh.speed_scale;
         for (std::size_t i = 0; i < pairs.size(); ++i) {
             Pair& p = model.pairs[i];
             p.arm = Arm::closest;
@@ -73,6 +78,11 @@ struct Cluster::Impl {
                 p.arm = o->arm;
                 p.episode = o->episode;
                 p.overlap_scale = o->overlap_scale;
+                p.s0 = o->s;
+                p.slide = o->slide;
+                p.e = o->e;
+                p.guard_force = o->guard_force;
+                p.guard_speed = o->guard_speed;
             }
         }
     }
@@ -96,9 +106,13 @@ struct Cluster::Impl {
 
     void set_tolerances() {
         model.tolerance_scales(atol.data());
-        const long half = model.size() / 2;
+        // positions by the model's lengths, velocities by the scene's
+        // speed scale, the friction block (spins, springs, works) by the
+        // model's scales of it
+        const long half = model.bodies() * model.dimension();
         for (long j = 0; j < model.size(); ++j)
-            atol.data()[j] = shared.opt.atol * (j < half ? atol.data()[j] : shared.speed_scale);
+            atol.data()[j] =
+                shared.opt.atol * (j < half || j >= 2 * half ? atol.data()[j] : shared.speed_scale);
         if (integ) integ->set_tolerances(shared.opt.rtol, atol);
     }
 
@@ -115,6 +129,10 @@ struct Cluster::Impl {
         p.overlap_scale = model.overlap_estimate(i, std::max(k.v, 0.0));
         p.arm = Arm::max;
         p.persistent = false;
+        if (model.frictional())
+            model.spring_onset(i, y.data(),
+                               1e-9 * closed_form::estimated_collision_time(model.law(i), p.m,
+                                                                            std::max(k.v, 1e-300)));
         event(t, EventKind::onset, i);
     }
 
@@ -128,6 +146,7 @@ struct Cluster::Impl {
         p.mode = Mode::free;
         p.arm = Arm::closest;
         p.episode = -1;
+        if (model.frictional()) model.spring_drop(i, y.data());
         event(t, EventKind::separation, i);
     }
 
@@ -148,6 +167,7 @@ struct Cluster::Impl {
     std::vector<double> g;
     std::vector<Mode> decided;
     long rhs_seen = 0, force_seen = 0;
+    double work_seen[2] = {0, 0};
 };
 
 // Run::on_roots of the few-body reference (reference/run.cpp), with Adams
@@ -206,6 +226,24 @@ void Cluster::Impl::on_roots(double tau) {
                       where);
         p.arm = Arm::none;
         event(t, EventKind::max_overlap, i);
+    }
+    // Friction: mode switches of contacts that stay in contact (the few
+    // switches of reference/oblique; each restarts, as there).
+    for (int i = 0; i < np && model.frictional(); ++i) {
+        Pair& p = model.pairs[i];
+        if (p.mode != Mode::contact || decided[i] != p.mode || !p.fr.active()) continue;
+        if (info[2 * np + 2 * i + 1] != 0) {
+            model.force_zero(i, y.data());
+        } else if (info[2 * np + 2 * i] != 0) {
+            if (p.slide == Slide::stick)
+                model.stick_limit(i, y.data());
+            else if (p.slide == Slide::slip)
+                model.slip_end(i, y.data());
+        } else {
+            continue;
+        }
+        ++c.friction_switches;
+        restart = true;
     }
     if (!restart) {
         model.roots(y.data(), g.data());
@@ -275,6 +313,12 @@ void Cluster::Impl::advance_to(double t1) {
     shared.result.cost.steps += steps;
     shared.counts.steps += static_cast<double>(steps);
     shared.counts.body_steps += static_cast<double>(steps) * model.bodies();
+    if (model.frictional()) {
+        shared.work_normal += model.work_normal(y.data()) - work_seen[0];
+        shared.work_tangential += model.work_tangential(y.data()) - work_seen[1];
+        work_seen[0] = model.work_normal(y.data());
+        work_seen[1] = model.work_tangential(y.data());
+    }
     shared.result.cost.rhs_evals += model.rhs_evals - rhs_seen;
     shared.result.cost.force_evals += model.force_evals - force_seen;
     rhs_seen = model.rhs_evals;
@@ -282,8 +326,9 @@ void Cluster::Impl::advance_to(double t1) {
 }
 
 Cluster::Cluster(ManyShared& shared, std::vector<int> bodies, const std::vector<Vec3>& x,
-                 const std::vector<Vec3>& v, const std::vector<ClusterPair>& pairs)
-    : impl_(std::make_unique<Impl>(shared, std::move(bodies), x, v, pairs)) {}
+                 const std::vector<Vec3>& v, const std::vector<Vec3>& w,
+                 const std::vector<ClusterPair>& pairs)
+    : impl_(std::make_unique<Impl>(shared, std::move(bodies), x, v, w, pairs)) {}
 Cluster::~Cluster() = default;
 
 void Cluster::run(double t0, double t1) {
@@ -294,6 +339,9 @@ Vec3 Cluster::position(int k) const {
 }
 Vec3 Cluster::velocity(int k) const {
     return impl_->model.velocity(impl_->y.data(), k);
+}
+Vec3 Cluster::spin(int k) const {
+    return impl_->model.spin(impl_->y.data(), k);
 }
 
 std::vector<OpenContact> Cluster::open_contacts() const {
@@ -310,7 +358,15 @@ std::vector<OpenContact> Cluster::open_contacts() const {
         Vec3 D = p.D;
         for (int q = 0; q < dim && !p.wall; ++q)
             D[q] += y[p.a * dim + q] - y[p.b * dim + q];
-        out.push_back({impl_->global(i), D, k.x, p.arm, p.episode, p.overlap_scale});
+        OpenContact o{impl_->global(i), D, k.x, p.arm, p.episode, p.overlap_scale};
+        if (m.frictional()) {
+            o.s = m.spring(y, i);
+            o.slide = p.slide;
+            o.e = p.e;
+            o.guard_force = p.guard_force;
+            o.guard_speed = p.guard_speed;
+        }
+        out.push_back(o);
     }
     return out;
 }

@@ -23,6 +23,12 @@ struct OpenContact {
     Arm arm = Arm::none;
     int episode = -1; // index into Result::episodes
     double overlap_scale = 0;
+    // Friction: the spring (in the key's orientation), its mode and slip
+    // direction, the switching guards (hybrid.hpp, Pair).
+    Vec3 s = Vec3::Zero();
+    Slide slide = Slide::stick;
+    Vec3 e = Vec3::Zero();
+    double guard_force = 0, guard_speed = 0;
 };
 
 /// What all clusters of a run share.
@@ -32,6 +38,9 @@ struct ManyShared {
     Result& result;
     ManyCounts& counts;
     double speed_scale = 1; // velocity tolerance scale of every cluster (the few-body one's)
+    // Frictional scenes: the work of all normal and all tangential contact
+    // forces on the bodies so far (the clusters' W_n, W_t, summed).
+    double work_normal = 0, work_tangential = 0;
 };
 
 struct ClusterPair {
@@ -47,11 +56,13 @@ struct ClusterPair {
 
 class Cluster {
 public:
-    /// bodies: scene indices; x, v: their state at t0; pairs in local
+    /// bodies: scene indices; x, v, w: their state at t0 (w: frictional
+    /// scenes, else empty); pairs in local
     /// indices (a body pair's relative position is its own D, so bodies
     /// meet through periodic faces without one image of the whole cluster).
     Cluster(ManyShared& shared, std::vector<int> bodies, const std::vector<Vec3>& x,
-            const std::vector<Vec3>& v, const std::vector<ClusterPair>& pairs);
+            const std::vector<Vec3>& v, const std::vector<Vec3>& w,
+            const std::vector<ClusterPair>& pairs);
     ~Cluster();
     Cluster(const Cluster&) = delete;
     Cluster& operator=(const Cluster&) = delete;
@@ -62,6 +73,7 @@ public:
     /// The state at t1 (after run), local body k.
     Vec3 position(int k) const;
     Vec3 velocity(int k) const;
+    Vec3 spin(int k) const; // frictional scenes
     /// Contacts open at t1, keyed by scene indices.
     std::vector<OpenContact> open_contacts() const;
 

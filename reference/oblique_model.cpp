@@ -14,6 +14,8 @@
 // fixed step (the limits dt -> 0 and gamma -> 0 do not commute).
 #include "reference/oblique_model.hpp"
 
+#include "reference/tangential_law.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -24,7 +26,7 @@ double sign(double x) {
     return x > 0 ? 1.0 : x < 0 ? -1.0 : 0.0;
 }
 double law_force(const Law& law, double x, double v, double m) {
-    return std::visit([&](const auto& l) { return l.force(x, v, m); }, law);
+    return tangential::normal_force(law, x, v, m);
 }
 } // namespace
 
@@ -78,28 +80,13 @@ double Model::slip_rate(const double* y) const {
     const Forces f = forces(y);
     const double rate = -sigma * f.vt;
     if (fr.damping > 0) return rate;
-    // dL/dt, L = mu Fn / kt(x): Fn' = F_x v + F_v v'; kt' = kt v/(2 sqrt x)
-    // (mindlin) or 0 (linear). x is kept above 0 so that the quotient stays
-    // finite at onset (it has a finite limit for the Hertz-Mindlin pair).
-    const double x = std::max(y[X], 1e-30 * R);
-    const double v = y[V];
-    double dFn = 0;
+    double xdd = 0;
     if (f.F > 0) {
         double yd[SIZE];
         rhs(y, yd);
-        dFn = std::visit(
-            [&](const auto& l) { return l.dforce_dx(x, v, m) * v + l.dforce_dv(x, v, m) * yd[V]; },
-            law);
+        xdd = yd[V];
     }
-    double dL = 0;
-    if (fr.model == Tangential::mindlin) {
-        const double kt = fr.stiffness(x);
-        const double dkt = fr.kt * v / (2 * std::sqrt(x));
-        dL = fr.mu * (dFn * kt - f.Fn * dkt) / (kt * kt);
-    } else {
-        dL = fr.mu * dFn / fr.kt;
-    }
-    return rate - dL;
+    return rate - tangential::limit_rate(law, fr, y[X], y[V], xdd, m, R);
 }
 
 void Model::roots(const double* y, double* g) const {
@@ -126,19 +113,13 @@ void Model::directions(int* dir) const {
 
 void Model::decide_at_onset(const double* y, double delta) {
     if (!frictional()) return;
-    // Leading terms a moment after onset: x = v delta, s = vt delta. Both
-    // mu Fn and |T| vanish at onset; their ratio has a limit (or one of them
-    // vanishes faster), which delta = 1e-9 contact times resolves.
     const double vt = y[U] - (ra * y[WA] + rb * y[WB]);
-    const double x = y[V] * delta;
-    const double kt = fr.stiffness(x);
-    const double T = -(kt * vt * delta + fr.damping * std::sqrt(m * kt) * vt);
-    const double Fn = std::max(law_force(law, x, y[V], m), 0.0);
-    if (std::abs(T) <= fr.mu * Fn) {
+    const tangential::OnsetTrial o = tangential::at_onset(law, fr, m, y[V], std::abs(vt), delta);
+    if (o.trial <= o.bound) {
         mode = Mode::stick;
     } else {
         mode = Mode::slip;
-        sigma = sign(T);
+        sigma = -sign(vt); // the sign of the trial force -(kt s + gamma vt), s = vt delta
     }
 }
 

@@ -43,11 +43,14 @@ ManyReferenceRun write_many_reference(const Scene& scene, const reference::ManyO
     Result r = reference::solve_many(scene, opt, &rep);
 
     const bool gravity = !scene.gravity.isZero(), contacts = !scene.rules.empty();
-    std::string energy = fmt::format("t,kinetic{}{},dissipated{}\n", gravity ? ",gravity" : "",
+    const bool rotation = scene.frictional(); // the engine's energy.csv columns (cli/run_many.cpp)
+    std::string energy = fmt::format("t,kinetic{}{}{},dissipated{}\n",
+                                     rotation ? ",rotational" : "", gravity ? ",gravity" : "",
                                      contacts ? ",elastic" : "", contacts ? ",contacts" : "");
     for (const reference::ManyEnergy& e : rep.energy) {
         auto out = std::back_inserter(energy);
         fmt::format_to(out, "{},{}", e.t, e.kinetic);
+        if (rotation) fmt::format_to(out, ",{}", e.rotational);
         if (gravity) fmt::format_to(out, ",{}", e.gravity);
         if (contacts) fmt::format_to(out, ",{}", e.elastic);
         fmt::format_to(out, ",{}", e.dissipated);
@@ -89,6 +92,7 @@ ManyReferenceRun write_many_reference(const Scene& scene, const reference::ManyO
           {"guarded_boundaries", c.guarded_boundaries},
           {"guarded_rates", c.guarded_rates},
           {"refined_roots", c.refined_roots},
+          {"friction_switches", c.friction_switches},
           {"cluster_steps", c.steps},
           {"body_steps", c.body_steps},
           {"body_windows", c.body_windows},

@@ -89,5 +89,6 @@ TEST_CASE("demlab reference refuses on a many-body scene what it cannot do and n
         "reference " + source_path("tests/data/many/small_gas_friction.toml") + " -o " + dir);
     INFO(f.output);
     CHECK(f.status == 2);
-    CHECK(f.output.find("'mu'") != std::string::npos);
+    // friction with a tangential dashpot, which the reference does not model
+    CHECK(f.output.find("'tangential_damping'") != std::string::npos);
 }

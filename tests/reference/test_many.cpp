@@ -2,8 +2,8 @@
 // it equals the few-body reference on a declared pair, flies in closed form
 // between contacts, conserves an elastic gas's energy, converges in rtol,
 // runs the 27-sphere box the few-body reference failed on, gives
-// simultaneous onsets once each, and refuses friction and budgets it would
-// exceed naming the key or flag.
+// simultaneous onsets once each, and refuses budgets it would exceed
+// naming the flag (friction: test_many_friction.cpp).
 #include "common/errors.hpp"
 #include "common/fill.hpp"
 #include "common/scene_builder.hpp"
@@ -258,9 +258,7 @@ TEST_CASE("many-body reference: simultaneous onsets give both events once", "[ma
     }
 }
 
-TEST_CASE("many-body reference: friction and a budget it would exceed are refused naming the key "
-          "or flag",
-          "[many]") {
+TEST_CASE("many-body reference: a budget it would exceed is refused naming the flag", "[many]") {
     Scene s = read_scene(test::source_path("tests/data/many/box27.toml"));
     SECTION("budget") {
         reference::ManyOptions o;
@@ -283,15 +281,6 @@ TEST_CASE("many-body reference: friction and a budget it would exceed are refuse
             CHECK_THAT(e.what(), Catch::Contains("--max-minutes"));
             CHECK_THAT(e.what(), Catch::Contains("a shorter end_time (at most about"));
             CHECK_THAT(e.what(), Catch::Contains("--max-events"));
-        }
-    }
-    SECTION("friction") {
-        s.rules[0].friction.mu = 0.3;
-        try {
-            reference::solve_many(s, reference::ManyOptions{}, nullptr);
-            FAIL("no error");
-        } catch (const InputError& e) {
-            CHECK_THAT(e.what(), Catch::Contains("'mu'"));
         }
     }
 }

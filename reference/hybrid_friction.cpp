@@ -1,0 +1,212 @@
+// Friction in the hybrid model (hybrid.hpp): the many-body reference's
+// frictional contacts, the continuous model of reference/oblique_model in
+// 3-D (docs/many-reference.md, "Friction"; the law: common/friction.hpp,
+// docs/friction-reference.md). Per contact in contact, with n the normal
+// from b to a, u the tangential slip velocity of the contact points
+// (v_a - v_b - (r_a w_a + r_b w_b) x n, its normal part removed), s the
+// spring and L = mu Fn / kt(x) the slip limit:
+//   stick     Ft = -kt(x) s,              ds/dt = u - (s . dn/dt) n
+//   slip      Ft = -mu Fn e, e = s/|s|,   ds/dt = u - (s . dn/dt) n - h e
+//   unloaded  Ft = 0, s = 0 (a damped law's force <= 0)
+// with h = u . e - dL/dt the slip-continuation function: slip goes on while
+// sticking would stretch the spring faster than the limit grows, and the
+// spring then stays on the limit (d|s|/dt = dL/dt). The term in dn/dt keeps
+// s in the turning tangent plane with its length changed by u alone: the
+// rate form of the engine's carry (projection, length kept). In a plane
+// this is oblique_model's scalar spring. Torques: a takes -r_a n x Ft, b
+// -r_b n x Ft (lever arms the radii, as the engine). Tangential damping and
+// rolling resistance are not modelled (solve_many refuses them).
+#include "reference/hybrid.hpp"
+#include "reference/tangential_law.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace demlab::reference::detail {
+
+namespace {
+// a x b (the project's Vec3 is Eigen's; its cross product lives in
+// Eigen/Geometry, which nothing else includes)
+Vec3 cross(const Vec3& a, const Vec3& b) {
+    return {a.y() * b.z() - a.z() * b.y(), a.z() * b.x() - a.x() * b.z(),
+            a.x() * b.y() - a.y() * b.x()};
+}
+} // namespace
+
+Tangent Model::tangent(int pair, const double* y) const {
+    const Pair& p = pairs[pair];
+    Tangent t;
+    t.k = kin(p, y);
+    const Vec3& n = t.k.n;
+    Vec3 dv = load(v(y, p.a));
+    Vec3 arm = scene_.bodies[p.a].radius * spin(y, p.a);
+    if (!p.wall) {
+        dv -= load(v(y, p.b));
+        arm += scene_.bodies[p.b].radius * spin(y, p.b);
+        const double d = p.R - t.k.x;
+        t.ndot = (dv - dv.dot(n) * n) / d;
+    }
+    const Vec3 w = dv - cross(arm, n);
+    t.u = w - w.dot(n) * n;
+    const Vec3 s = spring(y, pair);
+    t.s = s - s.dot(n) * n;
+    t.F = tangential::normal_force(laws_[pair], t.k.x, t.k.v, p.m);
+    t.Fn = std::max(t.F, 0.0);
+    if (!p.fr.active()) return t;
+    t.kt = p.fr.stiffness(t.k.x);
+    t.T = -t.kt * t.s;
+    switch (p.slide) {
+    case Slide::stick:
+        t.Ft = t.T;
+        break;
+    case Slide::slip: {
+        const double len = t.s.norm();
+        t.dir = len > 0 ? Vec3(t.s / len) : p.e;
+        t.Ft = -p.fr.mu * t.Fn * t.dir;
+        break;
+    }
+    case Slide::unloaded:
+        break;
+    }
+    return t;
+}
+
+void Model::friction_rhs(const double* y, double* yd) const {
+    for (long j = ow(); j < size(); ++j)
+        yd[j] = 0;
+    const int np = static_cast<int>(pairs.size());
+    // The forces and torques first (they depend on the state alone), then
+    // the springs' rates, whose slip part needs the overlaps' accelerations.
+    for (int i = 0; i < np; ++i) {
+        const Pair& p = pairs[i];
+        if (p.mode != Mode::contact) continue;
+        const Tangent t = tangent(i, y);
+        yd[oe()] -= t.F * t.k.v; // the normal force's power on the bodies
+        if (!p.fr.active()) continue;
+        const Vec3 c = cross(t.k.n, t.Ft);
+        double* aa = yd + nb_ * dim_ + p.a * dim_;
+        for (int k = 0; k < dim_; ++k)
+            aa[k] += t.Ft[k] * inv_m_[p.a];
+        const double ra = scene_.bodies[p.a].radius;
+        for (int k = 0; k < 3; ++k)
+            yd[ow() + 3 * p.a + k] -= ra * c[k] * inv_i_[p.a];
+        if (!p.wall) {
+            double* ab = yd + nb_ * dim_ + p.b * dim_;
+            for (int k = 0; k < dim_; ++k)
+                ab[k] -= t.Ft[k] * inv_m_[p.b];
+            const double rb = scene_.bodies[p.b].radius;
+            for (int k = 0; k < 3; ++k)
+                yd[ow() + 3 * p.b + k] -= rb * c[k] * inv_i_[p.b];
+        }
+        yd[oe() + 1] += t.Ft.dot(t.u);
+    }
+    for (int i = 0; i < np; ++i) {
+        const Pair& p = pairs[i];
+        if (p.mode != Mode::contact || !p.fr.active() || p.slide == Slide::unloaded) continue;
+        const Tangent t = tangent(i, y);
+        const Vec3 s = spring(y, i);
+        Vec3 ds = t.u - s.dot(t.ndot) * t.k.n;
+        if (p.slide == Slide::slip) ds -= slip_rate(i, y, yd) * t.dir;
+        for (int k = 0; k < 3; ++k)
+            yd[os() + 3 * i + k] = ds[k];
+    }
+}
+
+double Model::slip_rate(int pair, const double* y, const double* yd) const {
+    const Pair& p = pairs[pair];
+    const Tangent t = tangent(pair, y);
+    const double xdd = t.F > 0 ? overlap_accel(pair, y, yd) : 0.0;
+    return t.u.dot(t.dir) - tangential::limit_rate(laws_[pair], p.fr, t.k.x, t.k.v, xdd, p.m, p.R);
+}
+
+void Model::friction_roots(const double* y, double* g) {
+    const int np = static_cast<int>(pairs.size());
+    bool slips = false;
+    for (int i = 0; i < np; ++i)
+        slips = slips || (pairs[i].mode == Mode::contact && pairs[i].slide == Slide::slip);
+    if (slips) {
+        scratch_.resize(static_cast<std::size_t>(size()));
+        rhs(y, scratch_.data());
+    }
+    for (int i = 0; i < np; ++i) {
+        const Pair& p = pairs[i];
+        g[2 * i] = g[2 * i + 1] = 1.0;
+        if (p.mode != Mode::contact || !p.fr.active()) continue;
+        const Tangent t = tangent(i, y);
+        // The guards put each switch a hair past the exact crossing, so
+        // that the new mode starts strictly inside its region.
+        if (p.slide == Slide::stick) g[2 * i] = p.fr.mu * t.Fn - t.T.norm() + p.guard_force;
+        if (p.slide == Slide::slip) g[2 * i] = slip_rate(i, y, scratch_.data()) + p.guard_speed;
+        if (p.end == EndRule::overlap && is_damped(laws_[i])) g[2 * i + 1] = t.F;
+    }
+}
+
+void Model::friction_directions(int* dir) const {
+    for (std::size_t i = 0; i < pairs.size(); ++i) {
+        dir[2 * i] = -1;
+        dir[2 * i + 1] = pairs[i].slide == Slide::unloaded ? 1 : -1;
+    }
+}
+
+namespace {
+void set3(double* p, const Vec3& v) {
+    p[0] = v[0], p[1] = v[1], p[2] = v[2];
+}
+} // namespace
+
+void Model::spring_onset(int pair, double* y, double delta) {
+    Pair& p = pairs[pair];
+    set3(y + os() + 3 * pair, Vec3::Zero());
+    p.slide = Slide::stick;
+    p.e = Vec3::Zero();
+    if (!p.fr.active()) return;
+    const double x = p.overlap_scale > 0 ? p.overlap_scale / 10 : p.R;
+    p.guard_force = 1e-13 * p.fr.mu *
+                    std::visit([&](const auto& l) { return std::abs(l.elastic(x)); }, laws_[pair]);
+    p.guard_speed = 1e-13 * speed_scale;
+    const Tangent t = tangent(pair, y);
+    const double ut = t.u.norm();
+    const tangential::OnsetTrial o =
+        tangential::at_onset(laws_[pair], p.fr, p.m, std::max(t.k.v, 0.0), ut, delta);
+    if (o.trial > o.bound) { // slides from onset: the spring (0) will grow along u
+        p.slide = Slide::slip;
+        p.e = t.u / ut;
+    }
+}
+
+void Model::spring_drop(int pair, double* y) {
+    Pair& p = pairs[pair];
+    set3(y + os() + 3 * pair, Vec3::Zero());
+    p.slide = Slide::stick;
+    p.e = Vec3::Zero();
+}
+
+bool Model::stick_limit(int pair, double* y) {
+    Pair& p = pairs[pair];
+    const Tangent t = tangent(pair, y);
+    const double T = t.T.norm();
+    if (!(T > 0) || !(t.kt > 0)) return false;
+    p.e = -t.T / T; // the spring's direction (T = -kt s)
+    set3(y + os() + 3 * pair, p.fr.mu * t.Fn / t.kt * p.e);
+    p.slide = Slide::slip;
+    scratch_.resize(static_cast<std::size_t>(size()));
+    rhs(y, scratch_.data());
+    if (slip_rate(pair, y, scratch_.data()) > 0) return true;
+    p.slide = Slide::stick; // truncated, and sticking shrinks it: stick on
+    return false;
+}
+
+void Model::slip_end(int pair, double* y) {
+    Pair& p = pairs[pair];
+    const Tangent t = tangent(pair, y);
+    if (t.kt > 0) set3(y + os() + 3 * pair, p.fr.mu * t.Fn / t.kt * t.dir);
+    p.slide = Slide::stick;
+}
+
+void Model::force_zero(int pair, double* y) {
+    Pair& p = pairs[pair];
+    p.slide = p.slide == Slide::unloaded ? Slide::stick : Slide::unloaded;
+    set3(y + os() + 3 * pair, Vec3::Zero());
+}
+
+} // namespace demlab::reference::detail

@@ -1,0 +1,240 @@
+// Friction in the many-body reference (reference/hybrid_friction.cpp,
+// docs/many-reference.md, "Friction"): one oblique impact through the
+// many-body path equals reference/oblique (on a wall and between two
+// spheres), a frictional cluster on a floor keeps its energy balance with
+// the works integrated in the state and converges in rtol, and what it
+// does not model is refused naming the key.
+#include "common/closed_forms.hpp"
+#include "common/errors.hpp"
+#include "common/scene_builder.hpp"
+#include "reference/many.hpp"
+#include "reference/oblique.hpp"
+#include "scenes.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+using namespace demlab;
+namespace ob = demlab::reference::oblique;
+
+namespace {
+// Chung & Ooi's test 4 sphere (alumina, R = 2.5 mm, 3.9 m/s), elastic
+// Hertz on a rigid wall, Mindlin springs from the material.
+constexpr double R = 0.0025, rho = 4000, E = 3.8e11, nu = 0.23, speed = 3.9;
+const double mass = test::sphere_mass(rho, R);
+const double Es = E / (1 - nu * nu);
+const double Gs = E / (2 * (1 + nu)) / (2 - nu);
+const double kn = 4.0 / 3.0 * Es * std::sqrt(R);
+const double kt = 8 * Gs * std::sqrt(R);
+
+Friction mindlin(double mu, double k) {
+    Friction f;
+    f.mu = mu;
+    f.model = Tangential::mindlin;
+    f.kt = k;
+    return f;
+}
+
+ContactRule rule(ContactRule::Kind kind, int wall, const Law& law, const Friction& fr) {
+    ContactRule r;
+    r.kind = kind;
+    r.wall = wall;
+    r.law = law;
+    r.friction = fr;
+    r.where = "test rule";
+    return r;
+}
+
+reference::ManyOptions options(double rtol = 1e-13) {
+    reference::ManyOptions o;
+    o.base.rtol = rtol;
+    return o;
+}
+
+// The rebound's largest difference (velocity and r w of each body, over
+// the impact speed) between the many-body path's end state and oblique's.
+double rebound_difference(const Scene& s, const ob::Problem& p, double v0) {
+    reference::ManyReport rep;
+    const Result m = reference::solve_many(s, options(), &rep);
+    const ob::Result o = ob::solve(p);
+    REQUIRE(o.contact);
+    REQUIRE(m.episodes.size() == 1);
+    CHECK(std::abs(m.episodes[0].onset - o.onset) < 1e-9 * (o.separation - o.onset));
+    CHECK(std::abs(m.episodes[0].separation - o.separation) < 1e-9 * (o.separation - o.onset));
+    const std::size_t last = m.trajectory.samples() - 1;
+    const Vec3 va = m.trajectory.vel(last, 0);
+    double d = std::max({std::abs(va.x() - o.after.va.x()), std::abs(va.y() - o.after.va.y()),
+                         std::abs(va.z()), p.a.radius * std::abs(rep.spin[0].z() - o.after.wa)});
+    if (p.b) {
+        const Vec3 vb = m.trajectory.vel(last, 1);
+        d = std::max({d, std::abs(vb.x() - o.after.vb.x()), std::abs(vb.y() - o.after.vb.y()),
+                      p.b->radius * std::abs(rep.spin[1].z() - o.after.wb)});
+    }
+    INFO("spin " << rep.spin[0].z() << " against " << o.after.wa);
+    return d / v0;
+}
+
+// The end_time for a free flight of `gap` at `v` and three contact times.
+double end_after(double gap, double v, const Law& law, double m) {
+    return gap / v + 3 * closed_form::estimated_collision_time(law, m, v);
+}
+
+} // namespace
+
+TEST_CASE("many-body friction: an oblique impact on a wall equals reference/oblique",
+          "[many][friction]") {
+    // 20 degrees: stick, slip and stick again (the contact-point slip
+    // reverses); 60 degrees: gross sliding; 5 degrees with backspin.
+    for (const auto& [deg, spin] : {std::pair{20.0, 0.0}, {60.0, 0.0}, {5.0, -800.0}}) {
+        const double th = deg * std::numbers::pi / 180, gap = 1e-5;
+        const double vn = speed * std::cos(th);
+        ob::Problem p;
+        p.a = {R, mass, 0, ob::Vec2(0, R + gap), ob::Vec2(speed * std::sin(th), -vn), spin};
+        p.law = Hertz{kn};
+        p.friction = mindlin(0.092, kt);
+        Scene s = SceneBuilder("oblique-wall")
+                      .end_time(end_after(gap, vn, p.law, mass))
+                      .sample_dt(end_after(gap, vn, p.law, mass))
+                      .wall("floor", Vec3::Zero(), Vec3::UnitY())
+                      .body("a", mass, R, Vec3(0, R + gap, 0), Vec3(p.a.velocity.x(), -vn, 0))
+                      .build();
+        s.bodies[0].w = Vec3(0, 0, spin);
+        s.detected = true;
+        s.contacts.clear();
+        s.rules.push_back(rule(ContactRule::Kind::bodies_with_wall, 0, p.law, p.friction));
+        INFO(deg << " degrees");
+        CHECK(rebound_difference(s, p, speed) < 1e-9);
+    }
+}
+
+TEST_CASE("many-body friction: an oblique impact of two spinning spheres equals "
+          "reference/oblique",
+          "[many][friction]") {
+    // Chung & Ooi's test 7 pair (aluminium alloy spheres of 0.1 m, 0.2 m/s
+    // each) at 30 degrees with opposite spins, elastic.
+    const double r = 0.1, rho_al = 2699, m = test::sphere_mass(rho_al, r);
+    const double Ea = 7.0e10, na = 0.3;
+    const double Esa = Ea / (2 * (1 - na * na)), Gsa = Ea / (2 * (1 + na)) / (2 * (2 - na));
+    const double Rs = r / 2, k = 4.0 / 3.0 * Esa * std::sqrt(Rs), k_t = 8 * Gsa * std::sqrt(Rs);
+    const double th = 30 * std::numbers::pi / 180, v = 0.2, gap = 1e-4;
+    const ob::Vec2 dir(std::sin(th), -std::cos(th));
+    ob::Problem p;
+    p.a = {r, m, 0, ob::Vec2(0, 2 * r + gap), v * dir, 3.0};
+    p.b = ob::Sphere{r, m, 0, ob::Vec2(0, 0), -v * dir, 1.0};
+    p.law = Hertz{k};
+    p.friction = mindlin(0.4, k_t);
+    const double end = end_after(gap, 2 * v * std::cos(th), p.law, m / 2);
+    Scene s = SceneBuilder("oblique-pair")
+                  .end_time(end)
+                  .sample_dt(end)
+                  .body("a", m, r, Vec3(0, 2 * r + gap, 0), Vec3(v * dir.x(), v * dir.y(), 0))
+                  .body("b", m, r, Vec3::Zero(), Vec3(-v * dir.x(), -v * dir.y(), 0))
+                  .build();
+    s.bodies[0].w = Vec3(0, 0, 3.0);
+    s.bodies[1].w = Vec3(0, 0, 1.0);
+    s.detected = true;
+    s.contacts.clear();
+    s.rules.push_back(rule(ContactRule::Kind::body_pairs, 0, p.law, p.friction));
+    CHECK(rebound_difference(s, p, 2 * v) < 1e-9);
+}
+
+namespace {
+// Four spheres dropped onto a frictional floor and onto each other with
+// lateral velocities and spins, elastic hertz, Mindlin springs, gravity.
+Scene frictional_cluster(double end_time) {
+    const double r = 1e-3, m = test::sphere_mass(2500, r), k = 8.2e5, kw = 1.16e6;
+    Scene s = SceneBuilder("friction-cluster")
+                  .end_time(end_time)
+                  .sample_dt(end_time / 4)
+                  .gravity(Vec3(0, 0, -9.81))
+                  .wall("floor", Vec3::Zero(), Vec3::UnitZ())
+                  .body("a", m, r, Vec3(0, 0, 1.05e-3), Vec3(0.05, 0, -0.1))
+                  .body("b", m, r, Vec3(1.2e-3, 0.9e-3, 3.0e-3), Vec3(-0.1, -0.05, -0.2))
+                  .body("c", m, r, Vec3(-1.0e-3, 1.0e-3, 3.4e-3), Vec3(0.15, -0.1, -0.3))
+                  .body("d", m, r, Vec3(0.3e-3, -1.5e-3, 3.2e-3), Vec3(0.0, 0.2, -0.25))
+                  .build();
+    s.bodies[0].w = Vec3(0, 300, 0);
+    s.bodies[1].w = Vec3(-200, 0, 100);
+    s.bodies[3].w = Vec3(0, 0, -400);
+    s.detected = true;
+    s.contacts.clear();
+    s.rules.push_back(
+        rule(ContactRule::Kind::body_pairs, 0, Hertz{k}, mindlin(0.3, 0.8235 * 1.5 * k)));
+    s.rules.push_back(
+        rule(ContactRule::Kind::bodies_with_wall, 0, Hertz{kw}, mindlin(0.5, 0.8235 * 1.5 * kw)));
+    return s;
+}
+} // namespace
+
+TEST_CASE("many-body friction: a frictional cluster keeps its energy balance and converges in "
+          "rtol",
+          "[many][friction]") {
+    const Scene s = frictional_cluster(0.02);
+    reference::ManyReport rep;
+    const Result r = reference::solve_many(s, options(), &rep);
+    REQUIRE(r.episodes.size() >= 6);
+    CHECK(rep.counts.friction_switches >= 4); // sticks and slips
+    CHECK(rep.counts.largest_cluster >= 3);
+    // kinetic + rotational + gravity's potential - (W_n + W_t) is the
+    // initial total: the works come from the integrated state, the
+    // energies from the bodies' state.
+    const reference::ManyEnergy &e0 = rep.energy.front(), &e1 = rep.energy.back();
+    const double total0 = e0.kinetic + e0.rotational + e0.gravity;
+    const double scale = e0.kinetic + e0.rotational;
+    const double balance =
+        e1.kinetic + e1.rotational + e1.gravity - rep.work_normal - rep.work_tangential - total0;
+    INFO("balance " << balance << " J of " << scale << " J; W_n " << rep.work_normal << ", W_t "
+                    << rep.work_tangential);
+    CHECK(std::abs(balance) < 1e-9 * scale);
+    // the normal laws are elastic: what the normal forces did is stored in
+    // the contacts still open; friction only dissipates (slip work >= 0)
+    const double slip_work = -rep.work_tangential - (e1.elastic + rep.work_normal);
+    CHECK(slip_work > 0);
+    CHECK(e1.dissipated == Approx(slip_work).margin(1e-9 * scale));
+    CHECK(e1.rotational > 0);
+    // self-convergence: the end state at rtol 1e-11 and 1e-12 against 1e-13
+    auto end_state = [&](double rtol) {
+        reference::ManyReport q;
+        const Result x = reference::solve_many(s, options(rtol), &q);
+        std::vector<double> out;
+        const std::size_t last = x.trajectory.samples() - 1;
+        for (std::size_t i = 0; i < s.bodies.size(); ++i) {
+            for (int k = 0; k < 3; ++k) {
+                out.push_back(x.trajectory.pos(last, i)[k] / 1e-3);
+                out.push_back(x.trajectory.vel(last, i)[k] / 0.3);
+                out.push_back(q.spin[i][k] * 1e-3 / 0.3);
+            }
+        }
+        return out;
+    };
+    auto diff = [](const std::vector<double>& a, const std::vector<double>& b) {
+        double d = 0;
+        for (std::size_t j = 0; j < a.size(); ++j)
+            d = std::max(d, std::abs(a[j] - b[j]));
+        return d;
+    };
+    const std::vector<double> ref = end_state(1e-13), d11 = end_state(1e-11),
+                              d12 = end_state(1e-12);
+    INFO("1e-11: " << diff(d11, ref) << ", 1e-12: " << diff(d12, ref));
+    CHECK(diff(d12, ref) < diff(d11, ref));
+    CHECK(diff(d11, ref) < 1e-7);
+}
+
+TEST_CASE("many-body friction: rolling resistance and a tangential dashpot are refused naming "
+          "the key",
+          "[many][friction]") {
+    Scene s = frictional_cluster(0.01);
+    SECTION("rolling_mu") {
+        s.rules[1].friction.rolling_mu = 0.1;
+        CHECK_THROWS_WITH(reference::solve_many(s, options(), nullptr),
+                          Catch::Contains("'rolling_mu'"));
+    }
+    SECTION("tangential_damping") {
+        s.rules[0].friction.damping = 0.3;
+        CHECK_THROWS_WITH(reference::solve_many(s, options(), nullptr),
+                          Catch::Contains("'tangential_damping'"));
+    }
+}
