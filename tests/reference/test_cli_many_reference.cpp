@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <string>
 #include <unistd.h>
+#include <vector>
 
 namespace fs = std::filesystem;
 using demlab::test::run_demlab;
@@ -91,4 +92,40 @@ TEST_CASE("demlab reference refuses on a many-body scene what it cannot do and n
     CHECK(f.status == 2);
     // friction with a tangential dashpot, which the reference does not model
     CHECK(f.output.find("'tangential_damping'") != std::string::npos);
+}
+
+TEST_CASE("demlab run --reference on a frictional many-body scene: the engine's error falls with "
+          "the step") {
+    // 27 spheres in a box with friction on every pair and wall (Mindlin
+    // springs, mu 0.3, elastic hertz), 5 ms; verlet at four steps scored
+    // against the frictional many-body reference. Stick/slip switches
+    // inside a step cost the fixed step an O(dt) part (docs/friction.md),
+    // so the fall per halving is 2.3-3.5 rather than verlet's 4: measured
+    // 1.14e-6, 3.29e-7, 1.22e-7, 4.29e-8 m (docs/many-reference.md,
+    // "Friction"); a model the engine does not integrate would stall it.
+    const std::string scene = source_path("tests/data/many/box27f_elastic.toml");
+    const std::string ref = fresh_dir("friction-ref");
+    const auto r = run_demlab("reference " + scene + " -o " + ref);
+    INFO(r.output);
+    REQUIRE(r.status == 0);
+    const auto rj = nlohmann::json::parse(demlab::test::slurp(ref + "/summary.json"));
+    CHECK(rj["solver"]["diagnostics"]["friction_switches"].get<long>() > 20);
+    CHECK(check_output(ref) == 0);
+    std::vector<double> err;
+    for (const char* dt : {"5e-06", "2.5e-06", "1.25e-06", "6.25e-07"}) {
+        const std::string dir = fresh_dir(std::string("friction-run-") + dt);
+        const auto v = run_demlab("run " + scene + " --method verlet --dt " + dt + " -o " + dir +
+                                  " --reference " + ref);
+        INFO(v.output);
+        REQUIRE(v.status == 0);
+        const auto j = nlohmann::json::parse(demlab::test::slurp(dir + "/summary.json"));
+        err.push_back(j["error"]["final_position"].get<double>());
+        fs::remove_all(dir);
+    }
+    fs::remove_all(ref);
+    for (std::size_t k = 1; k < err.size(); ++k) {
+        INFO("dt halving " << k << ": " << err[k - 1] << " -> " << err[k]);
+        CHECK(err[k] < err[k - 1] / 2);
+    }
+    CHECK(err.back() < err.front() / 16);
 }
