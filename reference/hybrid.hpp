@@ -122,6 +122,7 @@ struct Pair {
     Vec3 e = Vec3::Zero();
     Vec3 s0 = Vec3::Zero();
     double guard_force = 0, guard_speed = 0;
+    double slip_floor = 0; // hybrid_friction.cpp: where a slip direction's rate is bounded
 };
 
 /// A frictional contact's kinematics and forces at a state.

@@ -106,7 +106,19 @@ void Model::friction_rhs(const double* y, double* yd) const {
         const Tangent t = tangent(i, y);
         const Vec3 s = spring(y, i);
         Vec3 ds = t.u - s.dot(t.ndot) * t.k.n;
-        if (p.slide == Slide::slip) ds -= slip_rate(i, y, yd) * t.dir;
+        if (p.slide == Slide::slip) {
+            // u - h e = f P(u) + L' e with P(u) = u - (u . e) e, f = 1: the
+            // direction turns at |P(u)| / |s|, which is singular where the
+            // limit L = |s| vanishes (the end of a sliding contact, and its
+            // start): f = |s| / hypot(|s|, floor) keeps it finite, changing
+            // the direction's rate by (floor / |s|)^2 / 2, floor = 1e-9 of
+            // the contact's slip limit scale (Pair::slip_floor): above 1e-12
+            // only where |s| is below 7e-4 of that scale, at the ends of
+            // the contact, where the Coulomb force is small.
+            const double h = slip_rate(i, y, yd), ue = t.u.dot(t.dir), len = t.s.norm();
+            const double f = len / std::hypot(len, p.slip_floor);
+            ds = f * (t.u - ue * t.dir) + (ue - h) * t.dir - s.dot(t.ndot) * t.k.n;
+        }
         for (int k = 0; k < 3; ++k)
             yd[os() + 3 * i + k] = ds[k];
     }
@@ -164,6 +176,9 @@ void Model::spring_onset(int pair, double* y, double delta) {
     p.guard_force = 1e-13 * p.fr.mu *
                     std::visit([&](const auto& l) { return std::abs(l.elastic(x)); }, laws_[pair]);
     p.guard_speed = 1e-13 * speed_scale;
+    p.slip_floor = 1e-9 * p.fr.mu *
+                   std::visit([&](const auto& l) { return std::abs(l.elastic(x)); }, laws_[pair]) /
+                   p.fr.stiffness(x);
     const Tangent t = tangent(pair, y);
     const double ut = t.u.norm();
     const tangential::OnsetTrial o =

@@ -83,6 +83,7 @@ struct Cluster::Impl {
                 p.e = o->e;
                 p.guard_force = o->guard_force;
                 p.guard_speed = o->guard_speed;
+                p.slip_floor = o->slip_floor;
             }
         }
     }
@@ -365,6 +366,7 @@ std::vector<OpenContact> Cluster::open_contacts() const {
             o.e = p.e;
             o.guard_force = p.guard_force;
             o.guard_speed = p.guard_speed;
+            o.slip_floor = p.slip_floor;
         }
         out.push_back(o);
     }

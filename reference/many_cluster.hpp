@@ -28,7 +28,7 @@ struct OpenContact {
     Vec3 s = Vec3::Zero();
     Slide slide = Slide::stick;
     Vec3 e = Vec3::Zero();
-    double guard_force = 0, guard_speed = 0;
+    double guard_force = 0, guard_speed = 0, slip_floor = 0;
 };
 
 /// What all clusters of a run share.
