@@ -238,3 +238,32 @@ TEST_CASE("many-body friction: rolling resistance and a tangential dashpot are r
                           Catch::Contains("'tangential_damping'"));
     }
 }
+
+TEST_CASE("many-body friction: a sliding impact of two spheres in 3-D ends without stalling",
+          "[many][friction]") {
+    // Glancing, with spins about every axis: the contact slides to its end,
+    // where the slip limit mu Fn / kt(x) vanishes and the slip direction's
+    // rate |P(u)| / |s| with it (hybrid_friction.cpp, the slip floor).
+    const double r = 1e-3, m = test::sphere_mass(2500, r), k = 8.2e5;
+    Scene s = SceneBuilder("sliding-pair")
+                  .end_time(4e-4)
+                  .sample_dt(4e-4)
+                  .body("a", m, r, Vec3(0, 0, 0), Vec3(0.2, 1.5, -0.7))
+                  .body("b", m, r, Vec3(2.02e-3, 0.3e-3, 0.2e-3), Vec3(-0.2, -0.4, 0.6))
+                  .build();
+    s.bodies[0].w = Vec3(300, -800, 500);
+    s.bodies[1].w = Vec3(-600, 200, 900);
+    s.detected = true;
+    s.contacts.clear();
+    s.rules.push_back(
+        rule(ContactRule::Kind::body_pairs, 0, Hertz{k}, mindlin(0.3, 0.8235 * 1.5 * k)));
+    reference::ManyReport rep;
+    const Result res = reference::solve_many(s, options(), &rep);
+    REQUIRE(res.episodes.size() == 1);
+    CHECK(res.episodes[0].separation > res.episodes[0].onset);
+    const reference::ManyEnergy &e0 = rep.energy.front(), &e1 = rep.energy.back();
+    const double balance = e1.kinetic + e1.rotational - rep.work_normal - rep.work_tangential -
+                           (e0.kinetic + e0.rotational);
+    CHECK(std::abs(balance) < 1e-9 * (e0.kinetic + e0.rotational));
+    CHECK(-rep.work_tangential > 0); // closed: the slip work
+}
