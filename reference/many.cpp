@@ -106,6 +106,7 @@ public:
             wa_.push_back(b.fixed() ? Vec3::Zero() : b.w);
         }
         frictional_ = scene.frictional();
+        counts_.frictional = frictional_;
         ta_.assign(static_cast<std::size_t>(n_), 0.0);
         // 0.05 r_min: the components of a bouncing bed are then the bodies
         // that collide, not the ~all of a bed within 0.2 R of each other
@@ -527,15 +528,15 @@ Result solve_many(const Scene& scene, const ManyOptions& opt, ManyReport* report
         if (!r.friction.active()) continue;
         if (r.friction.rolling_mu > 0)
             throw InputError(fmt::format(
-                "{}: {}: key 'rolling_mu': the many-body reference has no rolling resistance "
+                "{}: key 'rolling_mu': the many-body reference has no rolling resistance "
                 "(docs/many-reference.md, \"Friction\"); `demlab run` runs it",
-                scene.source, r.where));
+                r.where));
         if (r.friction.damping > 0)
             throw InputError(fmt::format(
-                "{}: {}: key 'tangential_damping': the many-body reference has no tangential "
+                "{}: key 'tangential_damping': the many-body reference has no tangential "
                 "dashpot (docs/many-reference.md, \"Friction\"); give tangential_damping = 0, "
                 "or score with `demlab run` against a run at a finer step",
-                scene.source, r.where));
+                r.where));
     }
     const Scene s = calibrate_rules(scene, opt.base);
     ManyRun run(s, opt);

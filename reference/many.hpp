@@ -67,6 +67,7 @@ struct ManyCounts {
     double body_steps = 0;      // CVODE steps x the cluster's bodies, summed
     double body_windows = 0;    // windows x bodies (the candidate grid's work)
     double skin = 0;
+    bool frictional = false; // the budget's step cost (many_budget.hpp)
 };
 
 struct ManyReport {

@@ -30,9 +30,16 @@ public:
     static constexpr double s_step = 1.36e-6;
     static constexpr double s_body_step = 0.49e-6;
     static constexpr double s_body_window = 0.68e-6;
+    // A frictional scene's steps cost 1.7x (spins, springs and works in the
+    // state, four roots a pair, a second right-hand side for the roots of
+    // slipping contacts): fitted on box27f, a gas and a bed of 125 with
+    // friction, 1.52-1.81 (docs/many-reference.md, "Friction").
+    static constexpr double friction_step_factor = 1.7;
 
     static double minutes(const ManyCounts& c) {
-        return (s_step * c.steps + s_body_step * c.body_steps + s_body_window * c.body_windows) /
+        const double f = c.frictional ? friction_step_factor : 1.0;
+        return (f * (s_step * c.steps + s_body_step * c.body_steps) +
+                s_body_window * c.body_windows) /
                60;
     }
 
