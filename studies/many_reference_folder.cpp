@@ -97,6 +97,17 @@ ManyReferenceRun write_many_reference(const Scene& scene, const reference::ManyO
           {"body_steps", c.body_steps},
           {"body_windows", c.body_windows},
           {"estimated_minutes", reference::detail::ManyBudget::minutes(c)}}}};
+    if (rotation && !rep.energy.empty()) {
+        // the energy balance of a frictional run: kinetic + rotational +
+        // gravity's potential against its start plus the works of the
+        // contact forces integrated with the state (many.hpp, ManyReport)
+        const reference::ManyEnergy &a = rep.energy.front(), &b = rep.energy.back();
+        auto& d = summary["solver"]["diagnostics"];
+        d["work_normal"] = rep.work_normal;
+        d["work_tangential"] = rep.work_tangential;
+        d["energy_residual"] = b.kinetic + b.rotational + b.gravity - rep.work_normal -
+                               rep.work_tangential - (a.kinetic + a.rotational + a.gravity);
+    }
     summary["contact_statistics"] = {{"count", rep.episodes},
                                      {"open_at_end", rep.open},
                                      {"impact_speed", spread(impact)},
