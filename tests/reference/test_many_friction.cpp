@@ -10,6 +10,7 @@
 #include "reference/many.hpp"
 #include "reference/oblique.hpp"
 #include "scenes.hpp"
+#include "support.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -266,4 +267,41 @@ TEST_CASE("many-body friction: a sliding impact of two spheres in 3-D ends witho
                            (e0.kinetic + e0.rotational);
     CHECK(std::abs(balance) < 1e-9 * (e0.kinetic + e0.rotational));
     CHECK(-rep.work_tangential > 0); // closed: the slip work
+}
+
+TEST_CASE("many-body friction: box27f (damped, frictional, six walls) is solved, balances its "
+          "energy and keeps its budget",
+          "[many][friction]") {
+    const Scene s = read_scene(test::source_path("tests/data/many/box27f.toml"));
+    SECTION("solved") {
+        reference::ManyReport rep;
+        const Result r = reference::solve_many(s, options(), &rep);
+        CHECK(rep.episodes > 100);
+        CHECK(rep.counts.friction_switches > 100);
+        const reference::ManyEnergy& e0 = rep.energy.front();
+        const double E0 = e0.kinetic + e0.rotational + e0.gravity;
+        for (std::size_t k = 1; k < rep.energy.size(); ++k) {
+            const reference::ManyEnergy& e = rep.energy[k];
+            CHECK(e.dissipated >= rep.energy[k - 1].dissipated); // damping and slip only take
+            CHECK(e.rotational > 0);
+        }
+        const reference::ManyEnergy& e1 = rep.energy.back();
+        const double residual =
+            e1.kinetic + e1.rotational + e1.gravity - rep.work_normal - rep.work_tangential - E0;
+        INFO("residual " << residual << " J of " << e0.kinetic << " J kinetic");
+        CHECK(std::abs(residual) < 1e-9 * e0.kinetic);
+        for (std::size_t i = 1; i < r.events.size(); ++i)
+            CHECK(r.events[i - 1].t <= r.events[i].t);
+    }
+    SECTION("budget") {
+        reference::ManyOptions o = options();
+        o.max_minutes = 1e-4; // 6 ms of the estimated cost; the run costs ~200x that
+        try {
+            reference::solve_many(s, o, nullptr);
+            FAIL("no error");
+        } catch (const InputError& e) {
+            CHECK_THAT(e.what(), Catch::Contains("--max-minutes"));
+            CHECK_THAT(e.what(), Catch::Contains("a shorter end_time (at most about"));
+        }
+    }
 }
