@@ -24,9 +24,11 @@ Result solve(const Scene& scene, const Options& opt, Report* report) {
                                      "docs/many-reference.md), not by this few-body solve",
                                      scene.source));
     if (scene.frictional())
-        throw InputError(fmt::format("{}: key 'mu': the event-driven reference of a scene has no "
-                                     "friction yet (docs/friction.md)",
-                                     scene.source));
+        throw InputError(fmt::format(
+            "{}: key 'mu': the few-body reference of declared pairs has no friction; the "
+            "many-body reference solves friction on detected rules (docs/many-reference.md, "
+            "\"Friction\"), reference/oblique one frictional impact (docs/friction-reference.md)",
+            scene.source));
     check_scales(scene); // before any calibration or integration
     Scene s = scene;
     detail::Calibrator cal(s, opt); // targets with a given speed: calibrated here
