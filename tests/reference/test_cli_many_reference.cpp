@@ -97,8 +97,8 @@ TEST_CASE("demlab reference refuses on a many-body scene what it cannot do and n
 TEST_CASE("demlab run --reference on a frictional many-body scene: the engine's error falls with "
           "the step") {
     // 27 spheres in a box with friction on every pair and wall (Mindlin
-    // springs, mu 0.3, elastic hertz), 5 ms; verlet at four steps scored
-    // against the frictional many-body reference. Stick/slip switches
+    // springs, mu 0.3, elastic hertz), 5 ms; verlet at four steps and rk2
+    // at three scored against the frictional many-body reference. Stick/slip switches
     // inside a step cost the fixed step an O(dt) part (docs/friction.md),
     // so the fall per halving is 2.3-3.5 rather than verlet's 4: measured
     // 1.14e-6, 3.29e-7, 1.22e-7, 4.29e-8 m (docs/many-reference.md,
@@ -111,16 +111,27 @@ TEST_CASE("demlab run --reference on a frictional many-body scene: the engine's 
     const auto rj = nlohmann::json::parse(demlab::test::slurp(ref + "/summary.json"));
     CHECK(rj["solver"]["diagnostics"]["friction_switches"].get<long>() > 20);
     CHECK(check_output(ref) == 0);
-    std::vector<double> err;
-    for (const char* dt : {"5e-06", "2.5e-06", "1.25e-06", "6.25e-07"}) {
-        const std::string dir = fresh_dir(std::string("friction-run-") + dt);
-        const auto v = run_demlab("run " + scene + " --method verlet --dt " + dt + " -o " + dir +
-                                  " --reference " + ref);
-        INFO(v.output);
-        REQUIRE(v.status == 0);
-        const auto j = nlohmann::json::parse(demlab::test::slurp(dir + "/summary.json"));
-        err.push_back(j["error"]["final_position"].get<double>());
-        fs::remove_all(dir);
+    const auto errors = [&](const std::string& method, std::vector<std::string> steps) {
+        std::vector<double> err;
+        for (const std::string& dt : steps) {
+            const std::string dir = fresh_dir("friction-run-" + method + dt);
+            const auto v = run_demlab("run " + scene + " --method " + method + " --dt " + dt +
+                                      " -o " + dir + " --reference " + ref);
+            INFO(v.output);
+            REQUIRE(v.status == 0);
+            const auto j = nlohmann::json::parse(demlab::test::slurp(dir + "/summary.json"));
+            err.push_back(j["error"]["final_position"].get<double>());
+            fs::remove_all(dir);
+        }
+        return err;
+    };
+    const std::vector<double> err = errors("verlet", {"5e-06", "2.5e-06", "1.25e-06", "6.25e-07"});
+    // rk2 integrates the springs as state at every stage: its second order
+    // (measured falls 4.4 and 4.7; a first-order mismatch would give 2)
+    const std::vector<double> rk2 = errors("rk2", {"2.5e-06", "1.25e-06", "6.25e-07"});
+    for (std::size_t k = 1; k < rk2.size(); ++k) {
+        INFO("rk2 halving " << k << ": " << rk2[k - 1] << " -> " << rk2[k]);
+        CHECK(rk2[k] < rk2[k - 1] / 3);
     }
     fs::remove_all(ref);
     for (std::size_t k = 1; k < err.size(); ++k) {

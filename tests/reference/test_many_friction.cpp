@@ -221,7 +221,7 @@ TEST_CASE("many-body friction: a frictional cluster keeps its energy balance and
                               d12 = end_state(1e-12);
     INFO("1e-11: " << diff(d11, ref) << ", 1e-12: " << diff(d12, ref));
     CHECK(diff(d12, ref) < diff(d11, ref));
-    CHECK(diff(d11, ref) < 1e-7);
+    CHECK(diff(d11, ref) < 1e-9); // measured 6.0e-11
 }
 
 TEST_CASE("many-body friction: rolling resistance and a tangential dashpot are refused naming "
@@ -272,12 +272,13 @@ TEST_CASE("many-body friction: a sliding impact of two spheres in 3-D ends witho
 TEST_CASE("many-body friction: box27f (damped, frictional, six walls) is solved, balances its "
           "energy and keeps its budget",
           "[many][friction]") {
-    const Scene s = read_scene(test::source_path("tests/data/many/box27f.toml"));
+    Scene s = read_scene(test::source_path("tests/data/many/box27f.toml"));
+    s.end_time = 0.025; // the first half: about 1 s (its whole 0.05 s: docs/many-reference.md)
     SECTION("solved") {
         reference::ManyReport rep;
         const Result r = reference::solve_many(s, options(), &rep);
-        CHECK(rep.episodes > 100);
-        CHECK(rep.counts.friction_switches > 100);
+        CHECK(rep.episodes > 50);
+        CHECK(rep.counts.friction_switches > 50);
         const reference::ManyEnergy& e0 = rep.energy.front();
         const double E0 = e0.kinetic + e0.rotational + e0.gravity;
         for (std::size_t k = 1; k < rep.energy.size(); ++k) {
