@@ -43,11 +43,14 @@ ManyReferenceRun write_many_reference(const Scene& scene, const reference::ManyO
     Result r = reference::solve_many(scene, opt, &rep);
 
     const bool gravity = !scene.gravity.isZero(), contacts = !scene.rules.empty();
-    std::string energy = fmt::format("t,kinetic{}{},dissipated{}\n", gravity ? ",gravity" : "",
+    const bool rotation = scene.frictional(); // the engine's energy.csv columns (cli/run_many.cpp)
+    std::string energy = fmt::format("t,kinetic{}{}{},dissipated{}\n",
+                                     rotation ? ",rotational" : "", gravity ? ",gravity" : "",
                                      contacts ? ",elastic" : "", contacts ? ",contacts" : "");
     for (const reference::ManyEnergy& e : rep.energy) {
         auto out = std::back_inserter(energy);
         fmt::format_to(out, "{},{}", e.t, e.kinetic);
+        if (rotation) fmt::format_to(out, ",{}", e.rotational);
         if (gravity) fmt::format_to(out, ",{}", e.gravity);
         if (contacts) fmt::format_to(out, ",{}", e.elastic);
         fmt::format_to(out, ",{}", e.dissipated);
@@ -89,10 +92,22 @@ ManyReferenceRun write_many_reference(const Scene& scene, const reference::ManyO
           {"guarded_boundaries", c.guarded_boundaries},
           {"guarded_rates", c.guarded_rates},
           {"refined_roots", c.refined_roots},
+          {"friction_switches", c.friction_switches},
           {"cluster_steps", c.steps},
           {"body_steps", c.body_steps},
           {"body_windows", c.body_windows},
           {"estimated_minutes", reference::detail::ManyBudget::minutes(c)}}}};
+    if (rotation && !rep.energy.empty()) {
+        // the energy balance of a frictional run: kinetic + rotational +
+        // gravity's potential against its start plus the works of the
+        // contact forces integrated with the state (many.hpp, ManyReport)
+        const reference::ManyEnergy &a = rep.energy.front(), &b = rep.energy.back();
+        auto& d = summary["solver"]["diagnostics"];
+        d["work_normal"] = rep.work_normal;
+        d["work_tangential"] = rep.work_tangential;
+        d["energy_residual"] = b.kinetic + b.rotational + b.gravity - rep.work_normal -
+                               rep.work_tangential - (a.kinetic + a.rotational + a.gravity);
+    }
     summary["contact_statistics"] = {{"count", rep.episodes},
                                      {"open_at_end", rep.open},
                                      {"impact_speed", spread(impact)},
