@@ -13,6 +13,7 @@ option(DEMLAB_BENCH "Build the benchmarks in bench/ (needs Google Benchmark)" ON
 include(CTest)
 
 include(cmake/Dependencies.cmake)
+include(cmake/Precompile.cmake)
 
 # Warnings for demlab's own targets only.
 add_library(demlab_warnings INTERFACE)

@@ -6,3 +6,4 @@ target_include_directories(demlab_common PUBLIC ${PROJECT_SOURCE_DIR}
 target_link_libraries(demlab_common
   PUBLIC Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json
   PRIVATE tomlplusplus::tomlplusplus demlab_warnings)
+demlab_precompile(demlab_common)

@@ -26,20 +26,16 @@ class ByteWriter {
 public:
     template <class T>
     requires std::is_trivially_copyable_v<T>
-    void put(const T& v) {
-        const auto* p = reinterpret_cast<const char*>(&v);
-        bytes_.insert(bytes_.end(), p, p + sizeof(T));
-    }
+    void put(const T& v) { bytes_.append(reinterpret_cast<const char*>(&v), sizeof(T)); }
     void put(const std::string& s) {
         put<std::uint64_t>(s.size());
-        bytes_.insert(bytes_.end(), s.begin(), s.end());
+        bytes_.append(s);
     }
     template <class T>
     requires std::is_trivially_copyable_v<T>
     void put(const std::vector<T>& v) {
         put<std::uint64_t>(v.size());
-        const auto* p = reinterpret_cast<const char*>(v.data());
-        bytes_.insert(bytes_.end(), p, p + v.size() * sizeof(T));
+        bytes_.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
     }
     void put(const std::vector<Vec3>& v) {
         put<std::uint64_t>(v.size());

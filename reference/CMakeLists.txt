@@ -7,3 +7,4 @@ target_link_libraries(demlab_reference
           SUNDIALS::sunlinsoldense_shared SUNDIALS::sunnonlinsolfixedpoint_shared
           SUNDIALS::sunnonlinsolnewton_shared
           demlab_warnings)
+demlab_precompile(demlab_reference)
