@@ -2,9 +2,13 @@
 
 #include "common/errors.hpp"
 
+#include <fmt/core.h>
+
 #include <algorithm>
 #include <array>
 #include <cstdint>
+#include <cstring>
+#include <limits>
 #include <memory>
 #include <utility>
 
@@ -52,6 +56,58 @@ GridIndex::NodeAxis GridIndex::node_axis(const Axis& a, double scale, double pow
     return n;
 }
 
+void GridIndex::index_x_cells() {
+    const int n = axes_.x.n, p = x_.p;
+    auto bits = [](double y) {
+        std::int64_t b;
+        std::memcpy(&b, &y, sizeof b);
+        return b;
+    };
+    auto value = [](std::int64_t b) {
+        double y;
+        std::memcpy(&y, &b, sizeof y);
+        return y;
+    };
+    // The edges, by the same roots as the lookup: from i^p, stepped to the
+    // smallest double whose root is at least i (root_p is monotonic).
+    edge_.assign(static_cast<std::size_t>(n), std::numeric_limits<double>::infinity());
+    edge_[0] = 0;
+    for (int i = 1; i <= n - 2; ++i) {
+        double y = std::pow(static_cast<double>(i), p);
+        while (root_p(y, p) < i)
+            y = std::nextafter(y, std::numeric_limits<double>::infinity());
+        for (double below = std::nextafter(y, 0.0); root_p(below, p) >= i;
+             below = std::nextafter(y, 0.0))
+            y = below;
+        edge_[static_cast<std::size_t>(i)] = y;
+    }
+    auto cell_of = [&](double y) { // the number of edges 1 ... n - 2 at or below y
+        return static_cast<int>(std::upper_bound(edge_.begin() + 1, edge_.end() - 1, y) -
+                                (edge_.begin() + 1));
+    };
+    // The fewest leading mantissa bits for which no bucket holds two edges,
+    // up to twice the largest y of a state inside the grid.
+    const double y_top = 2 * axes_.x_scale * x_.k;
+    for (int m = 0; m <= 30; ++m) {
+        shift_ = 52 - m;
+        base_ = (bits(edge_[1]) >> shift_) - 1; // bucket 0 lies below the first edge
+        const std::int64_t last = (bits(y_top) >> shift_) - base_;
+        if (last >= (std::int64_t{1} << 24)) break;
+        bucket_.assign(static_cast<std::size_t>(last + 1), 0);
+        bool ok = true;
+        for (std::int64_t b = 0; b <= last && ok; ++b) {
+            const std::int64_t lo = (b + base_) << shift_;
+            const int j = cell_of(value(lo));
+            bucket_[static_cast<std::size_t>(b)] = j;
+            ok = cell_of(value(lo + (std::int64_t{1} << shift_) - 1)) <= j + 1;
+        }
+        if (ok) return;
+    }
+    throw InputError(fmt::format("motion table: the contact grid's x axis ({} nodes) is too fine "
+                                 "for the lookup's cell index",
+                                 n));
+}
+
 GridIndex::GridIndex(const Grid& g)
     : axes_(g), x_(node_axis(g.x, g.x_scale, g.x_power, true)),
       v_(node_axis(g.v, g.v_scale, g.v_power, false)) {
@@ -96,6 +152,7 @@ GridIndex::GridIndex(const Grid& g)
                 }
         }
     }
+    if (x_.p == 2 || x_.p == 4) index_x_cells();
 }
 
 void index_table(MotionTable& t) {

@@ -20,6 +20,7 @@
 #include "common/table_file.hpp"
 
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <vector>
 
@@ -61,10 +62,33 @@ public:
     /// lower end (MotionIndex::inside): the same value, without the test of
     /// the rate axis' kind and of a negative node on the hot path (u and w
     /// are then > -1, which truncates to 0 as the clamp would).
+    /// On a power axis (p = 2, 4) the cell's x index comes from the node
+    /// index (root_cell), not from the roots, so the coefficients' loads
+    /// need not wait for the two square roots, which only give s.
     GridCell cell_plain_v(double x, double v) const {
-        const double u = node(x_, x, true), w = v * v_.k + v_.c;
-        const int ix = clamp_top(u, axes_.x.n), iv = clamp_top(w, axes_.v.n);
+        const double w = v * v_.k + v_.c;
+        const int iv = clamp_top(w, axes_.v.n);
+        if (x_.p == 4 || x_.p == 2) {
+            const double y = x * x_.k;
+            const int ix = root_cell(y);
+            const double u = x_.p == 4 ? root(root(y)) : root(y);
+            return {ix, iv, u - ix, w - iv};
+        }
+        const double u = node(x_, x, true);
+        const int ix = clamp_top(u, axes_.x.n);
         return {ix, iv, u - ix, w - iv};
+    }
+    /// min(trunc(root_p(y)), n - 2) for y = x k >= 0 of a state with x <= the
+    /// axis' scale, without computing the root: the bucket of y's exponent
+    /// and leading mantissa bits holds the cell of its lowest value, and a
+    /// bucket holds at most one cell edge, so one compare with the next
+    /// edge (the smallest y whose root reaches it) decides.
+    int root_cell(double y) const {
+        std::int64_t b;
+        std::memcpy(&b, &y, sizeof b);
+        b = (b >> shift_) - base_;
+        const int j = bucket_[static_cast<std::size_t>(b < 0 ? 0 : b)];
+        return j + (y >= edge_[static_cast<std::size_t>(j) + 1]);
     }
     bool plain_v() const { return v_.p == 1; }
     /// The cell's polynomial at (s, r): interpolate's value up to
@@ -98,6 +122,10 @@ private:
         double k = 0, c = 0;
     };
     static NodeAxis node_axis(const Axis& a, double scale, double power, bool scaled);
+    /// root_p(y): the node coordinate of a power axis (p = 2, 4).
+    static double root_p(double y, int p) { return p == 4 ? root(root(y)) : root(y); }
+    /// Builds edge_ and bucket_ for the x axis (p = 2, 4).
+    void index_x_cells();
     double node(const NodeAxis& n, double y, bool x_axis) const {
         switch (n.p) {
         case 1:
@@ -141,6 +169,14 @@ private:
     // it 64-byte aligned, so one cell is 4 cache lines).
     std::vector<double> store_;
     std::size_t off_ = 0;
+    // root_cell's index of the x axis (power axes): edge_[i] the smallest y
+    // with root_p(y) >= i for i = 1 ... n - 2, edge_[n - 1] = infinity (the
+    // clamp); bucket_[b] the cell of the lowest y whose bits, shifted right
+    // by shift_, are b + base_ (buckets below the first: the first).
+    std::vector<double> edge_;
+    std::vector<int> bucket_;
+    int shift_ = 0;
+    std::int64_t base_ = 0;
 };
 
 /// A motion table's contact and onset grids with the coverage thresholds.

@@ -136,6 +136,44 @@ TEST_CASE("table index: every cell's centre, every node and the grid's edges") {
     CHECK_FALSE(table::table_covers(*t, std::nan(""), 0.0));
 }
 
+TEST_CASE("table index: the contact cell from the node index is the roots' cell, at every "
+          "cell edge of power axes 2 and 4") {
+    // cell_plain_v finds the x cell without the square roots (root_cell);
+    // cell finds it by truncating the roots. Both must give the same cell
+    // and local coordinates, bit for bit, on both sides of every edge, for
+    // axes fine enough to need many mantissa bits in the node index.
+    for (const double power : {2.0, 4.0})
+        for (const int nx : {4, 129, 2049}) {
+            table::Grid g;
+            g.x = {0, 1.0 / (nx - 1), nx};
+            g.v = {-2, 0.5, 9};
+            g.x_scale = 3e-3, g.x_power = power;
+            g.dv.assign(static_cast<std::size_t>(nx) * 9, 1.0);
+            g.dx = g.dv;
+            const table::GridIndex ix(g);
+            long states = 0, crossings = 0;
+            for (int i = 0; i < nx; ++i) {
+                double x = g.x_of(g.x.at(i));
+                for (int k = 0; k < 6; ++k)
+                    x = std::nextafter(x, 0.0);
+                int last = -1;
+                for (int k = 0; k < 13; ++k, x = std::nextafter(x, 1.0)) {
+                    if (!(x > 0 && x <= g.x_scale)) continue;
+                    const table::GridCell c = ix.cell(x, 0.3), d = ix.cell_plain_v(x, 0.3);
+                    INFO("power " << power << ", " << nx << " nodes, node " << i << ", x = " << x);
+                    CHECK((d.ix == c.ix && d.iv == c.iv && d.s == c.s && d.r == c.r));
+                    crossings += last >= 0 && c.ix != last;
+                    last = c.ix;
+                    ++states;
+                }
+            }
+            // the states straddle the edges: the cell changes at every
+            // interior node (none at the last, clamped)
+            CHECK(states > 12 * (nx - 1));
+            CHECK(crossings == nx - 2);
+        }
+}
+
 TEST_CASE("table index: onset-grid increments equal table::interpolate, edges included") {
     // The stepper reads the onset grid for sigma in [0, 1] (touching within
     // the step) and 0 < v <= v_max (faster: the curve).
