@@ -92,7 +92,10 @@ public:
     }
     bool plain_v() const { return v_.p == 1; }
     /// The cell's polynomial at (s, r): interpolate's value up to
-    /// rounding (Horner in s per power of r, then in r; (dv, dx) as a pair).
+    /// rounding ((dv, dx) as a pair). Horner in r per power of s first, then
+    /// in s: r comes from v at once, s from the x axis' roots, which are the
+    /// longest part of the lookup's dependency chain, so only the last three
+    /// Horner levels wait for them.
     Increment interpolate(const GridCell& c) const {
         using v2 = double __attribute__((vector_size(16)));
         const double* p =
@@ -102,11 +105,10 @@ public:
             std::memcpy(&q, p + 2 * k, sizeof q);
             return q;
         };
-        v2 col[4];
-        for (int b = 0; b < 4; ++b)
-            col[b] =
-                ((at(4 * b + 3) * c.s + at(4 * b + 2)) * c.s + at(4 * b + 1)) * c.s + at(4 * b);
-        const v2 r = ((col[3] * c.r + col[2]) * c.r + col[1]) * c.r + col[0];
+        v2 row[4];
+        for (int a = 0; a < 4; ++a)
+            row[a] = ((at(12 + a) * c.r + at(8 + a)) * c.r + at(4 + a)) * c.r + at(a);
+        const v2 r = ((row[3] * c.s + row[2]) * c.s + row[1]) * c.s + row[0];
         return {r[0], r[1]};
     }
     Increment interpolate(double x, double v) const { return interpolate(cell(x, v)); }
