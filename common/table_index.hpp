@@ -6,6 +6,10 @@
 //    pairs: a lookup finds the cell by arithmetic (no search) and evaluates
 //    by Horner's rule, 2-wide, with no stencil weights to form; the end
 //    cells' third-order stencils are in their coefficients;
+//  - for the power x axes (p = 2, 4), the cell edges and a bucket index
+//    over the overlap's floating-point bits (root_cell), so that the
+//    contact grid's cell, hence the coefficients' loads, need not wait for
+//    the axis' square roots;
 //  - for the contact grid, the coverage test of table_covers as one
 //    integer per row of cells: the first cell whose stencil's nodes, less
 //    the margin, lie clear of the separation strip on all 4 of its rate
