@@ -6,6 +6,10 @@
 //    pairs: a lookup finds the cell by arithmetic (no search) and evaluates
 //    by Horner's rule, 2-wide, with no stencil weights to form; the end
 //    cells' third-order stencils are in their coefficients;
+//  - for the power x axes (p = 2, 4), the cell edges and a bucket index
+//    over the overlap's floating-point bits (root_cell), so that the
+//    contact grid's cell, hence the coefficients' loads, need not wait for
+//    the axis' square roots;
 //  - for the contact grid, the coverage test of table_covers as one
 //    integer per row of cells: the first cell whose stencil's nodes, less
 //    the margin, lie clear of the separation strip on all 4 of its rate
@@ -20,6 +24,7 @@
 #include "common/table_file.hpp"
 
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <vector>
 
@@ -61,14 +66,40 @@ public:
     /// lower end (MotionIndex::inside): the same value, without the test of
     /// the rate axis' kind and of a negative node on the hot path (u and w
     /// are then > -1, which truncates to 0 as the clamp would).
+    /// On a power axis (p = 2, 4) the cell's x index comes from the node
+    /// index (root_cell), not from the roots, so the coefficients' loads
+    /// need not wait for the two square roots, which only give s.
     GridCell cell_plain_v(double x, double v) const {
-        const double u = node(x_, x, true), w = v * v_.k + v_.c;
-        const int ix = clamp_top(u, axes_.x.n), iv = clamp_top(w, axes_.v.n);
+        const double w = v * v_.k + v_.c;
+        const int iv = clamp_top(w, axes_.v.n);
+        if (x_.p == 4 || x_.p == 2) {
+            const double y = x * x_.k;
+            const int ix = root_cell(y);
+            const double u = x_.p == 4 ? root(root(y)) : root(y);
+            return {ix, iv, u - ix, w - iv};
+        }
+        const double u = node(x_, x, true);
+        const int ix = clamp_top(u, axes_.x.n);
         return {ix, iv, u - ix, w - iv};
+    }
+    /// min(trunc(root_p(y)), n - 2) for y = x k >= 0 of a state with x <= the
+    /// axis' scale, without computing the root: the bucket of y's exponent
+    /// and leading mantissa bits holds the cell of its lowest value, and a
+    /// bucket holds at most one cell edge, so one compare with the next
+    /// edge (the smallest y whose root reaches it) decides.
+    int root_cell(double y) const {
+        std::int64_t b;
+        std::memcpy(&b, &y, sizeof b);
+        b = (b >> shift_) - base_;
+        const int j = bucket_[static_cast<std::size_t>(b < 0 ? 0 : b)];
+        return j + (y >= edge_[static_cast<std::size_t>(j) + 1]);
     }
     bool plain_v() const { return v_.p == 1; }
     /// The cell's polynomial at (s, r): interpolate's value up to
-    /// rounding (Horner in s per power of r, then in r; (dv, dx) as a pair).
+    /// rounding ((dv, dx) as a pair). Horner in r per power of s first, then
+    /// in s: r comes from v at once, s from the x axis' roots, which are the
+    /// longest part of the lookup's dependency chain, so only the last three
+    /// Horner levels wait for them.
     Increment interpolate(const GridCell& c) const {
         using v2 = double __attribute__((vector_size(16)));
         const double* p =
@@ -78,11 +109,10 @@ public:
             std::memcpy(&q, p + 2 * k, sizeof q);
             return q;
         };
-        v2 col[4];
-        for (int b = 0; b < 4; ++b)
-            col[b] =
-                ((at(4 * b + 3) * c.s + at(4 * b + 2)) * c.s + at(4 * b + 1)) * c.s + at(4 * b);
-        const v2 r = ((col[3] * c.r + col[2]) * c.r + col[1]) * c.r + col[0];
+        v2 row[4];
+        for (int a = 0; a < 4; ++a)
+            row[a] = ((at(12 + a) * c.r + at(8 + a)) * c.r + at(4 + a)) * c.r + at(a);
+        const v2 r = ((row[3] * c.s + row[2]) * c.s + row[1]) * c.s + row[0];
         return {r[0], r[1]};
     }
     Increment interpolate(double x, double v) const { return interpolate(cell(x, v)); }
@@ -98,6 +128,10 @@ private:
         double k = 0, c = 0;
     };
     static NodeAxis node_axis(const Axis& a, double scale, double power, bool scaled);
+    /// root_p(y): the node coordinate of a power axis (p = 2, 4).
+    static double root_p(double y, int p) { return p == 4 ? root(root(y)) : root(y); }
+    /// Builds edge_ and bucket_ for the x axis (p = 2, 4).
+    void index_x_cells();
     double node(const NodeAxis& n, double y, bool x_axis) const {
         switch (n.p) {
         case 1:
@@ -141,6 +175,14 @@ private:
     // it 64-byte aligned, so one cell is 4 cache lines).
     std::vector<double> store_;
     std::size_t off_ = 0;
+    // root_cell's index of the x axis (power axes): edge_[i] the smallest y
+    // with root_p(y) >= i for i = 1 ... n - 2, edge_[n - 1] = infinity (the
+    // clamp); bucket_[b] the cell of the lowest y whose bits, shifted right
+    // by shift_, are b + base_ (buckets below the first: the first).
+    std::vector<double> edge_;
+    std::vector<int> bucket_;
+    int shift_ = 0;
+    std::int64_t base_ = 0;
 };
 
 /// A motion table's contact and onset grids with the coverage thresholds.
