@@ -19,10 +19,14 @@ include(cmake/Precompile.cmake)
 add_library(demlab_warnings INTERFACE)
 target_compile_options(demlab_warnings INTERFACE -Wall -Wextra -Wpedantic
                        $<$<BOOL:${DEMLAB_WERROR}>:-Werror>)
-# GCC 12 reports false -Wrestrict positives inside std::string at -O2
-# (GCC bug 105329); it is off for that compiler only.
+# GCC 12 reports false -Wrestrict and -Wstringop-overflow positives inside
+# std::string at -O2 and above (GCC bugs 105329 and 105651: a memcpy bound
+# "exceeds maximum object size" in char_traits::copy, inlined from
+# string::insert or operator+); they depend on inlining, so on the header
+# order (they appeared with the precompiled headers). Off for that compiler
+# only.
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
-  target_compile_options(demlab_warnings INTERFACE -Wno-restrict)
+  target_compile_options(demlab_warnings INTERFACE -Wno-restrict -Wno-stringop-overflow)
 endif()
 
 configure_file(cmake/version.hpp.in ${PROJECT_BINARY_DIR}/generated/demlab_version.hpp @ONLY)
