@@ -18,19 +18,24 @@
 // BM_bed_friction/N/threads: the bed with friction 0.5 and Mindlin springs
 //   as LIGGGHTS's `model hertz tangential history` derives them from the
 //   same material (kt = 8 G* sqrt(R*), damping 2 sqrt(5/6) |beta|), side
-//   by side with BM_bed: the price of friction and rotation.
+//   by side with BM_bed: the price of friction and rotation; labelled with
+//   the pair loop's kernel (dem/granular_friction_simd.hpp).
+// BM_bed_friction_scalar/N/1: BM_bed_friction on the scalar pair loop.
 // BM_bed_table/N/M: the settled bed (one thread) with method M = 0 verlet,
 //   1 table, 2 table-strang, side by side (docs/table-method.md, "Many
 //   bodies"); the tables come from the cache build/tables (run from the
 //   source folder; a missing table is built before the timing).
 #include "common/fill.hpp"
 #include "dem/granular.hpp"
+#include "dem/granular_friction_simd.hpp"
 #include "studies/tables_for.hpp"
 
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <numbers>
+#include <string>
 #include <vector>
 
 using namespace demlab;
@@ -168,7 +173,21 @@ void BM_bed_no_walls(benchmark::State& state) {
     run_bed(state, false);
 }
 void BM_bed_friction(benchmark::State& state) {
+    state.SetLabel(dem::friction_kernel_name(dem::pick_friction_kernel()));
     run_bed(state, true, true);
+}
+// The same on the scalar loop (DEMLAB_FRICTION_KERNEL=scalar for its runs):
+// the vector kernel's gain side by side, on the same bits.
+void BM_bed_friction_scalar(benchmark::State& state) {
+    const char* was = std::getenv("DEMLAB_FRICTION_KERNEL");
+    const std::string before = was ? was : "";
+    setenv("DEMLAB_FRICTION_KERNEL", "scalar", 1);
+    state.SetLabel("scalar");
+    run_bed(state, true, true);
+    if (was)
+        setenv("DEMLAB_FRICTION_KERNEL", before.c_str(), 1);
+    else
+        unsetenv("DEMLAB_FRICTION_KERNEL");
 }
 void BM_bed_table(benchmark::State& state) {
     const char* methods[] = {"verlet", "table", "table-strang"};
@@ -189,6 +208,11 @@ BENCHMARK(BM_bed)
 BENCHMARK(BM_bed_friction)
     ->ArgsProduct({{1000, 10000, 100000}, {1}})
     ->Args({10000, 2})
+    ->UseManualTime()
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(2);
+BENCHMARK(BM_bed_friction_scalar)
+    ->ArgsProduct({{1000, 10000, 100000}, {1}})
     ->UseManualTime()
     ->Unit(benchmark::kMillisecond)
     ->Iterations(2);

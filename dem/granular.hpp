@@ -114,6 +114,9 @@ struct ManyResult {
     long table_curve = 0;   // table methods: contact-steps the curve served (off the grid or
                             // near the separation strip, docs/table-method.md section 3)
     std::vector<std::string> table_warnings; // table methods: step against table step
+    // frictional runs: touching body-pair evaluations the vector kernel made
+    // in this process (dem/granular_friction_simd.hpp; 0 on the scalar loop)
+    long friction_lane_pairs = 0;
 };
 
 /// Why the scheme cannot serve a many-body scene, or empty.

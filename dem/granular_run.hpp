@@ -156,6 +156,7 @@ public:
                 for (const Friction& f : *fs)
                     sys.rolling = sys.rolling || f.rolling_mu > 0;
             B.add_rotation();
+            sys.kernel = pick_friction_kernel();
             for (int k = 0; k < B.n; ++k) {
                 const auto u = static_cast<std::size_t>(k);
                 const Body& b = scene.bodies[static_cast<std::size_t>(B.id[u])];
@@ -289,6 +290,7 @@ public:
         Cost& cost = out.result.cost;
         cost.steps = nsteps;
         cost.force_evals = sys.pair_evals;
+        if constexpr (Fric) out.friction_lane_pairs = sys.lane_pairs;
         cost.wall_s =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - clock0).count();
         out.particle_steps_per_s = cost.wall_s > 0 ? static_cast<double>(B.nfree) *

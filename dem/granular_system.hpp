@@ -13,6 +13,7 @@
 #pragma once
 #include "dem/granular_forces.hpp"
 #include "dem/granular_friction.hpp"
+#include "dem/granular_friction_simd.hpp"
 
 #include "dem/omp.hpp"
 
@@ -82,6 +83,11 @@ struct ManySystem {
     std::vector<double> moved;        // per thread: largest squared displacement of its bodies
     long pair_evals = 0;
     bool rolling = false; // with Fric: some rule has rolling resistance
+    // with Fric: the pair loop's kernel (granular_friction_simd.hpp), chosen
+    // once per run; the vector ones run a Tsuji law's single frictional rule
+    // without rolling resistance, every other case the scalar loop
+    FrictionKernel kernel = FrictionKernel::scalar;
+    long lane_pairs = 0; // with Fric: touching body pairs the vector kernel evaluated
 
     const L& law_of(const PairSet<Candidate>& s, std::size_t k) const {
         return laws[s.rule.empty() ? 0 : s.rule[k]];
@@ -298,7 +304,13 @@ private:
     [[gnu::noinline]] DEMLAB_HOT void
     scatter_pairs(Bodies& B, ContactLayer& C, const EvalContext& e, std::size_t k0, std::size_t k1,
                   std::int32_t jend, std::size_t q, TrackLog& out) {
-        double fx, fy, fz, cx, cy, cz, mx, my, mz;
+        if constexpr (Fric && std::is_same_v<L, Tsuji>)
+            if (kernel != FrictionKernel::scalar && !rolling && laws.size() == 1 &&
+                frictions.size() == 1 && frictions[0].active()) {
+                scatter_pairs_lanes(B, C, e, k0, k1, jend, q, out);
+                return;
+            }
+        double fx, fy, fz;
         for (std::size_t k = k0; k < k1; ++k) {
             const Candidate& c = C.pairs.keys[k];
             const auto i = static_cast<std::size_t>(c.i), j = static_cast<std::size_t>(c.j);
@@ -314,27 +326,146 @@ private:
                 continue;
             }
             if constexpr (Fric) {
-                if (pair_force_friction<L, ForceEnd, Periodic>(e, C.pairs, k, law_of(C.pairs, k),
-                                                               friction_of(C.pairs, k), fx, fy, fz,
-                                                               cx, cy, cz, mx, my, mz, out)) {
-                    add_force(B, i, fx, fy, fz);
-                    add_force(B, j, -fx, -fy, -fz);
-                    const double qi = B.kin[Bodies::kin_stride * i + 9];
-                    const double qj = B.kin[Bodies::kin_stride * j + 9];
-                    B.awx[i] -= qi * cx, B.awy[i] -= qi * cy, B.awz[i] -= qi * cz;
-                    B.awx[j] -= qj * cx, B.awy[j] -= qj * cy, B.awz[j] -= qj * cz;
-                    if (rolling) {
-                        add_rolling_i(B, i, mx, my, mz);
-                        B.awx[j] -= B.inv_I[j] * mx, B.awy[j] -= B.inv_I[j] * my;
-                        B.awz[j] -= B.inv_I[j] * mz;
-                    }
-                }
+                friction_pair(B, C, e, k, out);
             } else if (pair_force<L, ForceEnd, Periodic, Track>(e, C.pairs, k, law_of(C.pairs, k),
                                                                 fx, fy, fz, out)) {
                 add_force(B, i, fx, fy, fz);
                 add_force(B, j, -fx, -fy, -fz);
             }
         }
+    }
+
+    // Frictional pair k (not a cross pair) evaluated and scattered.
+    [[gnu::always_inline]] void friction_pair(Bodies& B, ContactLayer& C, const EvalContext& e,
+                                              std::size_t k, TrackLog& out) {
+        double fx, fy, fz, cx, cy, cz, mx, my, mz;
+        if (!pair_force_friction<L, ForceEnd, Periodic>(e, C.pairs, k, law_of(C.pairs, k),
+                                                        friction_of(C.pairs, k), fx, fy, fz, cx, cy,
+                                                        cz, mx, my, mz, out))
+            return;
+        const Candidate& c = C.pairs.keys[k];
+        const auto i = static_cast<std::size_t>(c.i), j = static_cast<std::size_t>(c.j);
+        add_friction_pair(B, i, j, fx, fy, fz, cx, cy, cz);
+        if (rolling) {
+            add_rolling_i(B, i, mx, my, mz);
+            B.awx[j] -= B.inv_I[j] * mx, B.awy[j] -= B.inv_I[j] * my;
+            B.awz[j] -= B.inv_I[j] * mz;
+        }
+    }
+
+    // A frictional pair's force f on i (j takes -f) and the torques of its
+    // tangential force (c = n x Ft) on both.
+    [[gnu::always_inline]] static void add_friction_pair(Bodies& B, std::size_t i, std::size_t j,
+                                                         double fx, double fy, double fz, double cx,
+                                                         double cy, double cz) {
+        add_force(B, i, fx, fy, fz);
+        add_force(B, j, -fx, -fy, -fz);
+        const double qi = B.kin[Bodies::kin_stride * i + 9];
+        const double qj = B.kin[Bodies::kin_stride * j + 9];
+        B.awx[i] -= qi * cx, B.awy[i] -= qi * cy, B.awz[i] -= qi * cz;
+        B.awx[j] -= qj * cx, B.awy[j] -= qj * cy, B.awz[j] -= qj * cz;
+    }
+
+    // scatter_pairs of a Tsuji law's single frictional rule without rolling
+    // resistance through a vector kernel (granular_friction_simd.hpp: phase
+    // A here, in list order; B the kernel; C `flush`, in list order): the
+    // same operations per pair as the scalar loop, so the same bits.
+    [[gnu::noinline]] DEMLAB_HOT void scatter_pairs_lanes(Bodies& B, ContactLayer& C,
+                                                          const EvalContext& e, std::size_t k0,
+                                                          std::size_t k1, std::int32_t jend,
+                                                          std::size_t q, TrackLog& out) {
+        PairSet<Candidate>& S = C.pairs;
+        const L& law = laws[0];
+        const Friction& fr = frictions[0];
+        const FrictionBatchParams p{law.k,
+                                    law.a,
+                                    e.force_floor,
+                                    ForceEnd,
+                                    fr.mu,
+                                    fr.kt,
+                                    fr.damping,
+                                    fr.model == Tangential::mindlin,
+                                    e.dt,
+                                    e.vx,
+                                    e.vy,
+                                    e.vz,
+                                    B.inv_m.data(),
+                                    B.kin.data(),
+                                    reinterpret_cast<const double*>(S.spring.data())};
+        static_assert(sizeof(Spring) == 3 * sizeof(double));
+        FrictionBatch b;
+        // the chunk's scatter order: a lane of b (>= 0) or cross pair -1 - it
+        constexpr int cap = 4 * friction_batch;
+        std::int32_t items[cap];
+        int ni = 0;
+        long lanes = 0;
+        const auto flush = [&] {
+            lanes += b.n;
+            if (b.n > 0) friction_batch_avx2(b, p);
+            for (int u = 0; u < ni; ++u) {
+                const std::int32_t it = items[u];
+                if (it >= 0) {
+                    const auto slot = static_cast<std::size_t>(b.slot[it]);
+                    S.spring[slot] = {b.sx[it], b.sy[it], b.sz[it]};
+                    OpenEpisode& ep = S.pool[slot];
+                    const bool deeper = b.ov[it] > ep.best; // selects, not a branch
+                    ep.t_best = deeper ? e.t : ep.t_best;
+                    ep.best = deeper ? b.ov[it] : ep.best;
+                    add_friction_pair(B, static_cast<std::size_t>(b.i[it]),
+                                      static_cast<std::size_t>(b.j[it]), b.fx[it], b.fy[it],
+                                      b.fz[it], b.cx[it], b.cy[it], b.cz[it]);
+                } else {
+                    const auto x = static_cast<std::size_t>(-1 - it);
+                    const auto i = static_cast<std::size_t>(
+                        C.pairs.keys[static_cast<std::size_t>(C.cross[x])].i);
+                    add_force(B, i, C.fx[x], C.fy[x], C.fz[x]);
+                    add_torque_i(B, i, C.cx[x], C.cy[x], C.cz[x]);
+                }
+            }
+            b.n = 0, ni = 0;
+        };
+        for (std::size_t k = k0; k < k1; ++k) {
+            const Candidate& c = S.keys[k];
+            if (c.j >= jend) [[unlikely]] {
+                if (C.touch[q]) items[ni++] = -1 - static_cast<std::int32_t>(q);
+                ++q;
+                if (ni == cap) flush();
+                continue;
+            }
+            const std::size_t i = static_cast<std::size_t>(c.i), j = static_cast<std::size_t>(c.j);
+            double dx = B.x[i] - B.x[j], dy = B.y[i] - B.y[j], dz = B.z[i] - B.z[j];
+            if constexpr (Periodic) {
+                dx -= c.image[0] * e.lx;
+                dy -= c.image[1] * e.ly;
+                dz -= c.image[2] * e.lz;
+            }
+            const double d2 = dx * dx + dy * dy + dz * dz;
+            const double R = B.r[i] + B.r[j];
+            const std::int32_t slot = S.episode[k];
+            const bool touching = d2 < R * R;
+            if (touching == (slot < 0)) [[unlikely]] { // it opens or ends: the scalar loop's pair
+                if (touching) flush();                 // (in order: it is scattered now)
+                friction_pair(B, C, e, k, out);
+                continue;
+            }
+            // untouched without an episode, or touching with one: the lane
+            // is written either way and kept only when touching (the touch
+            // test, taken half the time, costs no branch)
+            S.last[k] = d2;
+            const int l = b.n;
+            b.i[l] = c.i, b.j[l] = c.j, b.slot[l] = slot;
+            b.dx[l] = dx, b.dy[l] = dy, b.dz[l] = dz, b.d2[l] = d2, b.R[l] = R;
+            items[ni] = l;
+            b.n += static_cast<int>(touching), ni += static_cast<int>(touching);
+            // phases B and C read the contact set at random slots: started now
+            const auto ps = static_cast<std::size_t>(touching ? slot : 0);
+            __builtin_prefetch(S.pool.data() + ps);
+            __builtin_prefetch(S.spring.data() + ps);
+            if (b.n == friction_batch || ni == cap) flush();
+        }
+        flush();
+        DEMLAB_OMP(atomic)
+        lane_pairs += lanes;
     }
 
     // a += f / m, written as the single thread has always written it

@@ -1,0 +1,77 @@
+// The frictional Tsuji pair loop over vector lanes (AVX2: 4 pairs a
+// vector), for the splitting schemes' scatter (granular_system.hpp).
+//
+// The loop runs in three phases over a chunk of the pair list:
+//   A (scalar, list order): each pair's separation and the touch test; a
+//     pair that opens or ends an episode goes through the scalar loop
+//     (pair_force_friction) whole, as does every episode bookkeeping; a
+//     touching pair with an open episode joins the batch.
+//   B (vector, granular_friction_simd.cpp): the batch's normal contact,
+//     Tsuji force, slip velocities, spring carry, Coulomb test and torques,
+//     each lane the scalar loop's operations in the scalar loop's order
+//     (the file is compiled with -ffp-contract=off and its targets lack
+//     FMA, so nothing is contracted); branches become selects.
+//   C (scalar, list order): the springs written back, the episodes' largest
+//     overlaps, and the forces added to the bodies exactly as the scalar
+//     loop adds them.
+// So a run's bits are the scalar loop's on every kernel and thread count
+// (tests/dem/test_granular_simd.cpp compares whole runs).
+//
+// Which kernel a run uses is chosen once per run (pick_friction_kernel: the
+// CPU's features, or DEMLAB_FRICTION_KERNEL = scalar | avx2 | auto); the
+// released binary is plain x86-64 and runs the vector code only where the
+// CPU has it. (An AVX-512 build of the same kernel, 8 pairs a vector with
+// gathers, ran the bed slower than AVX2 on the AMD EPYC of the measurements:
+// docs/friction.md.)
+#pragma once
+
+#include <cstdint>
+
+namespace demlab::dem {
+
+enum class FrictionKernel : std::uint8_t { scalar, avx2 };
+
+/// The kernel of this run: DEMLAB_FRICTION_KERNEL when set (InputError,
+/// exit 2, for an unknown name or a kernel this CPU lacks), else the widest
+/// the CPU has (scalar off x86-64).
+FrictionKernel pick_friction_kernel();
+const char* friction_kernel_name(FrictionKernel k);
+
+/// Lanes of one phase-B call (a multiple of 4).
+inline constexpr int friction_batch = 64;
+
+/// Touching pairs with an open episode: inputs from phase A, outputs of
+/// phase B, lane by lane.
+struct FrictionBatch {
+    int n = 0;
+    alignas(64) std::int32_t i[friction_batch], j[friction_batch], slot[friction_batch];
+    alignas(64) double dx[friction_batch], dy[friction_batch], dz[friction_batch];
+    alignas(64) double d2[friction_batch], R[friction_batch];
+    // outputs: the force on body i, c = n x (tangential force), the spring
+    // and the overlap
+    alignas(64) double fx[friction_batch], fy[friction_batch], fz[friction_batch];
+    alignas(64) double cx[friction_batch], cy[friction_batch], cz[friction_batch];
+    alignas(64) double sx[friction_batch], sy[friction_batch], sz[friction_batch];
+    alignas(64) double ov[friction_batch];
+};
+
+/// What phase B reads besides the batch: the Tsuji law (k, a), the force
+/// floor (force_end: F = max(F, floor)), the one friction rule (mindlin or
+/// linear kt, mu, damping), the step, and the bodies' arrays.
+struct FrictionBatchParams {
+    double k, a, floor;
+    bool force_end;
+    double mu, kt, damping;
+    bool mindlin;
+    double dt;
+    const double *vx, *vy, *vz; // the velocities the forces see
+    const double* inv_m;
+    const double* kin;    // Bodies::kin, kin_stride doubles a body
+    const double* spring; // PairSet::spring as x, y, z by slot
+};
+
+/// Phase B on lanes [0, b.n) (lanes beyond n up to the next multiple of 4
+/// are filled from lane 0 first).
+void friction_batch_avx2(FrictionBatch& b, const FrictionBatchParams& p);
+
+} // namespace demlab::dem
