@@ -1,9 +1,9 @@
 // The AVX2 kernel of the frictional Tsuji loop (granular_friction_simd.hpp)
 // and the choice of kernel. The kernel is compiled inside a `#pragma GCC
-// target("avx2")` region, so that only it carries AVX2 code and the rest of
-// the binary stays plain x86-64; AVX2 does not include FMA and this file is
-// compiled with -ffp-contract=off (dem/CMakeLists.txt), so no multiply-add
-// is fused: the lanes round as the scalar loop does.
+// target("avx2")` region (clang: `#pragma clang attribute`), so that only it
+// carries AVX2 code and the rest of the binary stays plain x86-64; AVX2 does not include FMA and
+// this file is compiled with -ffp-contract=off (dem/CMakeLists.txt), so no multiply-add is fused:
+// the lanes round as the scalar loop does.
 #include "dem/granular_friction_simd.hpp"
 
 #include "common/errors.hpp"
@@ -21,8 +21,12 @@ namespace demlab::dem {
 
 #ifdef DEMLAB_FRICTION_SIMD
 
+#if defined(__clang__)
+#pragma clang attribute push(__attribute__((target("avx2"))), apply_to = function)
+#else
 #pragma GCC push_options
 #pragma GCC target("avx2")
+#endif
 namespace {
 
 // Four doubles, one pair a lane; every operation below is one IEEE
@@ -202,7 +206,11 @@ void lanes(FrictionBatch& b, const FrictionBatchParams& p) {
 }
 
 } // namespace
+#if defined(__clang__)
+#pragma clang attribute pop
+#else
 #pragma GCC pop_options
+#endif
 
 void friction_batch_avx2(FrictionBatch& b, const FrictionBatchParams& p) {
     lanes(b, p);
