@@ -128,7 +128,8 @@ std::string event_string(const ob::Result& r) {
             k = "separation";
             break;
         }
-        s += (s.empty() ? "" : " ") + std::string(k);
+        if (!s.empty()) s += ' ';
+        s += k;
     }
     return s;
 }
