@@ -19,14 +19,17 @@ include(cmake/Precompile.cmake)
 add_library(demlab_warnings INTERFACE)
 target_compile_options(demlab_warnings INTERFACE -Wall -Wextra -Wpedantic
                        $<$<BOOL:${DEMLAB_WERROR}>:-Werror>)
-# GCC 12 reports false -Wrestrict and -Wstringop-overflow positives inside
-# std::string at -O2 and above (GCC bugs 105329 and 105651: a memcpy bound
-# "exceeds maximum object size" in char_traits::copy, inlined from
-# string::insert or operator+); they depend on inlining, so on the header
-# order (they appeared with the precompiled headers). Off for that compiler
-# only.
+# GCC 12 reports false -Wrestrict, -Wstringop-overflow and -Warray-bounds
+# positives inside std::string at -O2 and above (GCC bugs 105329, 105651:
+# a memcpy bound "exceeds maximum object size" or a "pointer overflow" in
+# char_traits::copy, inlined from string::insert or `"," + std::string`);
+# they depend on inlining, so on the header order, and the precompiled
+# headers made them fire in a dozen files. Off for that compiler only: the
+# clang builds (asan, fuzz) keep clang's -Warray-bounds, and ASan checks
+# every access at run time.
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
-  target_compile_options(demlab_warnings INTERFACE -Wno-restrict -Wno-stringop-overflow)
+  target_compile_options(demlab_warnings INTERFACE -Wno-restrict -Wno-stringop-overflow
+                                                   -Wno-array-bounds)
 endif()
 
 configure_file(cmake/version.hpp.in ${PROJECT_BINARY_DIR}/generated/demlab_version.hpp @ONLY)
