@@ -1,10 +1,6 @@
 # One Catch2 executable per folder of tests/; every TEST_CASE is its own
 # ctest entry (catch_discover_tests), so ctest -j runs them in parallel.
 include(Catch)
-# Extra compile options for the tests' own files: the asan preset compiles
-# them at -O0 (the libraries they test stay at -O1), which costs 35-40 %
-# less CPU under clang's sanitizers (docs/robustness.md, "CI time (session 14)").
-set(DEMLAB_TEST_OPTIONS "" CACHE STRING "Extra compile options for the test executables' files")
 add_library(demlab_test_main STATIC catch_main.cpp)
 target_link_libraries(demlab_test_main PUBLIC Catch2::Catch2)
 target_compile_definitions(demlab_test_main PUBLIC
@@ -16,7 +12,6 @@ foreach(part common reference dem studies cli)
   if(sources)
     add_executable(test_${part} ${sources})
     target_include_directories(test_${part} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-    target_compile_options(test_${part} PRIVATE ${DEMLAB_TEST_OPTIONS})
     target_link_libraries(test_${part} PRIVATE demlab_test_main demlab_studies demlab_reference
                                                demlab_dem demlab_common demlab_warnings)
     add_dependencies(test_${part} demlab)
