@@ -1,7 +1,7 @@
 # Precompiled headers: the third-party and standard headers most of a
 # target's files include, parsed once per target instead of once per file.
 # Eigen/Core (2.2 s of CPU a file with g++ -O3), nlohmann/json (2.6 s),
-# CLI11 (6.7 s) and catch2 (1.3 s) are included by 67-95 % of the files of
+# CLI11 (6.7 s) and catch2 (1.3 s) are included by 67-93 % of the files of
 # the targets that use them; docs/robustness.md, "CI time (session 14)",
 # has the measurement. DEMLAB_PCH=OFF builds without them (the fuzz preset
 # does, so a file that forgets an include still fails somewhere in CI).
