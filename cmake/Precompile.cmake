@@ -1,10 +1,9 @@
 # Precompiled headers: the third-party and standard headers most of a
-# target's files include, parsed once per target instead of once per file.
-# Eigen/Core (2.2 s of CPU a file with g++ -O3), nlohmann/json (2.6 s),
-# CLI11 (6.7 s) and catch2 (1.3 s) are included by 67-93 % of the files of
-# the targets that use them; docs/robustness.md, "CI time (session 14)",
-# has the measurement. DEMLAB_PCH=OFF builds without them (the fuzz preset
-# does, so a file that forgets an include still fails somewhere in CI).
+# target's files include (Eigen, nlohmann/json, CLI11, catch2 among them),
+# parsed once per target instead of once per file; docs/robustness.md,
+# "CI time (session 14)", has the measurement. DEMLAB_PCH=OFF builds
+# without them (the fuzz preset does, so a file that forgets an include
+# still fails somewhere in CI).
 option(DEMLAB_PCH "Precompile the common third-party and standard headers" ON)
 
 set(DEMLAB_PCH_BASE <algorithm> <array> <cmath> <cstdint> <functional> <limits> <map>
