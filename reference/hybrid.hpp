@@ -123,6 +123,7 @@ struct Pair {
     Vec3 s0 = Vec3::Zero();
     double guard_force = 0, guard_speed = 0;
     double slip_floor = 0; // hybrid_friction.cpp: where a slip direction's rate is bounded
+    double stop_speed = 0; // with a dashpot: the slip root's |u| (Model::stick_speed, or below)
 };
 
 /// A frictional contact's kinematics and forces at a state.
@@ -132,9 +133,10 @@ struct Tangent {
     Vec3 u = Vec3::Zero();    // tangential slip velocity of the contact points (a's minus b's)
     Vec3 s = Vec3::Zero();    // the spring, projected onto the tangent plane
     double F = 0, Fn = 0, kt = 0;
-    Vec3 T = Vec3::Zero();   // the stick (trial) force -kt s (on a)
+    double gamma = 0;        // the tangential dashpot, damping sqrt(m kt(x)) (0 without)
+    Vec3 T = Vec3::Zero();   // the stick (trial) force -(kt s + gamma u) (on a)
     Vec3 Ft = Vec3::Zero();  // the force of the current mode (on a)
-    Vec3 dir = Vec3::Zero(); // slip: the spring's direction (Ft = -mu Fn dir)
+    Vec3 dir = Vec3::Zero(); // slip: the spring's direction, u's with a dashpot (Ft = -mu Fn dir)
 };
 
 template <class L>
@@ -213,8 +215,12 @@ public:
     double work_normal(const double* y) const { return y[oe()]; }
     double work_tangential(const double* y) const { return y[oe() + 1]; }
     Tangent tangent(int pair, const double* y) const;
-    /// The slip-continuation function (> 0: slip goes on), ydot the rhs at y.
+    /// The slip-continuation function (> 0: slip goes on), ydot the rhs at y;
+    /// with a tangential dashpot |u| - stick_speed (ydot unused).
     double slip_rate(int pair, const double* y, const double* ydot) const;
+    /// The spring the contact holds: the state's, or in slip with a dashpot
+    /// (where the state's is not integrated) the slip limit along u.
+    Vec3 spring_now(int pair, const double* y) const;
     /// At onset: the spring born (0), the mode from the leading terms a
     /// moment delta after onset; the guards from the pair's overlap scale.
     void spring_onset(int pair, double* y, double delta);
@@ -225,12 +231,18 @@ public:
     bool stick_limit(int pair, double* y);
     /// Slip ends: stick with the spring at the slip limit.
     void slip_end(int pair, double* y);
+    /// With a dashpot: the direction the slip stops along (slip_end).
+    Vec3 stop_direction(int pair, const double* y, const Tangent& t);
     /// The law's force fell to 0 (unloaded) or rose from it (stick, s = 0).
     void force_zero(int pair, double* y);
     /// The friction roots' directions (dir + 2 p).
     void friction_directions(int* dir) const;
     /// The velocity tolerance scale (the guards' speed scale).
     double speed_scale = 1;
+    /// Contacts with a tangential dashpot: the slip speed |u| at which slip
+    /// ends (m/s; hybrid_friction.cpp: slip -> stick is |u| reaching 0, a
+    /// root without a sign change, so the root is |u| - stick_speed).
+    double stick_speed = 0;
 
     std::vector<Pair> pairs;
     long rhs_evals = 0;

@@ -4,8 +4,9 @@
 // docs/friction-reference.md). Per contact in contact, with n the normal
 // from b to a, u the tangential slip velocity of the contact points
 // (v_a - v_b - (r_a w_a + r_b w_b) x n, its normal part removed), s the
-// spring and L = mu Fn / kt(x) the slip limit:
-//   stick     Ft = -kt(x) s,              ds/dt = u - (s . dn/dt) n
+// spring, L = mu Fn / kt(x) the slip limit and T = -(kt(x) s + gamma u) the
+// stick force (gamma = damping sqrt(m kt(x)), 0 without a dashpot):
+//   stick     Ft = T,                     ds/dt = u - (s . dn/dt) n
 //   slip      Ft = -mu Fn e, e = s/|s|,   ds/dt = u - (s . dn/dt) n - h e
 //   unloaded  Ft = 0, s = 0 (a damped law's force <= 0)
 // with h = u . e - dL/dt the slip-continuation function: slip goes on while
@@ -14,8 +15,20 @@
 // s in the turning tangent plane with its length changed by u alone: the
 // rate form of the engine's carry (projection, length kept). In a plane
 // this is oblique_model's scalar spring. Torques: a takes -r_a n x Ft, b
-// -r_b n x Ft (lever arms the radii, as the engine). Tangential damping and
-// rolling resistance are not modelled (solve_many refuses them).
+// -r_b n x Ft (lever arms the radii, as the engine).
+//
+// With a tangential dashpot (damping > 0) the fixed-step update's slip
+// turns the force onto -u/|u| within a few steps whatever the step (each
+// step takes the direction of mu Fn e + gamma u), so in the limit
+//   slip      Ft = -mu Fn u/|u|, the spring L u/|u| (not integrated)
+// which goes on while |u| > 0 and ends where u reaches 0: in 3-D without a
+// sign change of any component, so the root is |u| - stick_speed (a stated
+// smoothing, Model::stick_speed), where the spring is set so that the
+// force is continuous, T = Ft. At the stick limit the spring is truncated
+// to L e (e = -T/|T|) as the update does, and the contact slips when the
+// truncated stick force -(mu Fn e + gamma u) is still outside the cone,
+// else it sticks on (a truncation). Derivation: docs/many-reference.md.
+// Rolling resistance is not modelled (solve_many refuses it).
 #include "reference/hybrid.hpp"
 #include "reference/tangential_law.hpp"
 
@@ -30,6 +43,9 @@ namespace {
 Vec3 cross(const Vec3& a, const Vec3& b) {
     return {a.y() * b.z() - a.z() * b.y(), a.z() * b.x() - a.x() * b.z(),
             a.x() * b.y() - a.y() * b.x()};
+}
+void set3(double* p, const Vec3& v) {
+    p[0] = v[0], p[1] = v[1], p[2] = v[2];
 }
 } // namespace
 
@@ -55,13 +71,19 @@ Tangent Model::tangent(int pair, const double* y) const {
     if (!p.fr.active()) return t;
     t.kt = p.fr.stiffness(t.k.x);
     t.T = -t.kt * t.s;
+    const bool dashpot = p.fr.damping > 0;
+    if (dashpot) {
+        t.gamma = p.fr.damping * std::sqrt(p.m * t.kt);
+        t.T -= t.gamma * t.u;
+    }
     switch (p.slide) {
     case Slide::stick:
         t.Ft = t.T;
         break;
     case Slide::slip: {
-        const double len = t.s.norm();
-        t.dir = len > 0 ? Vec3(t.s / len) : p.e;
+        const Vec3& along = dashpot ? t.u : t.s;
+        const double len = along.norm();
+        t.dir = len > 0 ? Vec3(along / len) : p.e;
         t.Ft = -p.fr.mu * t.Fn * t.dir;
         break;
     }
@@ -103,9 +125,14 @@ void Model::friction_rhs(const double* y, double* yd) const {
     for (int i = 0; i < np; ++i) {
         const Pair& p = pairs[i];
         if (p.mode != Mode::contact || !p.fr.active() || p.slide == Slide::unloaded) continue;
+        Vec3 ds = Vec3::Zero(); // slip with a dashpot: the spring is L u/|u|, not integrated
+        if (p.slide == Slide::slip && p.fr.damping > 0) {
+            set3(yd + os() + 3 * i, ds);
+            continue;
+        }
         const Tangent t = tangent(i, y);
         const Vec3 s = spring(y, i);
-        Vec3 ds = t.u - s.dot(t.ndot) * t.k.n;
+        ds = t.u - s.dot(t.ndot) * t.k.n;
         if (p.slide == Slide::slip) {
             // u - h e = f P(u) + L' e with P(u) = u - (u . e) e, f = 1: the
             // direction turns at |P(u)| / |s|, which is singular where the
@@ -119,23 +146,32 @@ void Model::friction_rhs(const double* y, double* yd) const {
             const double f = len / std::hypot(len, p.slip_floor);
             ds = f * (t.u - ue * t.dir) + (ue - h) * t.dir - s.dot(t.ndot) * t.k.n;
         }
-        for (int k = 0; k < 3; ++k)
-            yd[os() + 3 * i + k] = ds[k];
+        set3(yd + os() + 3 * i, ds);
     }
 }
 
 double Model::slip_rate(int pair, const double* y, const double* yd) const {
     const Pair& p = pairs[pair];
     const Tangent t = tangent(pair, y);
+    if (p.fr.damping > 0) return t.u.norm() - p.stop_speed;
     const double xdd = t.F > 0 ? overlap_accel(pair, y, yd) : 0.0;
     return t.u.dot(t.dir) - tangential::limit_rate(laws_[pair], p.fr, t.k.x, t.k.v, xdd, p.m, p.R);
 }
 
+Vec3 Model::spring_now(int pair, const double* y) const {
+    const Pair& p = pairs[pair];
+    if (p.mode != Mode::contact || p.slide != Slide::slip || !(p.fr.damping > 0))
+        return spring(y, pair);
+    const Tangent t = tangent(pair, y);
+    return t.kt > 0 ? Vec3(p.fr.mu * t.Fn / t.kt * t.dir) : Vec3::Zero();
+}
+
 void Model::friction_roots(const double* y, double* g) {
     const int np = static_cast<int>(pairs.size());
-    bool slips = false;
+    bool slips = false; // a slip root without a dashpot needs the accelerations
     for (int i = 0; i < np; ++i)
-        slips = slips || (pairs[i].mode == Mode::contact && pairs[i].slide == Slide::slip);
+        slips = slips || (pairs[i].mode == Mode::contact && pairs[i].slide == Slide::slip &&
+                          !(pairs[i].fr.damping > 0));
     if (slips) {
         scratch_.resize(static_cast<std::size_t>(size()));
         rhs(y, scratch_.data());
@@ -148,7 +184,12 @@ void Model::friction_roots(const double* y, double* g) {
         // The guards put each switch a hair past the exact crossing, so
         // that the new mode starts strictly inside its region.
         if (p.slide == Slide::stick) g[2 * i] = p.fr.mu * t.Fn - t.T.norm() + p.guard_force;
-        if (p.slide == Slide::slip) g[2 * i] = slip_rate(i, y, scratch_.data()) + p.guard_speed;
+        // (with a dashpot the slip root |u| - stick_speed needs no guard: the
+        // stick spring set at its crossing puts the force on the cone, and
+        // the stick margin has its own guard)
+        if (p.slide == Slide::slip)
+            g[2 * i] = p.fr.damping > 0 ? slip_rate(i, y, nullptr)
+                                        : slip_rate(i, y, scratch_.data()) + p.guard_speed;
         if (p.end == EndRule::overlap && is_damped(laws_[i])) g[2 * i + 1] = t.F;
     }
 }
@@ -159,12 +200,6 @@ void Model::friction_directions(int* dir) const {
         dir[2 * i + 1] = pairs[i].slide == Slide::unloaded ? 1 : -1;
     }
 }
-
-namespace {
-void set3(double* p, const Vec3& v) {
-    p[0] = v[0], p[1] = v[1], p[2] = v[2];
-}
-} // namespace
 
 void Model::spring_onset(int pair, double* y, double delta) {
     Pair& p = pairs[pair];
@@ -183,9 +218,12 @@ void Model::spring_onset(int pair, double* y, double delta) {
     const double ut = t.u.norm();
     const tangential::OnsetTrial o =
         tangential::at_onset(laws_[pair], p.fr, p.m, std::max(t.k.v, 0.0), ut, delta);
-    if (o.trial > o.bound) { // slides from onset: the spring (0) will grow along u
+    // slides from onset: the spring (0) will grow along u; with a dashpot
+    // only above stick_speed, the slip root's level (below it u counts as 0)
+    if (o.trial > o.bound && (!(p.fr.damping > 0) || ut > stick_speed) && ut > 0) {
         p.slide = Slide::slip;
         p.e = t.u / ut;
+        p.stop_speed = stick_speed;
     }
 }
 
@@ -201,6 +239,40 @@ bool Model::stick_limit(int pair, double* y) {
     const Tangent t = tangent(pair, y);
     const double T = t.T.norm();
     if (!(T > 0) || !(t.kt > 0)) return false;
+    if (p.fr.damping > 0) {
+        // The update truncates the spring to L e, e = -T/|T|; its next trial
+        // is -(mu Fn e + gamma u) to O(dt): outside the cone (2 mu Fn e.u +
+        // gamma |u|^2 > 0) it slips, and its direction turns onto u's.
+        const double limit = p.fr.mu * t.Fn, un = t.u.norm();
+        const Vec3 e = -t.T / T;
+        const bool outside = (limit * e + t.gamma * t.u).squaredNorm() > limit * limit;
+        if (outside && un > stick_speed) {
+            p.e = t.u / un;
+            p.stop_speed = stick_speed;
+            set3(y + os() + 3 * pair, limit / t.kt * p.e);
+            p.slide = Slide::slip;
+            return true;
+        }
+        // |u| below stick_speed and still stretching the spring past the
+        // cone: a slip that was ended early at |u| = stick_speed (the stick
+        // spring then stretches at kt |u|, which outgrows what the dashpot
+        // relieves when the contact decelerates slowly: friction barely
+        // holding). It slips on to a quarter of the speed it has, down to
+        // 1e-2 stick_speed; below that it sticks with the force put 1e-10
+        // of the limit inside the cone.
+        if (outside && un > 1e-2 * stick_speed) {
+            p.e = t.u / un;
+            p.stop_speed = un / 4;
+            set3(y + os() + 3 * pair, limit / t.kt * p.e);
+            p.slide = Slide::slip;
+            return true;
+        }
+        // A truncation: stick on with the spring at the limit.
+        set3(y + os() + 3 * pair,
+             (outside ? Vec3((1 - 1e-10) * limit * e - t.gamma * t.u) : Vec3(limit * e)) / t.kt);
+        p.e = e;
+        return false;
+    }
     p.e = -t.T / T; // the spring's direction (T = -kt s)
     set3(y + os() + 3 * pair, p.fr.mu * t.Fn / t.kt * p.e);
     p.slide = Slide::slip;
@@ -211,10 +283,53 @@ bool Model::stick_limit(int pair, double* y) {
     return false;
 }
 
+Vec3 Model::stop_direction(int pair, const double* y, const Tangent& t) {
+    // u' = K Ft + a near the stop, K = 1/m_a + 1/m_b + r_a^2/I_a + r_b^2/I_b
+    // (the contact point's compliance, isotropic in the tangent plane), a
+    // the rest of u's rate. With u = r d: r' = -K mu Fn + a . d and d' =
+    // (a - (a . d) d) / r, so the angle f of d to a obeys (K mu Fn/|a|) ln
+    // tan(f/2) - ln sin f = ln r + C: f ~ r^(|a|/(K mu Fn - |a|)) -> 0. The
+    // slip stops along a/|a|, but at |u| = stick_speed its direction is
+    // still off by that power of stick_speed (slow when |a| << K mu Fn):
+    // the stop direction is taken from a itself. u' by a central difference
+    // of u along the state's rate (u is a smooth function of the state; the
+    // singular u/|u| is in the rate only), over 1e-6 of the contact's time
+    // scale (overlap scale / speed scale).
+    const Pair& p = pairs[pair];
+    scratch_.resize(static_cast<std::size_t>(size()));
+    rhs(y, scratch_.data());
+    std::vector<double> yp(y, y + size()), ym(y, y + size());
+    const double h =
+        1e-6 * (p.overlap_scale > 0 ? p.overlap_scale : p.R) / std::max(speed_scale, 1e-300);
+    for (long j = 0; j < size(); ++j)
+        yp[static_cast<std::size_t>(j)] += h * scratch_[static_cast<std::size_t>(j)],
+            ym[static_cast<std::size_t>(j)] -= h * scratch_[static_cast<std::size_t>(j)];
+    const Vec3 du = (tangent(pair, yp.data()).u - tangent(pair, ym.data()).u) / (2 * h);
+    const double ra = scene_.bodies[p.a].radius;
+    double K = inv_m_[p.a] + ra * ra * inv_i_[p.a];
+    if (!p.wall) {
+        const double rb = scene_.bodies[p.b].radius;
+        K += inv_m_[p.b] + rb * rb * inv_i_[p.b];
+    }
+    Vec3 a = du - K * t.Ft;
+    a -= a.dot(t.k.n) * t.k.n;
+    const double an = a.norm();
+    return an > 0 && a.dot(t.dir) > 0 ? Vec3(a / an) : t.dir;
+}
+
 void Model::slip_end(int pair, double* y) {
     Pair& p = pairs[pair];
     const Tangent t = tangent(pair, y);
-    if (t.kt > 0) set3(y + os() + 3 * pair, p.fr.mu * t.Fn / t.kt * t.dir);
+    // With a dashpot |u| = stick_speed here: the spring that keeps the force
+    // (T = -(kt s + gamma u) = -mu Fn u/|u|), on the cone; the limit is that
+    // of the update's s = -Ft/kt as stick_speed -> 0.
+    if (p.fr.damping > 0 && t.kt > 0) {
+        const Vec3 e = stop_direction(pair, y, t);
+        set3(y + os() + 3 * pair, (p.fr.mu * t.Fn * e - t.gamma * t.u) / t.kt);
+        p.e = e;
+    } else if (t.kt > 0) {
+        set3(y + os() + 3 * pair, p.fr.mu * t.Fn / t.kt * t.dir);
+    }
     p.slide = Slide::stick;
 }
 

@@ -116,6 +116,7 @@ public:
         // The velocity tolerance scale of the few-body reference (tolerance_scales).
         shared_.speed_scale = std::max(vmax, std::sqrt(scene.gravity.norm() * 2 * rmax));
         if (!(shared_.speed_scale > 0)) shared_.speed_scale = 1;
+        shared_.stick_speed = opt.stick_speed * shared_.speed_scale;
     }
 
     Result go(ManyReport* report);
@@ -530,12 +531,6 @@ Result solve_many(const Scene& scene, const ManyOptions& opt, ManyReport* report
             throw InputError(fmt::format(
                 "{}: key 'rolling_mu': the many-body reference has no rolling resistance "
                 "(docs/many-reference.md, \"Friction\"); `demlab run` runs it",
-                r.where));
-        if (r.friction.damping > 0)
-            throw InputError(fmt::format(
-                "{}: key 'tangential_damping': the many-body reference has no tangential "
-                "dashpot (docs/many-reference.md, \"Friction\"); give tangential_damping = 0, "
-                "or score with `demlab run` against a run at a finer step",
                 r.where));
     }
     const Scene s = calibrate_rules(scene, opt.base);

@@ -42,6 +42,11 @@ struct ManyOptions {
     // cost estimated from its counts reaches this, or is projected to
     // (reference/many_budget.hpp); <= 0: no budget.
     double max_minutes = 60;
+    // Contacts with a tangential dashpot: slip ends where the slip speed
+    // |u| falls to this fraction of the velocity scale (the largest initial
+    // speed or sqrt(2 |g| r_max)), the root of a slip -> stick that has no
+    // sign change (docs/many-reference.md, "The tangential dashpot").
+    double stick_speed = 1e-10;
 };
 
 /// Energies of the whole scene at a sample (energy.csv, as the engine's).
@@ -83,8 +88,7 @@ struct ManyReport {
 };
 
 /// Solves a many-body scene (rules calibrated first: calibrate_rules).
-/// Throws InputError for tangential damping or rolling resistance (keys
-/// 'tangential_damping', 'rolling_mu'), a budget that would be
+/// Throws InputError for rolling resistance (key 'rolling_mu'), a budget that would be
 /// exceeded (--max-events) or a cluster that spans a periodic box, and
 /// NumericalError (time, bodies) on a CVODE failure.
 Result solve_many(const Scene& scene, const ManyOptions& opt, ManyReport* report);

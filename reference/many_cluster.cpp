@@ -63,6 +63,7 @@ struct Cluster::Impl {
           dir(info.size()), g(info.size()), decided(model.pairs.size()) {
         y.get()->ops->nvwrmsnorm = sun::weighted_max_norm;
         model.speed_scale = sh.speed_scale;
+        model.stick_speed = sh.stick_speed;
         for (std::size_t i = 0; i < pairs.size(); ++i) {
             Pair& p = model.pairs[i];
             p.arm = Arm::closest;
@@ -84,6 +85,7 @@ struct Cluster::Impl {
                 p.guard_force = o->guard_force;
                 p.guard_speed = o->guard_speed;
                 p.slip_floor = o->slip_floor;
+                p.stop_speed = o->stop_speed;
             }
         }
     }
@@ -361,12 +363,13 @@ std::vector<OpenContact> Cluster::open_contacts() const {
             D[q] += y[p.a * dim + q] - y[p.b * dim + q];
         OpenContact o{impl_->global(i), D, k.x, p.arm, p.episode, p.overlap_scale};
         if (m.frictional()) {
-            o.s = m.spring(y, i);
+            o.s = m.spring_now(i, y);
             o.slide = p.slide;
             o.e = p.e;
             o.guard_force = p.guard_force;
             o.guard_speed = p.guard_speed;
             o.slip_floor = p.slip_floor;
+            o.stop_speed = p.stop_speed;
         }
         out.push_back(o);
     }

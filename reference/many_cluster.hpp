@@ -28,7 +28,7 @@ struct OpenContact {
     Vec3 s = Vec3::Zero();
     Slide slide = Slide::stick;
     Vec3 e = Vec3::Zero();
-    double guard_force = 0, guard_speed = 0, slip_floor = 0;
+    double guard_force = 0, guard_speed = 0, slip_floor = 0, stop_speed = 0;
 };
 
 /// What all clusters of a run share.
@@ -38,6 +38,7 @@ struct ManyShared {
     Result& result;
     ManyCounts& counts;
     double speed_scale = 1; // velocity tolerance scale of every cluster (the few-body one's)
+    double stick_speed = 0; // m/s: a dashpot's slip ends at |u| = this (Model::stick_speed)
     // Frictional scenes: the work of all normal and all tangential contact
     // forces on the bodies so far (the clusters' W_n, W_t, summed).
     double work_normal = 0, work_tangential = 0;

@@ -86,12 +86,12 @@ TEST_CASE("demlab reference refuses on a many-body scene what it cannot do and n
         CHECK(r.output.find(c.want) != std::string::npos);
         CHECK_FALSE(fs::exists(fs::path(dir) / "summary.json"));
     }
-    const auto f = run_demlab(
-        "reference " + source_path("tests/data/many/small_gas_friction.toml") + " -o " + dir);
+    // rolling resistance, which the reference does not model
+    const auto f = run_demlab("reference " + source_path("data/scenes/pile.toml") + " -o " + dir);
     INFO(f.output);
     CHECK(f.status == 2);
-    // friction with a tangential dashpot, which the reference does not model
-    CHECK(f.output.find("'tangential_damping'") != std::string::npos);
+    CHECK(f.output.find("'rolling_mu'") != std::string::npos);
+    CHECK_FALSE(fs::exists(fs::path(dir) / "summary.json"));
 }
 
 TEST_CASE("demlab run --reference on a frictional many-body scene: the engine's error falls with "

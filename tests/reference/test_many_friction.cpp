@@ -1,9 +1,10 @@
 // Friction in the many-body reference (reference/hybrid_friction.cpp,
 // docs/many-reference.md, "Friction"): one oblique impact through the
 // many-body path equals reference/oblique (on a wall and between two
-// spheres), a frictional cluster on a floor keeps its energy balance with
-// the works integrated in the state and converges in rtol, and what it
-// does not model is refused naming the key.
+// spheres, without and with a tangential dashpot), a frictional cluster on
+// a floor keeps its energy balance with the works integrated in the state
+// and converges in rtol (also with a dashpot), and what it does not model
+// is refused naming the key.
 #include "common/closed_forms.hpp"
 #include "common/errors.hpp"
 #include "common/scene_builder.hpp"
@@ -57,9 +58,12 @@ reference::ManyOptions options(double rtol = 1e-13) {
 
 // The rebound's largest difference (velocity and r w of each body, over
 // the impact speed) between the many-body path's end state and oblique's.
-double rebound_difference(const Scene& s, const ob::Problem& p, double v0) {
-    reference::ManyReport rep;
-    const Result m = reference::solve_many(s, options(), &rep);
+double rebound_difference(const Scene& s, const ob::Problem& p, double v0,
+                          const reference::ManyOptions& opt = options(),
+                          reference::ManyReport* report = nullptr) {
+    reference::ManyReport own;
+    reference::ManyReport& rep = report ? *report : own;
+    const Result m = reference::solve_many(s, opt, &rep);
     const ob::Result o = ob::solve(p);
     REQUIRE(o.contact);
     REQUIRE(m.episodes.size() == 1);
@@ -85,29 +89,63 @@ double end_after(double gap, double v, const Law& law, double m) {
 
 } // namespace
 
+namespace {
+// Chung & Ooi's test 4 sphere at `deg` degrees with spin `spin` on a wall,
+// as a plane problem and as a many-body scene (a detected wall rule).
+std::pair<ob::Problem, Scene> wall_impact(double deg, double spin, double damping = 0) {
+    const double th = deg * std::numbers::pi / 180, gap = 1e-5;
+    const double vn = speed * std::cos(th);
+    ob::Problem p;
+    p.a = {R, mass, 0, ob::Vec2(0, R + gap), ob::Vec2(speed * std::sin(th), -vn), spin};
+    p.law = Hertz{kn};
+    p.friction = mindlin(0.092, kt);
+    p.friction.damping = damping;
+    Scene s = SceneBuilder("oblique-wall")
+                  .end_time(end_after(gap, vn, p.law, mass))
+                  .sample_dt(end_after(gap, vn, p.law, mass))
+                  .wall("floor", Vec3::Zero(), Vec3::UnitY())
+                  .body("a", mass, R, Vec3(0, R + gap, 0), Vec3(p.a.velocity.x(), -vn, 0))
+                  .build();
+    s.bodies[0].w = Vec3(0, 0, spin);
+    s.detected = true;
+    s.contacts.clear();
+    s.rules.push_back(rule(ContactRule::Kind::bodies_with_wall, 0, p.law, p.friction));
+    return {p, s};
+}
+} // namespace
+
 TEST_CASE("many-body friction: an oblique impact on a wall equals reference/oblique",
           "[many][friction]") {
     // 20 degrees: stick, slip and stick again (the contact-point slip
     // reverses); 60 degrees: gross sliding; 5 degrees with backspin.
     for (const auto& [deg, spin] : {std::pair{20.0, 0.0}, {60.0, 0.0}, {5.0, -800.0}}) {
-        const double th = deg * std::numbers::pi / 180, gap = 1e-5;
-        const double vn = speed * std::cos(th);
-        ob::Problem p;
-        p.a = {R, mass, 0, ob::Vec2(0, R + gap), ob::Vec2(speed * std::sin(th), -vn), spin};
-        p.law = Hertz{kn};
-        p.friction = mindlin(0.092, kt);
-        Scene s = SceneBuilder("oblique-wall")
-                      .end_time(end_after(gap, vn, p.law, mass))
-                      .sample_dt(end_after(gap, vn, p.law, mass))
-                      .wall("floor", Vec3::Zero(), Vec3::UnitY())
-                      .body("a", mass, R, Vec3(0, R + gap, 0), Vec3(p.a.velocity.x(), -vn, 0))
-                      .build();
-        s.bodies[0].w = Vec3(0, 0, spin);
-        s.detected = true;
-        s.contacts.clear();
-        s.rules.push_back(rule(ContactRule::Kind::bodies_with_wall, 0, p.law, p.friction));
+        const auto [p, s] = wall_impact(deg, spin);
         INFO(deg << " degrees");
         CHECK(rebound_difference(s, p, speed) < 1e-9);
+    }
+}
+
+TEST_CASE("many-body friction: an oblique impact with a tangential dashpot equals "
+          "reference/oblique",
+          "[many][friction]") {
+    // The dashpot's slip ends where |u| reaches 0, rooted at |u| =
+    // stick_speed (1e-10 of the speed scale): the plane model roots the
+    // sign change of its scalar slip velocity exactly. 20 degrees: slides
+    // from onset (the dashpot's trial force outgrows the Coulomb bound at
+    // onset), sticks when the contact-point slip stops, slips back and
+    // sticks again; 60: gross sliding; 5 with backspin.
+    for (const auto& [deg, spin] : {std::pair{20.0, 0.0}, {60.0, 0.0}, {5.0, -800.0}}) {
+        const auto [p, s] = wall_impact(deg, spin, 0.3);
+        INFO(deg << " degrees");
+        reference::ManyReport rep;
+        const double d = rebound_difference(s, p, speed, options(), &rep);
+        CHECK(d < 1e-9);
+        if (deg == 20.0) CHECK(rep.counts.friction_switches >= 2); // slip -> stick -> slip
+        // halving stick_speed moves the rebound by less than 1e-11 of the impact speed
+        reference::ManyOptions half = options();
+        half.stick_speed /= 2;
+        const double dh = rebound_difference(s, p, speed, half);
+        CHECK(std::abs(dh - d) < 1e-11);
     }
 }
 
@@ -140,12 +178,17 @@ TEST_CASE("many-body friction: an oblique impact of two spinning spheres equals 
     s.contacts.clear();
     s.rules.push_back(rule(ContactRule::Kind::body_pairs, 0, p.law, p.friction));
     CHECK(rebound_difference(s, p, 2 * v) < 1e-9);
+    SECTION("with a tangential dashpot") {
+        p.friction.damping = 0.3;
+        s.rules[0].friction.damping = 0.3;
+        CHECK(rebound_difference(s, p, 2 * v) < 1e-9);
+    }
 }
 
 namespace {
 // Four spheres dropped onto a frictional floor and onto each other with
 // lateral velocities and spins, elastic hertz, Mindlin springs, gravity.
-Scene frictional_cluster(double end_time) {
+Scene frictional_cluster(double end_time, double damping = 0) {
     const double r = 1e-3, m = test::sphere_mass(2500, r), k = 8.2e5, kw = 1.16e6;
     Scene s = SceneBuilder("friction-cluster")
                   .end_time(end_time)
@@ -166,7 +209,39 @@ Scene frictional_cluster(double end_time) {
         rule(ContactRule::Kind::body_pairs, 0, Hertz{k}, mindlin(0.3, 0.8235 * 1.5 * k)));
     s.rules.push_back(
         rule(ContactRule::Kind::bodies_with_wall, 0, Hertz{kw}, mindlin(0.5, 0.8235 * 1.5 * kw)));
+    for (ContactRule& r : s.rules)
+        r.friction.damping = damping;
     return s;
+}
+
+// kinetic + rotational + gravity - W_n - W_t at the end minus at the start.
+double balance(const reference::ManyReport& rep) {
+    const reference::ManyEnergy &e0 = rep.energy.front(), &e1 = rep.energy.back();
+    return e1.kinetic + e1.rotational + e1.gravity - rep.work_normal - rep.work_tangential -
+           (e0.kinetic + e0.rotational + e0.gravity);
+}
+
+// The end state (positions, velocities, r w over 1 mm and 0.3 m/s).
+std::vector<double> end_state(const Scene& s, const reference::ManyOptions& opt) {
+    reference::ManyReport q;
+    const Result x = reference::solve_many(s, opt, &q);
+    std::vector<double> out;
+    const std::size_t last = x.trajectory.samples() - 1;
+    for (std::size_t i = 0; i < s.bodies.size(); ++i) {
+        for (int k = 0; k < 3; ++k) {
+            out.push_back(x.trajectory.pos(last, i)[k] / 1e-3);
+            out.push_back(x.trajectory.vel(last, i)[k] / 0.3);
+            out.push_back(q.spin[i][k] * 1e-3 / 0.3);
+        }
+    }
+    return out;
+}
+
+double max_difference(const std::vector<double>& a, const std::vector<double>& b) {
+    double d = 0;
+    for (std::size_t j = 0; j < a.size(); ++j)
+        d = std::max(d, std::abs(a[j] - b[j]));
+    return d;
 }
 } // namespace
 
@@ -197,46 +272,56 @@ TEST_CASE("many-body friction: a frictional cluster keeps its energy balance and
     CHECK(e1.dissipated == Approx(slip_work).margin(1e-9 * scale));
     CHECK(e1.rotational > 0);
     // self-convergence: the end state at rtol 1e-11 and 1e-12 against 1e-13
-    auto end_state = [&](double rtol) {
-        reference::ManyReport q;
-        const Result x = reference::solve_many(s, options(rtol), &q);
-        std::vector<double> out;
-        const std::size_t last = x.trajectory.samples() - 1;
-        for (std::size_t i = 0; i < s.bodies.size(); ++i) {
-            for (int k = 0; k < 3; ++k) {
-                out.push_back(x.trajectory.pos(last, i)[k] / 1e-3);
-                out.push_back(x.trajectory.vel(last, i)[k] / 0.3);
-                out.push_back(q.spin[i][k] * 1e-3 / 0.3);
-            }
-        }
-        return out;
-    };
-    auto diff = [](const std::vector<double>& a, const std::vector<double>& b) {
-        double d = 0;
-        for (std::size_t j = 0; j < a.size(); ++j)
-            d = std::max(d, std::abs(a[j] - b[j]));
-        return d;
-    };
-    const std::vector<double> ref = end_state(1e-13), d11 = end_state(1e-11),
-                              d12 = end_state(1e-12);
-    INFO("1e-11: " << diff(d11, ref) << ", 1e-12: " << diff(d12, ref));
-    CHECK(diff(d12, ref) < diff(d11, ref));
-    CHECK(diff(d11, ref) < 1e-9); // measured 6.0e-11
+    const std::vector<double> ref = end_state(s, options(1e-13)),
+                              d11 = end_state(s, options(1e-11)),
+                              d12 = end_state(s, options(1e-12));
+    INFO("1e-11: " << max_difference(d11, ref) << ", 1e-12: " << max_difference(d12, ref));
+    CHECK(max_difference(d12, ref) < max_difference(d11, ref));
+    CHECK(max_difference(d11, ref) < 1e-9); // measured 6.0e-11
 }
 
-TEST_CASE("many-body friction: rolling resistance and a tangential dashpot are refused naming "
-          "the key",
+TEST_CASE("many-body friction: a frictional cluster with a tangential dashpot keeps its energy "
+          "balance and converges in rtol and in stick_speed",
           "[many][friction]") {
+    // frictional_cluster with damping 0.3 on every rule to 1.1 ms: a's
+    // bounce on the floor and the glancing 3-D impact of b and c (spins
+    // about two axes), each sliding from onset (the dashpot's slip, Ft = -mu
+    // Fn u/|u|), stopping at |u| = stick_speed (the stop direction a/|a|)
+    // and slipping again as it unloads. Later, with three bodies in contact
+    // at once, the end state does not converge (docs/many-reference.md,
+    // "The tangential dashpot", left open).
+    const Scene s = frictional_cluster(0.0011, 0.3);
+    reference::ManyReport rep;
+    const Result r = reference::solve_many(s, options(), &rep);
+    CHECK(r.episodes.size() == 2);
+    CHECK(rep.counts.friction_switches >= 4);
+    const double scale = rep.energy.front().kinetic + rep.energy.front().rotational;
+    INFO("balance " << balance(rep) << " J of " << scale << " J; W_t " << rep.work_tangential);
+    CHECK(std::abs(balance(rep)) < 1e-9 * scale);
+    // the normal laws are elastic: dashpot and slip only take energy
+    const reference::ManyEnergy& e1 = rep.energy.back();
+    CHECK(-rep.work_tangential - (e1.elastic + rep.work_normal) > 0);
+    const std::vector<double> ref = end_state(s, options(1e-13)),
+                              d11 = end_state(s, options(1e-11)),
+                              d12 = end_state(s, options(1e-12));
+    INFO("1e-11: " << max_difference(d11, ref) << ", 1e-12: " << max_difference(d12, ref));
+    CHECK(max_difference(d12, ref) < max_difference(d11, ref));
+    CHECK(max_difference(d11, ref) < 1e-9); // measured 2.0e-10
+    // the smoothing: stick_speed halved moves the end state by less than
+    // rtol 1e-11 does (measured 1.2e-10 against 2.0e-10)
+    reference::ManyOptions half = options();
+    half.stick_speed /= 2;
+    const double dh = max_difference(end_state(s, half), ref);
+    INFO("stick_speed / 2: " << dh);
+    CHECK(dh < max_difference(d11, ref));
+}
+
+TEST_CASE("many-body friction: rolling resistance is refused naming the key", "[many][friction]") {
     Scene s = frictional_cluster(0.01);
     SECTION("rolling_mu") {
         s.rules[1].friction.rolling_mu = 0.1;
         CHECK_THROWS_WITH(reference::solve_many(s, options(), nullptr),
                           Catch::Contains("'rolling_mu'"));
-    }
-    SECTION("tangential_damping") {
-        s.rules[0].friction.damping = 0.3;
-        CHECK_THROWS_WITH(reference::solve_many(s, options(), nullptr),
-                          Catch::Contains("'tangential_damping'"));
     }
 }
 
