@@ -314,7 +314,15 @@ Vec3 Model::stop_direction(int pair, const double* y, const Tangent& t) {
     Vec3 a = du - K * t.Ft;
     a -= a.dot(t.k.n) * t.k.n;
     const double an = a.norm();
-    return an > 0 && a.dot(t.dir) > 0 ? Vec3(a / an) : t.dir;
+    // Below 1e-8 K mu Fn, a is at the difference's rounding level and u/|u|
+    // turns by less than (|a| / K mu Fn) ln(|u_0| / stick_speed) < 1e-6
+    // anyway: u/|u|. Against u (a . d < 0) d = -a/|a| is a fixed point too,
+    // unstable: d leaves it as r^(-|a|/(K mu Fn + |a|)), so a slip in a
+    // plane (a exactly against u) stops along u, and one off the plane
+    // along a/|a| in the limit (docs/many-reference.md).
+    const double along = a.dot(t.dir);
+    const bool against = along < 0 && (a - along * t.dir).norm() <= 1e-6 * an;
+    return an > 1e-8 * K * p.fr.mu * t.Fn && !against ? Vec3(a / an) : t.dir;
 }
 
 void Model::slip_end(int pair, double* y) {
