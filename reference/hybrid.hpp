@@ -229,8 +229,9 @@ public:
     /// The stick limit reached: the spring truncated to the slip limit,
     /// slip when the slip-continuation function is positive (true).
     bool stick_limit(int pair, double* y);
-    /// Slip ends: stick with the spring at the slip limit.
-    void slip_end(int pair, double* y);
+    /// Slip ends: stick with the spring at the slip limit (false: with a
+    /// dashpot, the slip's direction renewed instead, slip goes on).
+    bool slip_end(int pair, double* y);
     /// With a dashpot: the direction the slip stops along (slip_end).
     Vec3 stop_direction(int pair, const double* y, const Tangent& t);
     /// The law's force fell to 0 (unloaded) or rose from it (stick, s = 0).

@@ -153,7 +153,12 @@ void Model::friction_rhs(const double* y, double* yd) const {
 double Model::slip_rate(int pair, const double* y, const double* yd) const {
     const Pair& p = pairs[pair];
     const Tangent t = tangent(pair, y);
-    if (p.fr.damping > 0) return t.u.norm() - p.stop_speed;
+    // With a dashpot: u along the slip's direction at its start (Pair::e)
+    // against stop_speed. It changes sign where u stops, even when a step
+    // passes the stop (|u| - stop_speed would not, and the state found
+    // there has u reversed); a slip whose u turns away from e fires it with
+    // |u| large, and slip_end then renews e.
+    if (p.fr.damping > 0) return t.u.dot(p.e) - p.stop_speed;
     const double xdd = t.F > 0 ? overlap_accel(pair, y, yd) : 0.0;
     return t.u.dot(t.dir) - tangential::limit_rate(laws_[pair], p.fr, t.k.x, t.k.v, xdd, p.m, p.R);
 }
@@ -325,12 +330,16 @@ Vec3 Model::stop_direction(int pair, const double* y, const Tangent& t) {
     return an > 1e-8 * K * p.fr.mu * t.Fn && !against ? Vec3(a / an) : t.dir;
 }
 
-void Model::slip_end(int pair, double* y) {
+bool Model::slip_end(int pair, double* y) {
     Pair& p = pairs[pair];
     const Tangent t = tangent(pair, y);
     // With a dashpot |u| = stick_speed here: the spring that keeps the force
     // (T = -(kt s + gamma u) = -mu Fn u/|u|), on the cone; the limit is that
     // of the update's s = -Ft/kt as stick_speed -> 0.
+    if (p.fr.damping > 0 && t.u.norm() > 2 * p.stop_speed) { // u turned away from e
+        p.e = t.dir;
+        return false;
+    }
     if (p.fr.damping > 0 && t.kt > 0) {
         const Vec3 e = stop_direction(pair, y, t);
         set3(y + os() + 3 * pair, (p.fr.mu * t.Fn * e - t.gamma * t.u) / t.kt);
@@ -339,6 +348,7 @@ void Model::slip_end(int pair, double* y) {
         set3(y + os() + 3 * pair, p.fr.mu * t.Fn / t.kt * t.dir);
     }
     p.slide = Slide::stick;
+    return true;
 }
 
 void Model::force_zero(int pair, double* y) {
