@@ -327,7 +327,14 @@ Vec3 Model::stop_direction(int pair, const double* y, const Tangent& t) {
     // along a/|a| in the limit (docs/many-reference.md).
     const double along = a.dot(t.dir);
     const bool against = along < 0 && (a - along * t.dir).norm() <= 1e-6 * an;
-    return an > 1e-8 * K * p.fr.mu * t.Fn && !against ? Vec3(a / an) : t.dir;
+    if (an > 1e-8 * K * p.fr.mu * t.Fn && !against) return a / an;
+    // Without a, u keeps the direction it slipped along, carried into the
+    // current tangent plane (e, set where the slip began): u's own direction
+    // at |u| = stop_speed has CVODE's velocity error over stop_speed in it,
+    // 1e-3 at rtol 1e-13.
+    const Vec3 e = p.e - p.e.dot(t.k.n) * t.k.n;
+    const double en = e.norm();
+    return en > 0 && e.dot(t.dir) > 0.9 * en ? Vec3(e / en) : t.dir;
 }
 
 bool Model::slip_end(int pair, double* y) {
