@@ -9,8 +9,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 
 namespace demlab::reference::detail {
 
@@ -237,7 +235,6 @@ void Cluster::Impl::on_roots(double tau) {
     for (int i = 0; i < np && model.frictional(); ++i) {
         Pair& p = model.pairs[i];
         if (p.mode != Mode::contact || decided[i] != p.mode || !p.fr.active()) continue;
-        if (std::getenv("DIAG2")) { const Tangent tt = model.tangent(i, y.data()); std::fprintf(stderr, "  root t %.12g pair %d-%d slide %d fz %d sw %d |u| %.4g u.e %.4g margin %.4g x %.4g\n", t, bodies[p.a], p.wall ? -1 : bodies[p.b], (int)p.slide, info[2*np+2*i+1], info[2*np+2*i], tt.u.norm(), tt.u.dot(p.e), (p.fr.mu*tt.Fn - tt.T.norm())/(p.fr.mu*tt.Fn), tt.k.x); }
         if (info[2 * np + 2 * i + 1] != 0) {
             model.force_zero(i, y.data());
         } else if (info[2 * np + 2 * i] != 0) {
