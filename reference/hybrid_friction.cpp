@@ -293,13 +293,19 @@ Vec3 Model::stop_direction(int pair, const double* y, const Tangent& t) {
     // (the contact point's compliance, isotropic in the tangent plane), a
     // the rest of u's rate. With u = r d: r' = -K mu Fn + a . d and d' =
     // (a - (a . d) d) / r, so the angle f of d to a obeys (K mu Fn/|a|) ln
-    // tan(f/2) - ln sin f = ln r + C: f ~ r^(|a|/(K mu Fn - |a|)) -> 0. The
-    // slip stops along a/|a|, but at |u| = stick_speed its direction is
-    // still off by that power of stick_speed (slow when |a| << K mu Fn):
-    // the stop direction is taken from a itself. u' by a central difference
-    // of u along the state's rate (u is a smooth function of the state; the
-    // singular u/|u| is in the rate only), over 1e-6 of the contact's time
-    // scale (overlap scale / speed scale).
+    // tan(f/2) - ln sin f = ln r + C: f ~ r^(|a|/(K mu Fn - |a|)). The slip
+    // stops along a/|a| only in the limit r -> 0, approached as that power
+    // (3e-3 for gravity along a wall): a fixed step, whose slip stops at |u|
+    // ~ K mu Fn dt, stops along u/|u| there for any dt in reach, so the
+    // reference takes u/|u| at |u| = stop_speed (its dependence on
+    // stop_speed is that power; docs/many-reference.md). Without a (|a|
+    // below 1e-8 K mu Fn: a wall without gravity along it) u keeps the
+    // direction it slipped along, carried into the current tangent plane
+    // (e, set where the slip began): u's own direction at |u| = stop_speed
+    // has CVODE's velocity error over stop_speed in it, 1e-3 at rtol 1e-13.
+    // u' by a central difference of u along the state's rate (u is a smooth
+    // function of the state; the singular u/|u| is in the rate only), over
+    // 1e-6 of the contact's time scale (overlap scale / speed scale).
     const Pair& p = pairs[pair];
     scratch_.resize(static_cast<std::size_t>(size()));
     rhs(y, scratch_.data());
@@ -318,20 +324,7 @@ Vec3 Model::stop_direction(int pair, const double* y, const Tangent& t) {
     }
     Vec3 a = du - K * t.Ft;
     a -= a.dot(t.k.n) * t.k.n;
-    const double an = a.norm();
-    // Below 1e-8 K mu Fn, a is at the difference's rounding level and u/|u|
-    // turns by less than (|a| / K mu Fn) ln(|u_0| / stick_speed) < 1e-6
-    // anyway: u/|u|. Against u (a . d < 0) d = -a/|a| is a fixed point too,
-    // unstable: d leaves it as r^(-|a|/(K mu Fn + |a|)), so a slip in a
-    // plane (a exactly against u) stops along u, and one off the plane
-    // along a/|a| in the limit (docs/many-reference.md).
-    const double along = a.dot(t.dir);
-    const bool against = along < 0 && (a - along * t.dir).norm() <= 1e-6 * an;
-    if (an > 1e-8 * K * p.fr.mu * t.Fn && !against) return a / an;
-    // Without a, u keeps the direction it slipped along, carried into the
-    // current tangent plane (e, set where the slip began): u's own direction
-    // at |u| = stop_speed has CVODE's velocity error over stop_speed in it,
-    // 1e-3 at rtol 1e-13.
+    if (a.norm() > 1e-8 * K * p.fr.mu * t.Fn) return t.dir;
     const Vec3 e = p.e - p.e.dot(t.k.n) * t.k.n;
     const double en = e.norm();
     return en > 0 && e.dot(t.dir) > 0.9 * en ? Vec3(e / en) : t.dir;
