@@ -324,7 +324,6 @@ Vec3 Model::stop_direction(int pair, const double* y, const Tangent& t) {
     }
     Vec3 a = du - K * t.Ft;
     a -= a.dot(t.k.n) * t.k.n;
-    if (a.norm() > 1e-8 * K * p.fr.mu * t.Fn) return t.dir;
     const Vec3 e = p.e - p.e.dot(t.k.n) * t.k.n;
     const double en = e.norm();
     return en > 0 && e.dot(t.dir) > 0.9 * en ? Vec3(e / en) : t.dir;

@@ -287,7 +287,8 @@ TEST_CASE("many-body friction: a frictional cluster with a tangential dashpot ke
     // bounce on the floor and the glancing 3-D impact of b and c (spins
     // about two axes), each sliding from onset (the dashpot's slip, Ft = -mu
     // Fn u/|u|), stopping at u . e = stick_speed and slipping again as it
-    // unloads.
+    // unloads. (Longer, the cluster's later contacts amplify what the
+    // smoothing moves: docs/many-reference.md, "The tangential dashpot".)
     const Scene s = frictional_cluster(0.0011, 0.3);
     reference::ManyReport rep;
     const Result r = reference::solve_many(s, options(), &rep);
@@ -299,29 +300,21 @@ TEST_CASE("many-body friction: a frictional cluster with a tangential dashpot ke
     // the normal laws are elastic: dashpot and slip only take energy
     const reference::ManyEnergy& e1 = rep.energy.back();
     CHECK(-rep.work_tangential - (e1.elastic + rep.work_normal) > 0);
-    // In 3-D the stick spring's direction at a stop is u/|u| at |u| =
-    // stick_speed x V, which holds CVODE's velocity error over stick_speed:
-    // at 1e-6 the end state converges in rtol (measured 1.1e-7, 6.0e-9 at
-    // 1e-11, 1e-12 against 1e-14; at the default 1e-10: 8e-4, 9e-6).
-    auto at = [](double rtol) {
-        reference::ManyOptions o = options(rtol);
-        o.stick_speed = 1e-6;
-        return o;
-    };
-    const std::vector<double> ref = end_state(s, at(1e-14)), d11 = end_state(s, at(1e-11)),
-                              d12 = end_state(s, at(1e-12));
+    // self-convergence: the end state at rtol 1e-11 and 1e-12 against
+    // 1e-14 (measured 1.05e-10 and 4.3e-13)
+    const std::vector<double> ref = end_state(s, options(1e-14)),
+                              d11 = end_state(s, options(1e-11)),
+                              d12 = end_state(s, options(1e-12));
     INFO("1e-11: " << max_difference(d11, ref) << ", 1e-12: " << max_difference(d12, ref));
     CHECK(max_difference(d12, ref) < max_difference(d11, ref));
-    CHECK(max_difference(d11, ref) < 1e-6);
-    // The stop direction depends on stick_speed as a small power of it
-    // (|a| / (K mu Fn), the other accelerations of u against friction's;
-    // hybrid_friction.cpp, stop_direction): halving it moves the end state
-    // by 1.7e-5 (measured at stick_speed 1e-10 to 1e-6 alike)
-    reference::ManyOptions half = at(1e-14);
+    CHECK(max_difference(d11, ref) < 1e-9);
+    // the smoothing: stick_speed halved moves the end state by less than
+    // rtol 1e-11 does (measured 9.6e-12)
+    reference::ManyOptions half = options(1e-14);
     half.stick_speed /= 2;
     const double dh = max_difference(end_state(s, half), ref);
     INFO("stick_speed / 2: " << dh);
-    CHECK(dh < 1e-4);
+    CHECK(dh < max_difference(d11, ref));
 }
 
 TEST_CASE("many-body friction: rolling resistance is refused naming the key", "[many][friction]") {
