@@ -233,7 +233,7 @@ public:
     /// dashpot, the slip's direction renewed instead, slip goes on).
     bool slip_end(int pair, double* y);
     /// With a dashpot: the direction the slip stops along (slip_end).
-    Vec3 stop_direction(int pair, const double* y, const Tangent& t);
+    Vec3 stop_direction(int pair, const Tangent& t) const;
     /// The law's force fell to 0 (unloaded) or rose from it (stick, s = 0).
     void force_zero(int pair, double* y);
     /// The friction roots' directions (dir + 2 p).

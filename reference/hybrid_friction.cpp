@@ -22,12 +22,14 @@
 // step takes the direction of mu Fn e + gamma u), so in the limit
 //   slip      Ft = -mu Fn u/|u|, the spring L u/|u| (not integrated)
 // which goes on while |u| > 0 and ends where u reaches 0: in 3-D without a
-// sign change of any component, so the root is |u| - stick_speed (a stated
-// smoothing, Model::stick_speed), where the spring is set so that the
-// force is continuous, T = Ft. At the stick limit the spring is truncated
-// to L e (e = -T/|T|) as the update does, and the contact slips when the
-// truncated stick force -(mu Fn e + gamma u) is still outside the cone,
-// else it sticks on (a truncation). Derivation: docs/many-reference.md.
+// sign change of |u|, so the root is u . e - stop_speed, e the slip's
+// direction where it began (a stated smoothing, Model::stick_speed); there
+// the spring is set so that the force is continuous, along e carried into
+// the tangent plane (stop_direction). At the stick limit the spring is
+// truncated to L e (e = -T/|T|) as the update does, and the contact slips
+// when the truncated stick force -(mu Fn e + gamma u) is still outside the
+// cone, else it sticks on (a truncation). Derivation and measurements:
+// docs/many-reference.md, "The tangential dashpot".
 // Rolling resistance is not modelled (solve_many refuses it).
 #include "reference/hybrid.hpp"
 #include "reference/tangential_law.hpp"
@@ -288,42 +290,21 @@ bool Model::stick_limit(int pair, double* y) {
     return false;
 }
 
-Vec3 Model::stop_direction(int pair, const double* y, const Tangent& t) {
+Vec3 Model::stop_direction(int pair, const Tangent& t) const {
     // u' = K Ft + a near the stop, K = 1/m_a + 1/m_b + r_a^2/I_a + r_b^2/I_b
     // (the contact point's compliance, isotropic in the tangent plane), a
     // the rest of u's rate. With u = r d: r' = -K mu Fn + a . d and d' =
     // (a - (a . d) d) / r, so the angle f of d to a obeys (K mu Fn/|a|) ln
     // tan(f/2) - ln sin f = ln r + C: f ~ r^(|a|/(K mu Fn - |a|)). The slip
-    // stops along a/|a| only in the limit r -> 0, approached as that power
-    // (3e-3 for gravity along a wall): a fixed step, whose slip stops at |u|
-    // ~ K mu Fn dt, stops along u/|u| there for any dt in reach, so the
-    // reference takes u/|u| at |u| = stop_speed (its dependence on
-    // stop_speed is that power; docs/many-reference.md). Without a (|a|
-    // below 1e-8 K mu Fn: a wall without gravity along it) u keeps the
-    // direction it slipped along, carried into the current tangent plane
-    // (e, set where the slip began): u's own direction at |u| = stop_speed
-    // has CVODE's velocity error over stop_speed in it, 1e-3 at rtol 1e-13.
-    // u' by a central difference of u along the state's rate (u is a smooth
-    // function of the state; the singular u/|u| is in the rate only), over
-    // 1e-6 of the contact's time scale (overlap scale / speed scale).
+    // turns onto a/|a| only as r -> 0, as that power (3e-3 for gravity
+    // along a wall): a fixed step, whose slip stops at |u| ~ K mu Fn dt,
+    // stops along the slip's own direction for any dt in reach (with a/|a|
+    // verlet plateaued at 1.3e-4 m on box27f_dashpot). And u/|u| at |u| =
+    // stop_speed holds CVODE's velocity error over stop_speed (1e-3 at rtol
+    // 1e-13). So: the direction the slip began with (e), carried into the
+    // current tangent plane, while within 26 degrees of u/|u|; else u/|u|.
+    // docs/many-reference.md, "The tangential dashpot".
     const Pair& p = pairs[pair];
-    scratch_.resize(static_cast<std::size_t>(size()));
-    rhs(y, scratch_.data());
-    std::vector<double> yp(y, y + size()), ym(y, y + size());
-    const double h =
-        1e-6 * (p.overlap_scale > 0 ? p.overlap_scale : p.R) / std::max(speed_scale, 1e-300);
-    for (long j = 0; j < size(); ++j)
-        yp[static_cast<std::size_t>(j)] += h * scratch_[static_cast<std::size_t>(j)],
-            ym[static_cast<std::size_t>(j)] -= h * scratch_[static_cast<std::size_t>(j)];
-    const Vec3 du = (tangent(pair, yp.data()).u - tangent(pair, ym.data()).u) / (2 * h);
-    const double ra = scene_.bodies[p.a].radius;
-    double K = inv_m_[p.a] + ra * ra * inv_i_[p.a];
-    if (!p.wall) {
-        const double rb = scene_.bodies[p.b].radius;
-        K += inv_m_[p.b] + rb * rb * inv_i_[p.b];
-    }
-    Vec3 a = du - K * t.Ft;
-    a -= a.dot(t.k.n) * t.k.n;
     const Vec3 e = p.e - p.e.dot(t.k.n) * t.k.n;
     const double en = e.norm();
     return en > 0 && e.dot(t.dir) > 0.9 * en ? Vec3(e / en) : t.dir;
@@ -340,7 +321,7 @@ bool Model::slip_end(int pair, double* y) {
         return false;
     }
     if (p.fr.damping > 0 && t.kt > 0) {
-        const Vec3 e = stop_direction(pair, y, t);
+        const Vec3 e = stop_direction(pair, t);
         set3(y + os() + 3 * pair, (p.fr.mu * t.Fn * e - t.gamma * t.u) / t.kt);
         p.e = e;
     } else if (t.kt > 0) {
