@@ -140,3 +140,35 @@ TEST_CASE("demlab run --reference on a frictional many-body scene: the engine's 
     }
     CHECK(err.back() < err.front() / 16);
 }
+
+TEST_CASE("demlab run --reference on a many-body scene with a tangential dashpot: the engine's "
+          "error falls with the step") {
+    // box27f_elastic with tangential_damping = 0.5 on every rule: verlet
+    // converges to the dashpot's reference once dt w_t << damping (w_t =
+    // sqrt(kt(x)/m) ~ 2.5e4 rad/s here, dt w_t 0.12 .. 0.016); measured
+    // 4.14e-6, 2.14e-6, 8.40e-7, 3.92e-7 m (docs/many-reference.md, "The
+    // tangential dashpot"; it flattens at 2.7e-7 m below 6.25e-7 s).
+    const std::string scene = source_path("tests/data/many/box27f_dashpot.toml");
+    const std::string ref = fresh_dir("dashpot-ref");
+    const auto r = run_demlab("reference " + scene + " -o " + ref);
+    INFO(r.output);
+    REQUIRE(r.status == 0);
+    CHECK(check_output(ref) == 0);
+    std::vector<double> err;
+    for (const std::string dt : {"5e-06", "2.5e-06", "1.25e-06", "6.25e-07"}) {
+        const std::string dir = fresh_dir("dashpot-run-" + dt);
+        const auto v = run_demlab("run " + scene + " --method verlet --dt " + dt + " -o " + dir +
+                                  " --reference " + ref);
+        INFO(v.output);
+        REQUIRE(v.status == 0);
+        const auto j = nlohmann::json::parse(demlab::test::slurp(dir + "/summary.json"));
+        err.push_back(j["error"]["final_position"].get<double>());
+        fs::remove_all(dir);
+    }
+    fs::remove_all(ref);
+    for (std::size_t k = 1; k < err.size(); ++k) {
+        INFO("dt halving " << k << ": " << err[k - 1] << " -> " << err[k]);
+        CHECK(err[k] < err[k - 1] / 1.8);
+    }
+    CHECK(err.back() < err.front() / 8);
+}
