@@ -525,6 +525,8 @@ Result solve_many(const Scene& scene, const ManyOptions& opt, ManyReport* report
                                                         "rule)");
         !why.empty())
         throw InputError(why);
+    const ContactRule* dashpot = nullptr; // the first rule with a tangential dashpot
+    int dashpots = 0;
     for (const ContactRule& r : scene.rules) {
         if (!r.friction.active()) continue;
         if (r.friction.rolling_mu > 0)
@@ -532,6 +534,22 @@ Result solve_many(const Scene& scene, const ManyOptions& opt, ManyReport* report
                 "{}: key 'rolling_mu': the many-body reference has no rolling resistance "
                 "(docs/many-reference.md, \"Friction\"); `demlab run` runs it",
                 r.where));
+        if (r.friction.damping > 0 && dashpots++ == 0) dashpot = &r;
+    }
+    if (dashpot != nullptr) {
+        const std::string why = fmt::format(
+            "{}{}: key 'tangential_damping': the many-body reference ends a dashpot's slip with "
+            "a stated smoothing (slip stops at |u| = {:g} of the speed scale, along the slip's "
+            "own direction: docs/many-reference.md, \"The tangential dashpot\"), whose accuracy "
+            "is established on single impacts and short runs only (the engine converges to it "
+            "to about 3e-7 m on tests/data/many/box27f_dashpot.toml, not to the reference's "
+            "1e-10)",
+            dashpot->where, dashpots > 1 ? fmt::format(" (and {} more rules)", dashpots - 1) : "",
+            opt.stick_speed);
+        if (opt.base.inaccuracy == Inaccuracy::error)
+            throw InputError(why + "; `demlab reference --inaccuracy warn` accepts it with this "
+                                   "as a warning");
+        if (report != nullptr) report->warnings.push_back(why);
     }
     const Scene s = calibrate_rules(scene, opt.base);
     ManyRun run(s, opt);

@@ -85,10 +85,15 @@ struct ManyReport {
     // rotational + gravity's potential - the works = its initial value).
     std::vector<Vec3> spin;
     double work_normal = 0, work_tangential = 0;
+    // What the solve could not deliver to the stated accuracy, accepted
+    // under Inaccuracy::warn (summary.json solver.diagnostics.warnings).
+    std::vector<std::string> warnings;
 };
 
 /// Solves a many-body scene (rules calibrated first: calibrate_rules).
-/// Throws InputError for rolling resistance (key 'rolling_mu'), a budget that would be
+/// Throws InputError for rolling resistance (key 'rolling_mu'), a tangential
+/// dashpot unless opt.base.inaccuracy is warn (key 'tangential_damping': its
+/// slip -> stick is smoothed, dashpot_caveat), a budget that would be
 /// exceeded (--max-events) or a cluster that spans a periodic box, and
 /// NumericalError (time, bodies) on a CVODE failure.
 Result solve_many(const Scene& scene, const ManyOptions& opt, ManyReport* report);

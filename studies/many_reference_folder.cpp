@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <iterator>
 
 namespace demlab::studies {
@@ -97,6 +98,7 @@ ManyReferenceRun write_many_reference(const Scene& scene, const reference::ManyO
           {"body_steps", c.body_steps},
           {"body_windows", c.body_windows},
           {"estimated_minutes", reference::detail::ManyBudget::minutes(c)}}}};
+    if (!rep.warnings.empty()) summary["solver"]["diagnostics"]["warnings"] = rep.warnings;
     if (rotation && !rep.energy.empty()) {
         // the energy balance of a frictional run: kinetic + rotational +
         // gravity's potential against its start plus the works of the
@@ -124,6 +126,9 @@ ManyReferenceRun write_many_reference(const Scene& scene, const reference::ManyO
     ManyReferenceRun out;
     for (const reference::ManyEnergy& e : rep.energy)
         out.record.energy.add(e.t, e.kinetic, e.dissipated, e.contacts);
+    if (say)
+        for (const std::string& w : rep.warnings)
+            fmt::print(stderr, "warning: {}\n", w);
     if (say)
         fmt::print(
             "{}: {} bodies, {} completed contact episodes ({} open), {} events, {} windows, "

@@ -150,10 +150,16 @@ TEST_CASE("demlab run --reference on a many-body scene with a tangential dashpot
     // tangential dashpot"; it flattens at 2.7e-7 m below 6.25e-7 s).
     const std::string scene = source_path("tests/data/many/box27f_dashpot.toml");
     const std::string ref = fresh_dir("dashpot-ref");
-    const auto r = run_demlab("reference " + scene + " -o " + ref);
+    const auto refused = run_demlab("reference " + scene + " -o " + ref);
+    CHECK(refused.status == 2);
+    CHECK_THAT(refused.output, Catch::Contains("'tangential_damping'"));
+    const auto r = run_demlab("reference " + scene + " -o " + ref + " --inaccuracy warn");
     INFO(r.output);
     REQUIRE(r.status == 0);
     CHECK(check_output(ref) == 0);
+    CHECK_THAT(r.output, Catch::Contains("warning:"));
+    const auto summary = nlohmann::json::parse(demlab::test::slurp(ref + "/summary.json"));
+    CHECK(summary["solver"]["diagnostics"]["warnings"].size() == 1);
     std::vector<double> err;
     for (const std::string dt : {"5e-06", "2.5e-06", "1.25e-06", "6.25e-07"}) {
         const std::string dir = fresh_dir("dashpot-run-" + dt);

@@ -50,9 +50,12 @@ ContactRule rule(ContactRule::Kind kind, int wall, const Law& law, const Frictio
     return r;
 }
 
+// Inaccuracy::warn: the dashpot's smoothed slip -> stick is accepted as a
+// warning (its refusal under the default is tested below).
 reference::ManyOptions options(double rtol = 1e-13) {
     reference::ManyOptions o;
     o.base.rtol = rtol;
+    o.base.inaccuracy = reference::Inaccuracy::warn;
     return o;
 }
 
@@ -317,12 +320,31 @@ TEST_CASE("many-body friction: a frictional cluster with a tangential dashpot ke
     CHECK(dh < max_difference(d11, ref));
 }
 
-TEST_CASE("many-body friction: rolling resistance is refused naming the key", "[many][friction]") {
+TEST_CASE("many-body friction: rolling resistance is refused naming the key, a dashpot unless "
+          "its smoothing is accepted as a warning",
+          "[many][friction]") {
     Scene s = frictional_cluster(0.01);
     SECTION("rolling_mu") {
         s.rules[1].friction.rolling_mu = 0.1;
         CHECK_THROWS_WITH(reference::solve_many(s, options(), nullptr),
                           Catch::Contains("'rolling_mu'"));
+    }
+    SECTION("tangential_damping") {
+        s.end_time = 2e-4;
+        s.rules[1].friction.damping = 0.3;
+        reference::ManyOptions strict = options();
+        strict.base.inaccuracy = reference::Inaccuracy::error;
+        CHECK_THROWS_WITH(reference::solve_many(s, strict, nullptr),
+                          Catch::Contains("'tangential_damping'") &&
+                              Catch::Contains("--inaccuracy warn"));
+        reference::ManyReport rep;
+        reference::solve_many(s, options(), &rep);
+        REQUIRE(rep.warnings.size() == 1);
+        CHECK_THAT(rep.warnings[0], Catch::Contains("'tangential_damping'"));
+        s.rules[1].friction.damping = 0;
+        reference::ManyReport plain;
+        reference::solve_many(s, strict, &plain);
+        CHECK(plain.warnings.empty());
     }
 }
 
