@@ -152,9 +152,11 @@ CurveState curve_state(const Curve& c, double t) {
 CurveSamples derive_samples(const Curve& c) {
     CurveSamples s;
     s.phase.reserve(c.t.size());
+    s.lift.reserve(c.t.size());
     s.acc.reserve(c.t.size());
     for (std::size_t i = 0; i < c.t.size(); ++i) {
         s.phase.push_back(c.form.phase(c.x[i], c.v[i]));
+        s.lift.push_back(std::pow(std::max(c.x[i], 0.0), 0.5 * (c.form.alpha + 1)));
         s.acc.push_back(-c.form.force(c.x[i], c.v[i]));
     }
     return s;

@@ -102,11 +102,13 @@ Normalisation normalise_family(const Law& law, double m_eff);
 
 struct Curve;
 /// Per sample of a curve, what its lookups read besides t, x, v
-/// (dem/table_curve.hpp): the phase angle NormalForm::phase, increasing, and
-/// the acceleration -NormalForm::force. Derived from the samples, never
-/// stored in the file.
+/// (dem/table_curve.hpp): the phase angle NormalForm::phase, increasing; its
+/// numerator x^((alpha+1)/2) (`lift`: the phase is the angle of the vector
+/// (v, lift), which the lookups compare by cross products); and the
+/// acceleration -NormalForm::force. Derived from the samples, never stored in
+/// the file.
 struct CurveSamples {
-    std::vector<double> phase, acc;
+    std::vector<double> phase, lift, acc;
 };
 CurveSamples derive_samples(const Curve& c);
 

@@ -5,8 +5,11 @@
 // change of (v, x) caused by the contact alone.
 //
 //  1. phase = atan2(sqrt(k/m) x^((alpha+1)/2), v)   (z = cos phase, eq. 19);
-//  2. t*_n: the time on the curve with that phase (binary search over the
-//     samples, then Newton on the Hermite interpolant);
+//  2. t*_n: the time on the curve with that phase: the sample interval by
+//     binary search, then the root on it of the interpolant's phase, by a
+//     safeguarded Newton iteration with the interpolant's own derivative
+//     (quadratic, so the root is found to rounding in 2-3 iterates and the
+//     step is continuous in the state: docs/table-method.md, section 7);
 //  3. v0 = v / v*_n while |z| >= 1/sqrt(2) (their rule), else, near the
 //     maximum overlap where v is too small for it, v0 = sqrt((k/m) L^(alpha+1))
 //     with L = x / x*_n (their step 3 fallback, any alpha);
@@ -39,8 +42,10 @@ public:
     /// phase lies past the end of a curve that never ended (an overdamped
     /// contact the curve could not follow); the caller reports it.
     TableStep step(double x, double v, double h) const;
-    /// t* on the curve where the phase equals `phase` (0 .. phase at the end).
-    double time_at_phase(double phase) const { return time_at_phase(c_->samples(), phase); }
+    /// t* on the curve where the interpolant's phase equals `phase` (0 ..
+    /// the phase at the end); `iterates`, when given, receives the Newton
+    /// iterates it took (for tests and measurements).
+    double time_at_phase(double phase, int* iterates = nullptr) const;
     const table::Curve& curve() const { return *c_; }
     double k_over_m() const { return km_; }
 
@@ -49,7 +54,20 @@ private:
     // SampleCache (table_file.hpp): derived once per loaded curve, on its
     // first use, not per lookup or per run (a family's members that no
     // contact reads are never derived; docs/table-method.md, section 10).
-    double time_at_phase(const table::CurveSamples& d, double phase) const;
+    /// The interval i of the samples whose phases bracket the angle of the
+    /// vector (v, y), y >= 0 (the state's phase: y = sqrt(k/m) x^((alpha+1)/2)
+    /// for a dimensional state, any positive multiple of it serves), and
+    /// the time on it where the interpolant has that phase. The phases are
+    /// compared by the sign of cross products, y v_i - v lift_i, not by
+    /// angles: no atan2, and full relative precision where the phase is
+    /// within rounding of pi. Returns false when the phase lies past the
+    /// last sample's.
+    struct Root {
+        double t;
+        std::size_t seg;
+        int iterates;
+    };
+    bool time_at(const table::CurveSamples& d, double v, double y, Root& r) const;
     /// table::curve_state with the samples' accelerations from `d` (the same
     /// values, without the law's powers at every call).
     table::CurveState state(const table::CurveSamples& d, std::size_t i, double t) const;
@@ -60,6 +78,7 @@ private:
     std::shared_ptr<const table::Curve> c_;
     double km_;
     double alpha_;
+    double q_; // (alpha + 1) / 2: the phase's exponent
 };
 
 } // namespace demlab::dem
