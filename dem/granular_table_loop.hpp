@@ -111,9 +111,18 @@ public:
                     S, k, out, e, [&] { return R - std::sqrt(S.last[k]); }, ov, rate);
                 S.last[k] = d2;
             }
-            if constexpr (Strang) // the free bodies' half kick, seen along n
+            if constexpr (Strang) {
+                // the free bodies' half kick, seen along n
                 rate -= kick * (g.x() * n0x + g.y() * n0y + g.z() * n0z) *
                         ((B.inv_m[i] > 0) - (B.inv_m[j] > 0));
+                // and the turning of the normal: in free flight the distance
+                // accelerates by |w_t|^2 / dist (w_t: w less its part along
+                // n), an acceleration of the overlap the 1-D table does not
+                // see; with a rate-dependent force, ignoring it is first
+                // order in dt (docs/table-method.md, section 9). Half of it
+                // kicks the table's rate, as gravity's does.
+                rate -= kick * (wx * wx + wy * wy + wz * wz - wd * wd / d2) * inv;
+            }
             if (!touching && !(rate > 0 && ov + rate * h > 0)) continue;
             const Served<Lookup>& sv = pairs_[S.rule.empty() ? 0 : S.rule[k]];
             const double m = 1.0 / (B.inv_m[i] + B.inv_m[j]);

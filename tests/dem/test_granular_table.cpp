@@ -11,6 +11,7 @@
 #include "dem/engine.hpp"
 #include "dem/granular.hpp"
 #include "dem/granular_table.hpp"
+#include "reference/many.hpp"
 #include "reference/table_builder.hpp"
 
 #include <catch2/catch.hpp>
@@ -291,4 +292,52 @@ TEST_CASE("table: a pair of unequal spheres read from a table scaled onto anothe
         CHECK(std::abs(e - e_closed) <= 4 * stated);
         CHECK((p1 - p0).norm() < 1e-15 * p0.norm());
     }
+}
+
+TEST_CASE("table-curve-strang: an oblique damped pair converges at second order (the normal's "
+          "turning in the half kick)",
+          "[granular][table]") {
+    // A strikes B at rest with an impact parameter of one radius: during the
+    // contact the normal turns and, in free flight, the distance accelerates
+    // by |w_t|^2 / d, which the 1-D curve does not see; with the rate-
+    // dependent damping that was a first-order error (measured 1.06e-6,
+    // 5.4e-7, 2.7e-7 m/s at 4, 2, 1 us: docs/table-method.md, section 9).
+    // The curve (no grid error) isolates the step's order.
+    const double r = 1e-3;
+    Scene s = SceneBuilder("oblique", 3)
+                  .end_time(1.6e-3)
+                  .sample_dt(1e-4)
+                  .body("A", mass, r, Vec3(0, 0, 0), Vec3(1.0, 0, 0))
+                  .body("B", mass, r, Vec3(3 * r, r, 0), Vec3::Zero())
+                  .build();
+    s = detected(s);
+    const dem::ManyTablePlan plan = dem::many_table_plan(s, "table-curve-strang");
+    REQUIRE(plan.groups.size() == 1);
+    auto ts = std::make_shared<table::TableSet>();
+    ts->kind = table::TableSet::Kind::curve;
+    ts->curves = {std::make_shared<const table::Curve>(
+        reference::build_curve(plan.groups[0].law, plan.groups[0].m_ref))};
+    const Result ref = reference::solve_many(s, reference::ManyOptions{}, nullptr);
+    const Trajectory& rt = ref.trajectory;
+    const auto error = [&](double dt) {
+        dem::ManyOptions mo;
+        mo.method = "table-curve-strang";
+        mo.dt = dt;
+        mo.keep_trajectory = true;
+        ts->table_dt = dt;
+        mo.tables = ts;
+        const dem::ManyResult mr = dem::run_many(s, mo);
+        REQUIRE(mr.statistics.episodes == 1);
+        const Trajectory& t = mr.result.trajectory;
+        double e = 0;
+        for (std::size_t i = 0; i < 2; ++i)
+            e = std::max(e, (t.vel(t.samples() - 1, i) - rt.vel(rt.samples() - 1, i)).norm());
+        return e;
+    };
+    const double e4 = error(4e-6), e2 = error(2e-6), e1 = error(1e-6);
+    INFO("velocity error after the collision: " << e4 << ", " << e2 << ", " << e1 << " m/s");
+    // second order: the error falls 4x per halving (first order: 2x)
+    CHECK(e4 / e2 > 3);
+    CHECK(e2 / e1 > 3);
+    CHECK(e1 < 1e-7);
 }
