@@ -71,6 +71,10 @@ public:
         EvalContext e = run_.e;
         e.t = t;
         s_.reset(B.n);
+        if constexpr (Strang) {
+            applied_.clear();
+            count_.assign(static_cast<std::size_t>(B.n), 0);
+        }
         const double h = run_.dt, kick = Strang ? 0.5 * h : 0.0;
         const Vec3 g = sys.g;
         PairSet<Candidate>& S = C.pairs;
@@ -146,6 +150,10 @@ public:
             s_.xx[i] += (fx * ai) * nx, s_.xy[i] += (fx * ai) * ny, s_.xz[i] += (fx * ai) * nz;
             s_.vx[j] -= (fv * aj) * nx, s_.vy[j] -= (fv * aj) * ny, s_.vz[j] -= (fv * aj) * nz;
             s_.xx[j] -= (fx * aj) * nx, s_.xy[j] -= (fx * aj) * ny, s_.xz[j] -= (fx * aj) * nz;
+            if constexpr (Strang) {
+                applied_.push_back({i, j, false, nx, ny, nz, fv, fx, ov, rate, m, &sv});
+                ++count_[i], ++count_[j];
+            }
         }
         PairSet<WallCandidate>& Q = C.walls;
         const Walls& Wl = sys.walls;
@@ -181,8 +189,13 @@ public:
             const double fv = -m * dv, fx = -m * dxc, ai = B.inv_m[i];
             s_.vx[i] += (fv * ai) * nx, s_.vy[i] += (fv * ai) * ny, s_.vz[i] += (fv * ai) * nz;
             s_.xx[i] += (fx * ai) * nx, s_.xy[i] += (fx * ai) * ny, s_.xz[i] += (fx * ai) * nz;
+            if constexpr (Strang) {
+                applied_.push_back({i, w, true, nx, ny, nz, fv, fx, ov, rate, m, &sv});
+                ++count_[i];
+            }
         }
         sys.pair_evals += static_cast<long>(np + nw);
+        if constexpr (Strang) compose(t, h);
     }
 
     // Step 3: the free bodies move; returns the largest squared speed.
@@ -206,6 +219,70 @@ public:
     }
 
 private:
+    // One contact's increment as the first pass applied it (the -strang
+    // methods): bodies (b: the wall for a wall contact), the normal it was
+    // applied along, -m dv and -m dx, the state it was looked up from.
+    struct Applied {
+        std::size_t i, b;
+        bool wall;
+        double nx, ny, nz, fv, fx, x, v, m;
+        const Served<Lookup>* sv;
+    };
+
+    // A body's simultaneous contacts composed to second order (-strang
+    // methods). The first pass sums each contact's increment as if it acted
+    // alone from the step's start, which drops (h^2/2) (dF/dv) rho a step,
+    // rho the other contacts' part of the contact's rate change:
+    // first order with damping (docs/table-method.md, section 9). Each
+    // contact whose bodies have another contact in the step is looked up
+    // again from its rate shifted by half the others' change of it over
+    // the step (the first pass's sums less its own increment, along its
+    // normal), which adds that term, and its increment is replaced. All
+    // lookups read the first pass's sums; the replacements are applied
+    // after them, in the contact set's order: deterministic.
+    void compose(double t, double h) {
+        const Bodies& B = run_.B;
+        redo_.clear();
+        for (std::size_t k = 0; k < applied_.size(); ++k) {
+            const Applied& a = applied_[k];
+            if (count_[a.i] < 2 && (a.wall || count_[a.b] < 2)) continue;
+            const double ai = B.inv_m[a.i];
+            // the others' change of i's velocity along n, less j's
+            double rel = (s_.vx[a.i] - a.fv * ai * a.nx) * a.nx +
+                         (s_.vy[a.i] - a.fv * ai * a.ny) * a.ny +
+                         (s_.vz[a.i] - a.fv * ai * a.nz) * a.nz;
+            if (!a.wall) {
+                const double aj = B.inv_m[a.b];
+                rel -= (s_.vx[a.b] + a.fv * aj * a.nx) * a.nx +
+                       (s_.vy[a.b] + a.fv * aj * a.ny) * a.ny +
+                       (s_.vz[a.b] + a.fv * aj * a.nz) * a.nz;
+            }
+            double dv = 0, dx = 0;
+            if (!increment(*a.sv, a.m, a.x, a.v - 0.5 * rel, h, dv, dx, t, a.i, a.b, a.wall))
+                dv = dx = 0;
+            redo_.push_back({k, -a.m * dv, -a.m * dx});
+        }
+        for (const Redo& r : redo_) {
+            const Applied& a = applied_[r.k];
+            const double dfv = r.fv - a.fv, dfx = r.fx - a.fx;
+            const double ai = B.inv_m[a.i];
+            s_.vx[a.i] += (dfv * ai) * a.nx, s_.vy[a.i] += (dfv * ai) * a.ny,
+                s_.vz[a.i] += (dfv * ai) * a.nz;
+            s_.xx[a.i] += (dfx * ai) * a.nx, s_.xy[a.i] += (dfx * ai) * a.ny,
+                s_.xz[a.i] += (dfx * ai) * a.nz;
+            if (a.wall) continue;
+            const double aj = B.inv_m[a.b];
+            s_.vx[a.b] -= (dfv * aj) * a.nx, s_.vy[a.b] -= (dfv * aj) * a.ny,
+                s_.vz[a.b] -= (dfv * aj) * a.nz;
+            s_.xx[a.b] -= (dfx * aj) * a.nx, s_.xy[a.b] -= (dfx * aj) * a.ny,
+                s_.xz[a.b] -= (dfx * aj) * a.nz;
+        }
+    }
+    struct Redo {
+        std::size_t k;
+        double fv, fx;
+    };
+
     // The pair's increment over h from (x, v) by its table, scaled back
     // (false: free motion, nothing to add).
     bool increment(const Served<Lookup>& sv, double m, double x, double v, double h, double& dv,
@@ -254,6 +331,9 @@ private:
     Run& run_;
     std::vector<Served<Lookup>> pairs_, walls_;
     Sums s_;
+    std::vector<Applied> applied_; // -strang: this step's increments (compose)
+    std::vector<int> count_;       // -strang: contacts applied per body this step
+    std::vector<Redo> redo_;
 };
 
 template <class W, bool ForceEnd, bool Periodic, bool Strang, class Lookup>

@@ -3,7 +3,9 @@
 // method; a sphere striking two at once (velocity summation) conserves
 // momentum; a wall impact rebounds with the table's restitution; episode
 // state survives list rebuilds; polydisperse pairs share one scaled table;
-// and what no table serves is refused naming the rule.
+// and what no table serves is refused naming the rule; the -strang methods
+// converge at second order on an oblique damped pair and on simultaneous
+// contacts (table-curve-strang against the many-body reference).
 #include "common/closed_forms.hpp"
 #include "common/errors.hpp"
 #include "common/fill.hpp"
@@ -340,4 +342,48 @@ TEST_CASE("table-curve-strang: an oblique damped pair converges at second order 
     CHECK(e4 / e2 > 3);
     CHECK(e2 / e1 > 3);
     CHECK(e1 < 1e-7);
+}
+
+TEST_CASE("table-curve-strang: a sphere striking two at once converges at second order (the "
+          "simultaneous contacts composed)",
+          "[granular][table]") {
+    // The scene of "a sphere striking two at once": A's two contacts open in
+    // the same step, each changing the other's rate while both last. Summed
+    // as if each acted alone, the damping's response to that change is lost:
+    // first order (docs/table-method.md, section 9); composed, second.
+    const double r = 1e-3, d = 2.05e-3, c30 = std::cos(M_PI / 6), s30 = std::sin(M_PI / 6);
+    Scene s = SceneBuilder("three")
+                  .end_time(3e-4)
+                  .sample_dt(1e-5)
+                  .body("A", mass, r, Vec3(0, 0, 0), Vec3(1.0, 0, 0))
+                  .body("B", mass, r, Vec3(d * c30, d * s30, 0), Vec3::Zero())
+                  .body("C", mass, r, Vec3(d * c30, -d * s30, 0), Vec3::Zero())
+                  .build();
+    s = detected(s);
+    const dem::ManyTablePlan plan = dem::many_table_plan(s, "table-curve-strang");
+    REQUIRE(plan.groups.size() == 1);
+    auto ts = std::make_shared<table::TableSet>();
+    ts->kind = table::TableSet::Kind::curve;
+    ts->curves = {std::make_shared<const table::Curve>(
+        reference::build_curve(plan.groups[0].law, plan.groups[0].m_ref))};
+    const Result ref = reference::solve_many(s, reference::ManyOptions{}, nullptr);
+    const Trajectory& rt = ref.trajectory;
+    const auto error = [&](double dt) {
+        dem::ManyOptions mo;
+        mo.method = "table-curve-strang";
+        mo.dt = dt;
+        mo.keep_trajectory = true;
+        mo.tables = ts;
+        const dem::ManyResult mr = dem::run_many(s, mo);
+        REQUIRE(mr.statistics.episodes == 2);
+        const Trajectory& t = mr.result.trajectory;
+        double e = 0;
+        for (std::size_t i = 0; i < 3; ++i)
+            e = std::max(e, (t.vel(t.samples() - 1, i) - rt.vel(rt.samples() - 1, i)).norm());
+        return e;
+    };
+    const double e4 = error(2e-6), e2 = error(1e-6), e1 = error(5e-7);
+    INFO("velocity error after the collision: " << e4 << ", " << e2 << ", " << e1 << " m/s");
+    CHECK(e4 / e2 > 3);
+    CHECK(e2 / e1 > 3);
 }
