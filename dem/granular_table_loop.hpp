@@ -13,10 +13,13 @@
 // The "-strang" methods read each pair's table from the rate after half a
 // gravity kick (the positions are the same; docs/table-method.md, section
 // 6) and apply a body pair's increment along its normal at the step's
-// midpoint of free flight (docs/table-method.md, "Many bodies"). One pass over the pairs per step,
-// one thread. The classic schemes' loops are untouched: this file is their only user of the tables.
-// Included by granular_typed.hpp alone: each law's translation unit
-// instantiates the kernels of its law.
+// midpoint of free flight (docs/table-method.md, "Many bodies"); their rate
+// also takes half a kick of the normal's turning, and a body's simultaneous
+// contacts are composed to second order by a second lookup (compose;
+// section 9, "Where the gas's first order comes from"). One pass over the
+// pairs per step (and the second lookups), one thread. The classic schemes' loops are untouched:
+// this file is their only user of the tables. Included by granular_typed.hpp alone: each law's
+// translation unit instantiates the kernels of its law.
 #pragma once
 #include "dem/granular_table.hpp"
 
