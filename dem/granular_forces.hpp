@@ -180,6 +180,29 @@ struct PerPairTsuji {
 template <class L>
 inline constexpr bool per_pair_law = std::is_same_v<L, PerPairTsuji>;
 
+/// What a body-pair loop computes first of candidate c: the separation
+/// (body i's centre minus body j's, shifted by the pair's periodic image),
+/// its square and the sum of the two radii. Written once for pair_contact
+/// and the vector kernel's phase A (granular_system.hpp, its scalar steps);
+/// always inlined, so each loop compiles as with the lines in place (objdump:
+/// the same instructions). The table methods' loop (granular_table_loop.hpp)
+/// keeps its own copy: there the helper changed the register allocation.
+struct PairGap {
+    double dx, dy, dz, d2, R;
+};
+template <bool Periodic>
+[[gnu::always_inline]] inline PairGap pair_gap(const Bodies& B, const EvalContext& e,
+                                               const Candidate& c) {
+    const std::size_t i = static_cast<std::size_t>(c.i), j = static_cast<std::size_t>(c.j);
+    double dx = B.x[i] - B.x[j], dy = B.y[i] - B.y[j], dz = B.z[i] - B.z[j];
+    if constexpr (Periodic) {
+        dx -= c.image[0] * e.lx;
+        dy -= c.image[1] * e.ly;
+        dz -= c.image[2] * e.lz;
+    }
+    return {dx, dy, dz, dx * dx + dy * dy + dz * dz, B.r[i] + B.r[j]};
+}
+
 /// Body pair c: true when touching, and then `touched(Touch)` is called.
 /// With Track, updates the pair's track and a completed episode goes to
 /// `ended`; without (the stages of the generic schemes, whose tracking is a
@@ -191,14 +214,8 @@ template <class L, bool ForceEnd, bool Periodic, bool Track, class Touched>
     const Bodies& B = *e.b;
     const Candidate& c = S.keys[k];
     const std::size_t i = static_cast<std::size_t>(c.i), j = static_cast<std::size_t>(c.j);
-    double dx = B.x[i] - B.x[j], dy = B.y[i] - B.y[j], dz = B.z[i] - B.z[j];
-    if constexpr (Periodic) {
-        dx -= c.image[0] * e.lx;
-        dy -= c.image[1] * e.ly;
-        dz -= c.image[2] * e.lz;
-    }
-    const double d2 = dx * dx + dy * dy + dz * dz;
-    const double R = B.r[i] + B.r[j];
+    const PairGap gap = pair_gap<Periodic>(B, e, c);
+    const double dx = gap.dx, dy = gap.dy, dz = gap.dz, d2 = gap.d2, R = gap.R;
     if (!(d2 < R * R)) {
         if constexpr (!Track) return false;
         if (S.episode[k] >= 0) [[unlikely]] {
