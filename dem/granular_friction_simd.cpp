@@ -8,6 +8,7 @@
 
 #include "common/errors.hpp"
 
+#include <algorithm>
 #include <cstdlib>
 #include <string>
 #include <string_view>
@@ -96,8 +97,8 @@ inline void transpose(__m256d r0, __m256d r1, __m256d r2, __m256d r3, V& c0, V& 
     c0.v = _mm256_permute2f128_pd(t0, t2, 0x20), c1.v = _mm256_permute2f128_pd(t1, t3, 0x20);
     c2.v = _mm256_permute2f128_pd(t0, t2, 0x31), c3.v = _mm256_permute2f128_pd(t1, t3, 0x31);
 }
-// The first nine doubles of four bodies' Bodies::kin records, by component.
-inline void kin_of(const double* kin, const std::int64_t (&idx)[4], V (&c)[9]) {
+// Four bodies' Bodies::kin records (ten doubles each), by component.
+inline void kin_of(const double* kin, const std::int64_t (&idx)[4], V (&c)[10]) {
     const double* r[4];
     for (int u = 0; u < 4; ++u)
         r[u] = kin + 10 * idx[u]; // Bodies::kin_stride
@@ -105,7 +106,12 @@ inline void kin_of(const double* kin, const std::int64_t (&idx)[4], V (&c)[9]) {
               _mm256_loadu_pd(r[3]), c[0], c[1], c[2], c[3]);
     transpose(_mm256_loadu_pd(r[0] + 4), _mm256_loadu_pd(r[1] + 4), _mm256_loadu_pd(r[2] + 4),
               _mm256_loadu_pd(r[3] + 4), c[4], c[5], c[6], c[7]);
-    c[8].v = _mm256_set_pd(r[3][8], r[2][8], r[1][8], r[0][8]);
+    const __m128d a0 = _mm_loadu_pd(r[0] + 8), a1 = _mm_loadu_pd(r[1] + 8);
+    const __m128d a2 = _mm_loadu_pd(r[2] + 8), a3 = _mm_loadu_pd(r[3] + 8);
+    c[8].v = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_unpacklo_pd(a0, a1)),
+                                  _mm_unpacklo_pd(a2, a3), 1);
+    c[9].v = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_unpackhi_pd(a0, a1)),
+                                  _mm_unpackhi_pd(a2, a3), 1);
 }
 
 // u = (relative velocity) - a x n with its normal part removed (slip_velocity)
@@ -152,12 +158,13 @@ void lanes(FrictionBatch& b, const FrictionBatchParams& p) {
         const V dvx = pick(p.vx, ii) - pick(p.vx, jj), dvy = pick(p.vy, ii) - pick(p.vy, jj),
                 dvz = pick(p.vz, ii) - pick(p.vz, jj);
         const V rate = neg(dvx * nx + dvy * ny + dvz * nz);
-        const V m = one / (pick(p.inv_m, ii) + pick(p.inv_m, jj));
+        const V mi = pick(p.inv_m, ii), mj = pick(p.inv_m, jj);
+        const V m = one / (mi + mj);
         V F = k * spow15(ov) + a * vsqrt(m * k) * spow025(ov) * rate; // Tsuji::force
         if (p.force_end) F = sel(lt(F, fl), fl, F);                   // std::max(F, floor)
         V fx = F * nx, fy = F * ny, fz = F * nz;
         // the slip velocities (pair_force_friction)
-        V ki[9], kj[9];
+        V ki[10], kj[10];
         kin_of(p.kin, ii, ki);
         kin_of(p.kin, jj, kj);
         V d0, d1, d2, p0, p1, p2;
@@ -197,12 +204,122 @@ void lanes(FrictionBatch& b, const FrictionBatchParams& p) {
         sx = sel(share, neg(tx) * ik, sx), sy = sel(share, neg(ty) * ik, sy),
         sz = sel(share, neg(tz) * ik, sz);
         fx = fx + tx, fy = fy + ty, fz = fz + tz;
-        st(b.fx + l, fx), st(b.fy + l, fy), st(b.fz + l, fz);
-        st(b.cx + l, ny * tz - nz * ty), st(b.cy + l, nz * tx - nx * tz);
-        st(b.cz + l, nx * ty - ny * tx);
+        // the scatter's products (add_friction_pair): m^-1 f, -(m^-1) f for
+        // j as -(x) * y, and (r/I) (n x Ft)
+        st(b.aix + l, mi * fx), st(b.aiy + l, mi * fy), st(b.aiz + l, mi * fz);
+        st(b.ajx + l, mj * neg(fx)), st(b.ajy + l, mj * neg(fy)), st(b.ajz + l, mj * neg(fz));
+        const V cx = ny * tz - nz * ty, cy = nz * tx - nx * tz, cz = nx * ty - ny * tx;
+        st(b.wix + l, ki[9] * cx), st(b.wiy + l, ki[9] * cy), st(b.wiz + l, ki[9] * cz);
+        st(b.wjx + l, kj[9] * cx), st(b.wjy + l, kj[9] * cy), st(b.wjz + l, kj[9] * cz);
         st(b.sx + l, sx), st(b.sy + l, sy), st(b.sz + l, sz);
         st(b.ov + l, ov);
     }
+}
+
+// For each 4-bit mask of lanes: the int32 elements (two a double) that
+// move the masked lanes of a vector of four doubles to its front, in order.
+struct Compaction {
+    alignas(32) std::int32_t d[16][8];
+    alignas(16) std::int32_t w[16][4]; // the same for four int32
+    std::int32_t count[16];
+    constexpr Compaction() : d{}, w{}, count{} {
+        for (int m = 0; m < 16; ++m) {
+            int c = 0;
+            for (int u = 0; u < 4; ++u)
+                if (m >> u & 1) {
+                    d[m][2 * c] = 2 * u, d[m][2 * c + 1] = 2 * u + 1, w[m][c] = u;
+                    ++c;
+                }
+            count[m] = c;
+        }
+    }
+};
+constexpr Compaction compaction;
+
+inline void store_front(double* p, __m256d v, __m256i idx) {
+    _mm256_storeu_pd(p, _mm256_castps_pd(_mm256_permutevar8x32_ps(_mm256_castpd_ps(v), idx)));
+}
+inline void store_front(std::int32_t* p, __m128i v, __m128i idx) {
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(p),
+                     _mm_castps_si128(_mm_permutevar_ps(_mm_castsi128_ps(v), idx)));
+}
+
+template <bool Periodic>
+std::size_t scan(const FrictionScan& a, std::size_t k, std::size_t k1, FrictionBatch& b,
+                 std::int32_t* items, int& ni_out, int items_cap) {
+    // (locals: the batch's stores could otherwise alias every pointer of a)
+    const auto* keys = static_cast<const std::int32_t*>(a.keys); // 3 words a pair
+    const std::int32_t* episode = a.episode;
+    double* last = a.last;
+    const double *x = a.x, *y = a.y, *z = a.z, *r = a.r;
+    const V lx = set(a.lx), ly = set(a.ly), lz = set(a.lz);
+    const __m128i jlast = _mm_set1_epi32(a.jend - 1), none = _mm_set1_epi32(-1);
+    const __m128i zero = _mm_setzero_si128(), up = _mm_set_epi32(3, 2, 1, 0);
+    const auto* pool = static_cast<const char*>(a.pool);
+    const auto* spring = static_cast<const char*>(a.spring);
+    int n = b.n, ni = ni_out;
+    while (k + 4 <= k1 && n <= friction_batch - 4 && ni <= items_cap - 4) {
+        const std::int32_t* w = keys + 3 * k;
+        const __m128i w0 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(w));
+        const __m128i w1 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(w + 4));
+        const __m128i w2 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(w + 8));
+        // (i0 j0 m0 i1) (j1 m1 i2 j2) (m2 i3 j3 m3) -> i, j, images
+        const __m128i iv = _mm_shuffle_epi32(_mm_blend_epi32(_mm_blend_epi32(w0, w1, 0x4), w2, 0x2),
+                                             _MM_SHUFFLE(1, 2, 3, 0));
+        const __m128i jv = _mm_shuffle_epi32(_mm_blend_epi32(_mm_blend_epi32(w0, w1, 0x9), w2, 0x4),
+                                             _MM_SHUFFLE(2, 3, 0, 1));
+        const __m128i slots = _mm_loadu_si128(reinterpret_cast<const __m128i*>(episode + k));
+        const std::int64_t i0 = w[0], i1 = w[3], i2 = w[6], i3 = w[9];
+        const std::int64_t j0 = w[1], j1 = w[4], j2 = w[7], j3 = w[10];
+        V dx = V{_mm256_set_pd(x[i3], x[i2], x[i1], x[i0])} -
+               V{_mm256_set_pd(x[j3], x[j2], x[j1], x[j0])};
+        V dy = V{_mm256_set_pd(y[i3], y[i2], y[i1], y[i0])} -
+               V{_mm256_set_pd(y[j3], y[j2], y[j1], y[j0])};
+        V dz = V{_mm256_set_pd(z[i3], z[i2], z[i1], z[i0])} -
+               V{_mm256_set_pd(z[j3], z[j2], z[j1], z[j0])};
+        if constexpr (Periodic) { // the image bytes, sign-extended: image[u] * l
+            const __m128i m = _mm_shuffle_epi32(
+                _mm_blend_epi32(_mm_blend_epi32(w0, w1, 0x2), w2, 0x9), _MM_SHUFFLE(3, 0, 1, 2));
+            const V mx = {_mm256_cvtepi32_pd(_mm_srai_epi32(_mm_slli_epi32(m, 24), 24))};
+            const V my = {_mm256_cvtepi32_pd(_mm_srai_epi32(_mm_slli_epi32(m, 16), 24))};
+            const V mz = {_mm256_cvtepi32_pd(_mm_srai_epi32(_mm_slli_epi32(m, 8), 24))};
+            dx = dx - mx * lx, dy = dy - my * ly, dz = dz - mz * lz;
+        }
+        const V d2 = dx * dx + dy * dy + dz * dz;
+        const V R = V{_mm256_set_pd(r[i3], r[i2], r[i1], r[i0])} +
+                    V{_mm256_set_pd(r[j3], r[j2], r[j1], r[j0])};
+        const int touching = _mm256_movemask_pd(lt(d2, R * R));
+        const int open = _mm_movemask_ps(_mm_castsi128_ps(_mm_cmpgt_epi32(slots, none)));
+        const int cross = _mm_movemask_ps(_mm_castsi128_ps(_mm_cmpgt_epi32(jv, jlast)));
+        if ((touching ^ open) | cross) break; // an opening or ending pair, or a cross pair
+        _mm256_storeu_pd(last + k, d2.v);
+        const __m256i di =
+            _mm256_load_si256(reinterpret_cast<const __m256i*>(compaction.d[touching]));
+        const __m128i wi = _mm_load_si128(reinterpret_cast<const __m128i*>(compaction.w[touching]));
+        store_front(b.i + n, iv, wi), store_front(b.j + n, jv, wi);
+        store_front(b.slot + n, slots, wi);
+        store_front(b.dx + n, dx.v, di), store_front(b.dy + n, dy.v, di);
+        store_front(b.dz + n, dz.v, di), store_front(b.d2 + n, d2.v, di);
+        store_front(b.R + n, R.v, di);
+        _mm_storeu_si128(reinterpret_cast<__m128i*>(items + ni),
+                         _mm_add_epi32(_mm_set1_epi32(n), up));
+        const int c = compaction.count[touching];
+        n += c, ni += c;
+        // phases B and C read the contact set at these slots: started now
+        // (no episode: the pool's first record instead)
+        const __m128i ps = _mm_max_epi32(slots, zero);
+        const auto p0 = static_cast<std::size_t>(_mm_extract_epi32(ps, 0));
+        const auto p1 = static_cast<std::size_t>(_mm_extract_epi32(ps, 1));
+        const auto p2 = static_cast<std::size_t>(_mm_extract_epi32(ps, 2));
+        const auto p3 = static_cast<std::size_t>(_mm_extract_epi32(ps, 3));
+        for (const std::size_t u : {p0, p1, p2, p3}) {
+            __builtin_prefetch(pool + u * friction_episode_bytes);
+            __builtin_prefetch(spring + u * friction_spring_bytes);
+        }
+        k += 4;
+    }
+    b.n = n, ni_out = ni;
+    return k;
 }
 
 } // namespace
@@ -216,9 +333,19 @@ void friction_batch_avx2(FrictionBatch& b, const FrictionBatchParams& p) {
     lanes(b, p);
 }
 
+std::size_t friction_scan_avx2(const FrictionScan& a, std::size_t k, std::size_t k1,
+                               FrictionBatch& b, std::int32_t* items, int& ni, int items_cap) {
+    return a.periodic ? scan<true>(a, k, k1, b, items, ni, items_cap)
+                      : scan<false>(a, k, k1, b, items, ni, items_cap);
+}
+
 #else // no vector kernel on this platform: pick_friction_kernel never picks one
 
 void friction_batch_avx2(FrictionBatch&, const FrictionBatchParams&) {
+    std::abort();
+}
+std::size_t friction_scan_avx2(const FrictionScan&, std::size_t, std::size_t, FrictionBatch&,
+                               std::int32_t*, int&, int) {
     std::abort();
 }
 

@@ -25,6 +25,7 @@
 // docs/friction.md.)
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 
 namespace demlab::dem {
@@ -47,10 +48,14 @@ struct FrictionBatch {
     alignas(64) std::int32_t i[friction_batch], j[friction_batch], slot[friction_batch];
     alignas(64) double dx[friction_batch], dy[friction_batch], dz[friction_batch];
     alignas(64) double d2[friction_batch], R[friction_batch];
-    // outputs: the force on body i, c = n x (tangential force), the spring
-    // and the overlap
-    alignas(64) double fx[friction_batch], fy[friction_batch], fz[friction_batch];
-    alignas(64) double cx[friction_batch], cy[friction_batch], cz[friction_batch];
+    // outputs: what the scatter adds to body i's acceleration (m_i^-1 f)
+    // and j's (m_j^-1 (-f)) and subtracts from their angular accelerations
+    // ((r/I) n x Ft), each the scalar loop's product; the spring and the
+    // overlap
+    alignas(64) double aix[friction_batch], aiy[friction_batch], aiz[friction_batch];
+    alignas(64) double ajx[friction_batch], ajy[friction_batch], ajz[friction_batch];
+    alignas(64) double wix[friction_batch], wiy[friction_batch], wiz[friction_batch];
+    alignas(64) double wjx[friction_batch], wjy[friction_batch], wjz[friction_batch];
     alignas(64) double sx[friction_batch], sy[friction_batch], sz[friction_batch];
     alignas(64) double ov[friction_batch];
 };
@@ -73,5 +78,32 @@ struct FrictionBatchParams {
 /// Phase B on lanes [0, b.n) (lanes beyond n up to the next multiple of 4
 /// are filled from lane 0 first).
 void friction_batch_avx2(FrictionBatch& b, const FrictionBatchParams& p);
+
+/// What phase A reads and writes of the bodies and the pair list. `keys`
+/// are PairSet<Candidate>::keys (i and j as int32, then the three image
+/// bytes, 12 bytes a pair).
+struct FrictionScan {
+    const void* keys;
+    const std::int32_t* episode;
+    double* last;
+    const double *x, *y, *z, *r;
+    double lx, ly, lz;
+    bool periodic;
+    std::int32_t jend;         // a pair whose second body is here or beyond is a cross pair
+    const void *pool, *spring; // the episodes' and springs' records (prefetched by slot)
+};
+/// The sizes of PairSet's OpenEpisode and Spring (asserted where the scan is called).
+inline constexpr std::size_t friction_episode_bytes = 32, friction_spring_bytes = 24;
+
+/// Phase A four pairs at a time from pair k on (vector lanes): each pair's
+/// separation as the scalar loop computes it (pair_gap), `last` written,
+/// the touching pairs appended to b and to `items` (lane numbers) in list
+/// order, as long as every pair of a group of four either touches with an
+/// open episode or neither touches nor has one, and none is a cross pair,
+/// and the batch has room for four more (b.n <= friction_batch - 4, ni <=
+/// items_cap - 4). Returns the first pair not taken: the scalar loop takes
+/// the next group, or flushes.
+std::size_t friction_scan_avx2(const FrictionScan& a, std::size_t k, std::size_t k1,
+                               FrictionBatch& b, std::int32_t* items, int& ni, int items_cap);
 
 } // namespace demlab::dem

@@ -20,6 +20,7 @@
 #include <algorithm>
 #include <array>
 #include <cassert>
+#include <cstddef>
 #include <exception>
 #include <limits>
 #include <vector>
@@ -103,8 +104,9 @@ struct ManySystem {
         return wall_frictions[s.rule.empty() ? 0 : s.rule[k]];
     }
 
-    void init_accel(Bodies& B) const {
-        for (int k = 0; k < B.n; ++k) {
+    // Bodies [from, n): gravity (free ones), no angular acceleration.
+    void init_accel(Bodies& B, int from = 0) const {
+        for (int k = from; k < B.n; ++k) {
             const bool free = k < B.nfree;
             B.ax[static_cast<std::size_t>(k)] = free ? g.x() : 0.0;
             B.ay[static_cast<std::size_t>(k)] = free ? g.y() : 0.0;
@@ -112,7 +114,7 @@ struct ManySystem {
         }
         if constexpr (Fric)
             for (auto* a : {&B.awx, &B.awy, &B.awz})
-                std::fill(a->begin(), a->end(), 0.0);
+                std::fill(a->begin() + from, a->end(), 0.0);
     }
 
     /// B.a* = gravity + contact forces / mass at B.x* and the velocities of
@@ -171,13 +173,15 @@ struct ManySystem {
         // velocities are B.pw* exactly when h2 != 0)
         assert(!Fric || (h2 != 0) == (e.wx == B.pwx.data()));
         if (T <= 1) {
-            if (!(kick_drift(B, 0, nf, x0, y0, z0, h1, e.dt, h2) <= limit_sq)) {
+            // with Fric the free bodies' accelerations are reset in the
+            // drift's pass (one pass less over six arrays a step)
+            if (!(kick_drift<Fric>(B, 0, nf, x0, y0, z0, h1, e.dt, h2, g) <= limit_sq)) {
                 rebuild();
                 if constexpr (Fric) B.pack_kin(0, B.n, e.wx, e.wy, e.wz);
             } else if constexpr (Fric) {
                 B.pack_kin(nf, B.n, e.wx, e.wy, e.wz); // the fixed bodies
             }
-            forces<true>(B, C, e);
+            forces<true>(B, C, e, Fric ? nf : 0);
             if (h2 != 0)
                 for (int k = 0; k < nf; ++k) {
                     const auto u = static_cast<std::size_t>(k);
@@ -256,11 +260,12 @@ private:
     TrackLog merged; // a thread's two pair logs joined in pair order
 
     // accel without packing B.kin (the caller has)
+    // (one thread: the bodies before `from` have their accelerations reset)
     template <bool Track>
-    void forces(Bodies& B, ContactLayer& C, const EvalContext& e) {
+    void forces(Bodies& B, ContactLayer& C, const EvalContext& e, int from = 0) {
         pair_evals += static_cast<long>(C.pairs.size() + C.walls.size());
         if (threads <= 1)
-            scatter<Track>(B, C, e);
+            scatter<Track>(B, C, e, from);
         else
             gather<Track>(B, C, e);
     }
@@ -286,9 +291,9 @@ private:
     }
 
     template <bool Track>
-    void scatter(Bodies& B, ContactLayer& C, const EvalContext& e) {
+    void scatter(Bodies& B, ContactLayer& C, const EvalContext& e, int from) {
         logs.resize(static_cast<std::size_t>(2 * threads));
-        init_accel(B);
+        init_accel(B, from);
         scatter_pairs<Track>(B, C, e, 0, C.pairs.size(), std::numeric_limits<std::int32_t>::max(),
                              0, logs[0]);
         scatter_walls<Track>(B, C, e, 0, C.walls.size(), logs[static_cast<std::size_t>(threads)]);
@@ -411,9 +416,13 @@ private:
                     const bool deeper = b.ov[it] > ep.best; // selects, not a branch
                     ep.t_best = deeper ? e.t : ep.t_best;
                     ep.best = deeper ? b.ov[it] : ep.best;
-                    add_friction_pair(B, static_cast<std::size_t>(b.i[it]),
-                                      static_cast<std::size_t>(b.j[it]), b.fx[it], b.fy[it],
-                                      b.fz[it], b.cx[it], b.cy[it], b.cz[it]);
+                    // add_friction_pair with the kernel's products
+                    const auto i = static_cast<std::size_t>(b.i[it]);
+                    const auto j = static_cast<std::size_t>(b.j[it]);
+                    B.ax[i] += b.aix[it], B.ay[i] += b.aiy[it], B.az[i] += b.aiz[it];
+                    B.ax[j] += b.ajx[it], B.ay[j] += b.ajy[it], B.az[j] += b.ajz[it];
+                    B.awx[i] -= b.wix[it], B.awy[i] -= b.wiy[it], B.awz[i] -= b.wiz[it];
+                    B.awx[j] -= b.wjx[it], B.awy[j] -= b.wjy[it], B.awz[j] -= b.wjz[it];
                 } else {
                     const auto x = static_cast<std::size_t>(-1 - it);
                     const auto i = static_cast<std::size_t>(
@@ -424,44 +433,68 @@ private:
             }
             b.n = 0, ni = 0;
         };
-        for (std::size_t k = k0; k < k1; ++k) {
-            const Candidate& c = S.keys[k];
-            if (c.j >= jend) [[unlikely]] {
-                if (C.touch[q]) items[ni++] = -1 - static_cast<std::int32_t>(q);
-                ++q;
-                if (ni == cap) flush();
+        // Phase A four pairs a vector while every pair of a group is a lane
+        // or untouched (friction_scan_avx2), the scalar steps below for the
+        // next four after a group it leaves (a pair opening or ending an
+        // episode, a cross pair) and for the list's last pairs.
+        static_assert(sizeof(Candidate) == 12 && offsetof(Candidate, image) == 8);
+        static_assert(sizeof(OpenEpisode) == friction_episode_bytes &&
+                      sizeof(Spring) == friction_spring_bytes);
+        const FrictionScan scan{.keys = S.keys.data(),
+                                .episode = S.episode.data(),
+                                .last = S.last.data(),
+                                .x = B.x.data(),
+                                .y = B.y.data(),
+                                .z = B.z.data(),
+                                .r = B.r.data(),
+                                .lx = e.lx,
+                                .ly = e.ly,
+                                .lz = e.lz,
+                                .periodic = Periodic,
+                                .jend = jend,
+                                .pool = S.pool.data(),
+                                .spring = S.spring.data()};
+        std::size_t k = k0;
+        while (k < k1) {
+            k = friction_scan_avx2(scan, k, k1, b, items, ni, cap);
+            if (b.n > friction_batch - 4 || ni > cap - 4) {
+                flush();
                 continue;
             }
-            const std::size_t i = static_cast<std::size_t>(c.i), j = static_cast<std::size_t>(c.j);
-            double dx = B.x[i] - B.x[j], dy = B.y[i] - B.y[j], dz = B.z[i] - B.z[j];
-            if constexpr (Periodic) {
-                dx -= c.image[0] * e.lx;
-                dy -= c.image[1] * e.ly;
-                dz -= c.image[2] * e.lz;
+            for (const std::size_t stop = std::min(k + 4, k1); k < stop; ++k) {
+                const Candidate& c = S.keys[k];
+                if (c.j >= jend) [[unlikely]] {
+                    if (C.touch[q]) items[ni++] = -1 - static_cast<std::int32_t>(q);
+                    ++q;
+                    if (ni == cap) flush();
+                    continue;
+                }
+                const PairGap gap = pair_gap<Periodic>(B, e, c);
+                const double dx = gap.dx, dy = gap.dy, dz = gap.dz, d2 = gap.d2, R = gap.R;
+                const std::int32_t slot = S.episode[k];
+                const bool touching = d2 < R * R;
+                // it opens or ends: the scalar loop's pair (in order: it is
+                // scattered now)
+                if (touching == (slot < 0)) [[unlikely]] {
+                    if (touching) flush();
+                    friction_pair(B, C, e, k, out);
+                    continue;
+                }
+                // untouched without an episode, or touching with one: the lane
+                // is written either way and kept only when touching (the touch
+                // test, taken half the time, costs no branch)
+                S.last[k] = d2;
+                const int l = b.n;
+                b.i[l] = c.i, b.j[l] = c.j, b.slot[l] = slot;
+                b.dx[l] = dx, b.dy[l] = dy, b.dz[l] = dz, b.d2[l] = d2, b.R[l] = R;
+                items[ni] = l;
+                b.n += static_cast<int>(touching), ni += static_cast<int>(touching);
+                // phases B and C read the contact set at random slots: started now
+                const auto ps = static_cast<std::size_t>(touching ? slot : 0);
+                __builtin_prefetch(S.pool.data() + ps);
+                __builtin_prefetch(S.spring.data() + ps);
+                if (b.n == friction_batch || ni == cap) flush();
             }
-            const double d2 = dx * dx + dy * dy + dz * dz;
-            const double R = B.r[i] + B.r[j];
-            const std::int32_t slot = S.episode[k];
-            const bool touching = d2 < R * R;
-            if (touching == (slot < 0)) [[unlikely]] { // it opens or ends: the scalar loop's pair
-                if (touching) flush();                 // (in order: it is scattered now)
-                friction_pair(B, C, e, k, out);
-                continue;
-            }
-            // untouched without an episode, or touching with one: the lane
-            // is written either way and kept only when touching (the touch
-            // test, taken half the time, costs no branch)
-            S.last[k] = d2;
-            const int l = b.n;
-            b.i[l] = c.i, b.j[l] = c.j, b.slot[l] = slot;
-            b.dx[l] = dx, b.dy[l] = dy, b.dz[l] = dz, b.d2[l] = d2, b.R[l] = R;
-            items[ni] = l;
-            b.n += static_cast<int>(touching), ni += static_cast<int>(touching);
-            // phases B and C read the contact set at random slots: started now
-            const auto ps = static_cast<std::size_t>(touching ? slot : 0);
-            __builtin_prefetch(S.pool.data() + ps);
-            __builtin_prefetch(S.spring.data() + ps);
-            if (b.n == friction_batch || ni == cap) flush();
         }
         flush();
         DEMLAB_OMP(atomic)
@@ -582,12 +615,15 @@ private:
     // Bodies [b0, b1): kick h1, drift dt, predicted velocity v + h2 a (when
     // h2 != 0), and with Fric their B.kin (the forces then see B.pw*
     // when h2 != 0, else B.v*, B.w*); returns their largest squared
-    // displacement from (x0, y0, z0).
+    // displacement from (x0, y0, z0). With Reset, each body's
+    // accelerations are then set as init_accel sets them (gravity g).
+    template <bool Reset = false>
     static double kick_drift(Bodies& B, int b0, int b1, const double* x0, const double* y0,
-                             const double* z0, double h1, double dt, double h2) {
+                             const double* z0, double h1, double dt, double h2,
+                             [[maybe_unused]] const Vec3& g = Vec3::Zero()) {
         double *x = B.x.data(), *y = B.y.data(), *z = B.z.data();
         double *vx = B.vx.data(), *vy = B.vy.data(), *vz = B.vz.data();
-        const double *ax = B.ax.data(), *ay = B.ay.data(), *az = B.az.data();
+        double *ax = B.ax.data(), *ay = B.ay.data(), *az = B.az.data();
         double *px = B.px.data(), *py = B.py.data(), *pz = B.pz.data();
         double m = 0;
         for (int k = b0; k < b1; ++k) {
@@ -595,12 +631,13 @@ private:
             x[k] += dt * vx[k], y[k] += dt * vy[k], z[k] += dt * vz[k];
             if (h2 != 0)
                 px[k] = vx[k] + h2 * ax[k], py[k] = vy[k] + h2 * ay[k], pz[k] = vz[k] + h2 * az[k];
+            if constexpr (Reset) ax[k] = g.x(), ay[k] = g.y(), az[k] = g.z();
             const double dx = x[k] - x0[k], dy = y[k] - y0[k], dz = z[k] - z0[k];
             m = std::max(m, dx * dx + dy * dy + dz * dz);
         }
         if constexpr (Fric) {
             double *wx = B.wx.data(), *wy = B.wy.data(), *wz = B.wz.data();
-            const double *bx = B.awx.data(), *by = B.awy.data(), *bz = B.awz.data();
+            double *bx = B.awx.data(), *by = B.awy.data(), *bz = B.awz.data();
             double *qx = B.pwx.data(), *qy = B.pwy.data(), *qz = B.pwz.data();
             const double *r = B.r.data(), *inv_I = B.inv_I.data();
             double* kin = B.kin.data();
@@ -617,6 +654,7 @@ private:
                     q[6] = q[3], q[7] = q[4], q[8] = q[5];
                 }
                 q[9] = r[k] * inv_I[k];
+                if constexpr (Reset) bx[k] = by[k] = bz[k] = 0.0;
             }
         }
         return m;
