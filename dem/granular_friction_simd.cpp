@@ -184,7 +184,13 @@ void lanes(FrictionBatch& b, const FrictionBatchParams& p) {
         const V after = px * px + py * py + pz * pz;
         const M rescale = mand(turned, gt(after, zero));
         const V e2 = sn * sn / after;
-        const V qs = sel(lt(e2, tiny), one + e2 * (half - eighth * e2), vsqrt(one + e2));
+        // the series, or the root where a rescaled lane needs it (a normal
+        // turning by more than 3e-3 rad in a step: rare, so the root is
+        // taken only then; the other lanes' qs is unused)
+        const M series = lt(e2, tiny);
+        V qs = one + e2 * (half - eighth * e2);
+        if (_mm256_movemask_pd(_mm256_andnot_pd(series, rescale)) != 0)
+            qs = sel(series, qs, vsqrt(one + e2));
         sx = sel(turned, px, sx), sy = sel(turned, py, sy), sz = sel(turned, pz, sz);
         sx = sel(rescale, sx * qs, sx), sy = sel(rescale, sy * qs, sy),
         sz = sel(rescale, sz * qs, sz);
@@ -197,12 +203,15 @@ void lanes(FrictionBatch& b, const FrictionBatchParams& p) {
         const V limit = mu * sel(lt(F, zero), zero, F);
         const V t2 = tx * tx + ty * ty + tz * tz;
         const M slips = gt(t2, limit * limit);
-        const V qc = limit / vsqrt(t2);
-        tx = sel(slips, tx * qc, tx), ty = sel(slips, ty * qc, ty), tz = sel(slips, tz * qc, tz);
-        const M share = mand(slips, gt(kt, zero));
-        const V ik = one / kt;
-        sx = sel(share, neg(tx) * ik, sx), sy = sel(share, neg(ty) * ik, sy),
-        sz = sel(share, neg(tz) * ik, sz);
+        if (_mm256_movemask_pd(slips) != 0) { // the slip branch when a lane slips (its root and
+            const V qc = limit / vsqrt(t2);   // divisions skipped in a group that sticks)
+            tx = sel(slips, tx * qc, tx), ty = sel(slips, ty * qc, ty),
+            tz = sel(slips, tz * qc, tz);
+            const M share = mand(slips, gt(kt, zero));
+            const V ik = one / kt;
+            sx = sel(share, neg(tx) * ik, sx), sy = sel(share, neg(ty) * ik, sy),
+            sz = sel(share, neg(tz) * ik, sz);
+        }
         fx = fx + tx, fy = fy + ty, fz = fz + tz;
         // the scatter's products (add_friction_pair): m^-1 f, -(m^-1) f for
         // j as -(x) * y, and (r/I) (n x Ft)
