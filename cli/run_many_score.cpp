@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 
 namespace demlab::cli {
@@ -54,6 +55,14 @@ nlohmann::json write_many_score(const Scene& scene, const ManyRecord& run,
     nlohmann::json j = studies::many_errors_json(e);
     j["plots"] = {"error.png", "observables.png"};
     if (!plot.empty()) j["plot_message"] = plot;
+    // What the reference itself accepted only as a warning (--inaccuracy
+    // warn) bounds what its score can say: carried into the score, and said.
+    if (ref.summary.contains("solver") && ref.summary["solver"].contains("diagnostics") &&
+        ref.summary["solver"]["diagnostics"].contains("warnings")) {
+        j["reference_warnings"] = ref.summary["solver"]["diagnostics"]["warnings"];
+        for (const auto& w : j["reference_warnings"])
+            if (w.is_string()) fmt::print(stderr, "warning: reference: {}\n", w.get<std::string>());
+    }
     line = fmt::format("; vs reference: position error {:.3g} m at the end, {:.3g} m at most "
                        "(overlap scale {:.3g} m reached at t = {}), growth rate {:.3g}/s; "
                        "{} episodes matched, {} unmatched in the run, {} in the reference; "

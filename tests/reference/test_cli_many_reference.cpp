@@ -167,7 +167,9 @@ TEST_CASE("demlab run --reference on a many-body scene with a tangential dashpot
                                   " --reference " + ref);
         INFO(v.output);
         REQUIRE(v.status == 0);
+        CHECK_THAT(v.output, Catch::Contains("warning: reference:"));
         const auto j = nlohmann::json::parse(demlab::test::slurp(dir + "/summary.json"));
+        CHECK(j["error"]["reference_warnings"].size() == 1);
         err.push_back(j["error"]["final_position"].get<double>());
         fs::remove_all(dir);
     }
