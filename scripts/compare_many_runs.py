@@ -29,6 +29,14 @@ def positions(head, rows):
     return [[(row[c], row[c + 1], row[c + 2]) for c in cols] for row in rows]
 
 
+def image_distance(p, q, box):
+    """|p - q|, each axis unwrapped by the minimum image when box (L) is given."""
+    d = [p[i] - q[i] for i in range(3)]
+    if box:
+        d = [x - box * round(x / box) for x in d]
+    return math.sqrt(sum(x * x for x in d))
+
+
 def main():
     a = sys.argv[1:]
     box = None
@@ -58,10 +66,7 @@ def main():
         for s in range(min(len(p), len(rp))):
             worst = 0.0
             for q, w in zip(p[s], rp[s]):
-                d = [q[i] - w[i] for i in range(3)]
-                if box:
-                    d = [x - box * round(x / box) for x in d]
-                worst = max(worst, math.sqrt(sum(x * x for x in d)))
+                worst = max(worst, image_distance(q, w, box))
             errs.append(worst)
         h2, e2 = read_csv(f"{run}/energy.csv")
         k2 = h2.index("kinetic")

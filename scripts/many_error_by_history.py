@@ -16,6 +16,8 @@ import csv
 import math
 import sys
 
+from compare_many_runs import image_distance, read_csv
+
 
 def episodes(ref):
     start, out = {}, []
@@ -51,10 +53,9 @@ def touched_bodies(eps, T):
 
 
 def positions_at(run, T):
-    rows = list(csv.reader(open(f"{run}/trajectory.csv")))
-    head = rows[0]
-    row = min(rows[1:], key=lambda r: abs(float(r[0]) - T))
-    return {h[:-2]: [float(row[c + k]) for k in range(3)]
+    head, rows = read_csv(f"{run}/trajectory.csv")
+    row = min(rows, key=lambda r: abs(r[0] - T))
+    return {h[:-2]: [row[c + k] for k in range(3)]
             for c, h in enumerate(head) if h.endswith(".x")}
 
 
@@ -80,12 +81,7 @@ def main():
           f"simultaneous contacts, {len(p_ref) - len(collided)} never collided (before {T} s)")
     for run in runs:
         p = positions_at(run, T)
-        err = {}
-        for b, x in p.items():
-            d = [x[k] - p_ref[b][k] for k in range(3)]
-            if box:
-                d = [v - box * round(v / box) for v in d]
-            err[b] = math.sqrt(sum(v * v for v in d))
+        err = {b: image_distance(x, p_ref[b], box) for b, x in p.items()}
         worst = lambda s: max((err[b] for b in s), default=0.0)
         print(f"{run}: single {worst(single):.3g} m, touched {worst(touched):.3g} m, "
               f"never collided {worst(set(err) - collided):.3g} m")

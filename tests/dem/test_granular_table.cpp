@@ -19,7 +19,9 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <initializer_list>
 #include <memory>
+#include <vector>
 
 using namespace demlab;
 
@@ -296,23 +298,11 @@ TEST_CASE("table: a pair of unequal spheres read from a table scaled onto anothe
     }
 }
 
-TEST_CASE("table-curve-strang: an oblique damped pair converges at second order (the normal's "
-          "turning in the half kick)",
-          "[granular][table]") {
-    // A strikes B at rest with an impact parameter of one radius: during the
-    // contact the normal turns and, in free flight, the distance accelerates
-    // by |w_t|^2 / d, which the 1-D curve does not see; with the rate-
-    // dependent damping that was a first-order error (measured 1.06e-6,
-    // 5.4e-7, 2.7e-7 m/s at 4, 2, 1 us: docs/table-method.md, section 9).
-    // The curve (no grid error) isolates the step's order.
-    const double r = 1e-3;
-    Scene s = SceneBuilder("oblique", 3)
-                  .end_time(1.6e-3)
-                  .sample_dt(1e-4)
-                  .body("A", mass, r, Vec3(0, 0, 0), Vec3(1.0, 0, 0))
-                  .body("B", mass, r, Vec3(3 * r, r, 0), Vec3::Zero())
-                  .build();
-    s = detected(s);
+// The largest velocity error over the bodies at the last sample, of
+// table-curve-strang at each step in `dts` against the many-body reference
+// (the curve has no grid error, so the step's order shows alone).
+static std::vector<double> curve_strang_errors(const Scene& s, long episodes,
+                                               std::initializer_list<double> dts) {
     const dem::ManyTablePlan plan = dem::many_table_plan(s, "table-curve-strang");
     REQUIRE(plan.groups.size() == 1);
     auto ts = std::make_shared<table::TableSet>();
@@ -321,27 +311,46 @@ TEST_CASE("table-curve-strang: an oblique damped pair converges at second order 
         reference::build_curve(plan.groups[0].law, plan.groups[0].m_ref))};
     const Result ref = reference::solve_many(s, reference::ManyOptions{}, nullptr);
     const Trajectory& rt = ref.trajectory;
-    const auto error = [&](double dt) {
+    std::vector<double> out;
+    for (const double dt : dts) {
         dem::ManyOptions mo;
         mo.method = "table-curve-strang";
         mo.dt = dt;
         mo.keep_trajectory = true;
-        ts->table_dt = dt;
         mo.tables = ts;
         const dem::ManyResult mr = dem::run_many(s, mo);
-        REQUIRE(mr.statistics.episodes == 1);
+        REQUIRE(mr.statistics.episodes == episodes);
         const Trajectory& t = mr.result.trajectory;
         double e = 0;
-        for (std::size_t i = 0; i < 2; ++i)
+        for (std::size_t i = 0; i < s.bodies.size(); ++i)
             e = std::max(e, (t.vel(t.samples() - 1, i) - rt.vel(rt.samples() - 1, i)).norm());
-        return e;
-    };
-    const double e4 = error(4e-6), e2 = error(2e-6), e1 = error(1e-6);
-    INFO("velocity error after the collision: " << e4 << ", " << e2 << ", " << e1 << " m/s");
+        out.push_back(e);
+    }
+    return out;
+}
+
+TEST_CASE("table-curve-strang: an oblique damped pair converges at second order (the normal's "
+          "turning in the half kick)",
+          "[granular][table]") {
+    // A strikes B at rest with an impact parameter of one radius: during the
+    // contact the normal turns and, in free flight, the distance accelerates
+    // by |w_t|^2 / d, which the 1-D curve does not see; with the rate-
+    // dependent damping that was a first-order error (measured 1.06e-6,
+    // 5.4e-7, 2.7e-7 m/s at 4, 2, 1 us: docs/table-method.md, section 9).
+    const double r = 1e-3;
+    Scene s = SceneBuilder("oblique", 3)
+                  .end_time(1.6e-3)
+                  .sample_dt(1e-4)
+                  .body("A", mass, r, Vec3(0, 0, 0), Vec3(1.0, 0, 0))
+                  .body("B", mass, r, Vec3(3 * r, r, 0), Vec3::Zero())
+                  .build();
+    s = detected(s);
+    const std::vector<double> e = curve_strang_errors(s, 1, {4e-6, 2e-6, 1e-6});
+    INFO("velocity error after the collision: " << e[0] << ", " << e[1] << ", " << e[2] << " m/s");
     // second order: the error falls 4x per halving (first order: 2x)
-    CHECK(e4 / e2 > 3);
-    CHECK(e2 / e1 > 3);
-    CHECK(e1 < 1e-7);
+    CHECK(e[0] / e[1] > 3);
+    CHECK(e[1] / e[2] > 3);
+    CHECK(e[2] < 1e-7);
 }
 
 TEST_CASE("table-curve-strang: a sphere striking two at once converges at second order (the "
@@ -360,30 +369,8 @@ TEST_CASE("table-curve-strang: a sphere striking two at once converges at second
                   .body("C", mass, r, Vec3(d * c30, -d * s30, 0), Vec3::Zero())
                   .build();
     s = detected(s);
-    const dem::ManyTablePlan plan = dem::many_table_plan(s, "table-curve-strang");
-    REQUIRE(plan.groups.size() == 1);
-    auto ts = std::make_shared<table::TableSet>();
-    ts->kind = table::TableSet::Kind::curve;
-    ts->curves = {std::make_shared<const table::Curve>(
-        reference::build_curve(plan.groups[0].law, plan.groups[0].m_ref))};
-    const Result ref = reference::solve_many(s, reference::ManyOptions{}, nullptr);
-    const Trajectory& rt = ref.trajectory;
-    const auto error = [&](double dt) {
-        dem::ManyOptions mo;
-        mo.method = "table-curve-strang";
-        mo.dt = dt;
-        mo.keep_trajectory = true;
-        mo.tables = ts;
-        const dem::ManyResult mr = dem::run_many(s, mo);
-        REQUIRE(mr.statistics.episodes == 2);
-        const Trajectory& t = mr.result.trajectory;
-        double e = 0;
-        for (std::size_t i = 0; i < 3; ++i)
-            e = std::max(e, (t.vel(t.samples() - 1, i) - rt.vel(rt.samples() - 1, i)).norm());
-        return e;
-    };
-    const double e4 = error(2e-6), e2 = error(1e-6), e1 = error(5e-7);
-    INFO("velocity error after the collision: " << e4 << ", " << e2 << ", " << e1 << " m/s");
-    CHECK(e4 / e2 > 3);
-    CHECK(e2 / e1 > 3);
+    const std::vector<double> e = curve_strang_errors(s, 2, {2e-6, 1e-6, 5e-7});
+    INFO("velocity error after the collision: " << e[0] << ", " << e[1] << ", " << e[2] << " m/s");
+    CHECK(e[0] / e[1] > 3);
+    CHECK(e[1] / e[2] > 3);
 }
