@@ -191,9 +191,9 @@ void Model::friction_roots(const double* y, double* g) {
         // The guards put each switch a hair past the exact crossing, so
         // that the new mode starts strictly inside its region.
         if (p.slide == Slide::stick) g[2 * i] = p.fr.mu * t.Fn - t.T.norm() + p.guard_force;
-        // (with a dashpot the slip root |u| - stick_speed needs no guard: the
-        // stick spring set at its crossing puts the force on the cone, and
-        // the stick margin has its own guard)
+        // (with a dashpot the slip root u . e - stop_speed needs no guard:
+        // the stick spring set at its crossing puts the force on the cone,
+        // and the stick margin has its own guard)
         if (p.slide == Slide::slip)
             g[2 * i] = p.fr.damping > 0 ? slip_rate(i, y, nullptr)
                                         : slip_rate(i, y, scratch_.data()) + p.guard_speed;
@@ -296,13 +296,13 @@ Vec3 Model::stop_direction(int pair, const Tangent& t) const {
     // the rest of u's rate. With u = r d: r' = -K mu Fn + a . d and d' =
     // (a - (a . d) d) / r, so the angle f of d to a obeys (K mu Fn/|a|) ln
     // tan(f/2) - ln sin f = ln r + C: f ~ r^(|a|/(K mu Fn - |a|)). The slip
-    // turns onto a/|a| only as r -> 0, as that power (3e-3 for gravity
-    // along a wall): a fixed step, whose slip stops at |u| ~ K mu Fn dt,
-    // stops along the slip's own direction for any dt in reach (with a/|a|
-    // verlet plateaued at 1.3e-4 m on box27f_dashpot). And u/|u| at |u| =
-    // stop_speed holds CVODE's velocity error over stop_speed (1e-3 at rtol
-    // 1e-13). So: the direction the slip began with (e), carried into the
-    // current tangent plane, while within 26 degrees of u/|u|; else u/|u|.
+    // turns onto a/|a| only as r -> 0, as that power (a small one for
+    // gravity along a wall): a fixed step, whose slip stops at |u| ~ K mu
+    // Fn dt, stops along the slip's own direction for any dt in reach, so
+    // a/|a| is no scheme's limit. And u/|u| at |u| = stop_speed carries
+    // CVODE's velocity error divided by stop_speed. So: the direction the
+    // slip began with (e), carried into the current tangent plane, while
+    // within 26 degrees (cos 0.9) of u/|u|; else u/|u|. Measurements:
     // docs/many-reference.md, "The tangential dashpot".
     const Pair& p = pairs[pair];
     const Vec3 e = p.e - p.e.dot(t.k.n) * t.k.n;
@@ -313,7 +313,7 @@ Vec3 Model::stop_direction(int pair, const Tangent& t) const {
 bool Model::slip_end(int pair, double* y) {
     Pair& p = pairs[pair];
     const Tangent t = tangent(pair, y);
-    // With a dashpot |u| = stick_speed here: the spring that keeps the force
+    // With a dashpot |u| = stop_speed here: the spring that keeps the force
     // (T = -(kt s + gamma u) = -mu Fn u/|u|), on the cone; the limit is that
     // of the update's s = -Ft/kt as stick_speed -> 0.
     if (p.fr.damping > 0 && t.u.norm() > 2 * p.stop_speed) { // u turned away from e
