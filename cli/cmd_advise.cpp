@@ -1,7 +1,7 @@
 // `demlab advise SCENE [--target-error E] [-o DIR] [--measure contact|restitution|overlap]
 //                [--methods LIST] [--pilot-budget P] [--max-steps-per-contact A]
 //                [--rayleigh-fraction F] [--hertz-fraction F] [--poisson-ratio NU]
-//                [--no-check] [--threads N]`
+//                [--no-check] [--threads N] [--inaccuracy error|warn]`
 // The method and step that reach the target error at least cost for this
 // scene's contacts, beside the usual rules (docs/advise.md).
 #include "cli/commands.hpp"
@@ -23,7 +23,7 @@ namespace demlab::cli {
 namespace {
 
 struct Args {
-    std::string scene, dir, measure = "contact";
+    std::string scene, dir, measure = "contact", inaccuracy = "error";
     std::vector<std::string> methods;
     studies::advise::AdviseOptions opt;
     double poisson = 0;
@@ -38,6 +38,8 @@ void run(Args a) {
     a.opt.methods = a.methods;
     if (a.poisson_given) a.opt.poisson_ratio = a.poisson;
     a.opt.check_scene = !a.no_check;
+    a.opt.check_inaccuracy =
+        a.inaccuracy == "warn" ? reference::Inaccuracy::warn : reference::Inaccuracy::error;
     a.opt.threads = studies::checked_threads(a.threads, "--threads");
     const Scene scene = read_scene(a.scene);
     const studies::advise::AdviseResult r = studies::advise::run_advise(scene, a.opt);
@@ -45,7 +47,7 @@ void run(Args a) {
     if (!a.dir.empty()) {
         const std::string plotted = studies::advise::write(r, a.dir);
         fmt::print("  -> {}/advise.json, advise.csv, advise.txt, advise.png{}\n", a.dir,
-                   r.reference.available ? ", check/reference, check/run" : "");
+                   studies::advise::writes_check_folders(r) ? ", check/reference, check/run" : "");
         if (!plotted.empty()) fmt::print("  plot: {}\n", plotted);
     }
 }
@@ -81,6 +83,13 @@ void add_advise_command(CLI::App& app) {
         cmd->add_option("--poisson-ratio", args->poisson,
                         "Poisson's ratio for the Rayleigh time of a scene without [[material]]");
     cmd->add_flag("--no-check", args->no_check, "skip the check on the scene itself");
+    cmd->add_option("--inaccuracy", args->inaccuracy,
+                    "the scene check's reference, where the solver cannot deliver it to its "
+                    "stated accuracy (the many-body dashpot's smoothing): error (the check is "
+                    "skipped, saying why) or warn (the check runs; the warning is printed and "
+                    "in advise.json check_reference_warnings)")
+        ->check(CLI::IsMember({"error", "warn"}))
+        ->capture_default_str();
     cmd->add_option("--threads", args->threads, "threads (0: all cores)");
     cmd->callback([args, poisson] {
         args->poisson_given = poisson->count() > 0;

@@ -1,5 +1,6 @@
 // `demlab tradeoff SCENE [-o DIR] [--methods LIST] [--target-error E ...]
-//                  [--measure M] [--repeats N] [--quick] [--at T] [--sample DT]`
+//                  [--measure M] [--repeats N] [--quick] [--at T] [--sample DT]
+//                  [--inaccuracy error|warn]`
 // Error against cost for every method over a ladder of steps; the Pareto
 // front and the cheapest choice per target error (docs/tradeoff.md). A
 // many-body scene goes to cli/tradeoff_many.cpp (its own measures).
@@ -37,8 +38,10 @@ struct Args {
     bool quick = false;
     bool past_reference = false;
     unsigned threads = 0;
-    double at = 0, sample = 0; // many-body scenes
-    bool table_accuracy_given = false, at_given = false, sample_given = false, rungs_given = false;
+    double at = 0, sample = 0;        // many-body scenes
+    std::string inaccuracy = "error"; // many-body scenes: the reference's
+    bool table_accuracy_given = false, at_given = false, sample_given = false, rungs_given = false,
+         inaccuracy_given = false;
 };
 
 // A many-body scene: its measures, the reference as a point.
@@ -62,6 +65,8 @@ void run_many_body(const Args& a, const Scene& scene) {
     opt.repeats = a.quick ? 1 : a.repeats;
     opt.past_reference = a.past_reference;
     opt.table_accuracy = a.table_accuracy;
+    opt.reference.base.inaccuracy =
+        a.inaccuracy == "warn" ? reference::Inaccuracy::warn : reference::Inaccuracy::error;
     if (a.rungs_given || a.quick) opt.max_rungs = a.quick ? std::min(a.max_rungs, 5) : a.max_rungs;
     tradeoff_many(scene, opt);
 }
@@ -86,7 +91,9 @@ void run(const Args& a) {
     // a declared-pairs scene has no frictional engine or reference: this
     // throws the InputError that says why (frictionless, or declared pairs)
     if (a.measure == "tangential") studies::tangential_reference(scene, "--measure");
-    for (const auto& [given, flag] : {std::pair{a.at_given, "--at"}, {a.sample_given, "--sample"}})
+    for (const auto& [given, flag] : {std::pair{a.at_given, "--at"},
+                                      {a.sample_given, "--sample"},
+                                      {a.inaccuracy_given, "--inaccuracy"}})
         if (given)
             throw InputError(fmt::format("{}: only for many-body scenes ([[fill]]); {} declares "
                                          "its pairs",
@@ -167,10 +174,19 @@ void add_tradeoff_command(CLI::App& app) {
     CLI::Option* accuracy =
         cmd->add_option("--table-accuracy", args->table_accuracy,
                         "motion tables (table, table-strang): requested accuracy (default 1e-4)");
+    CLI::Option* inaccuracy =
+        cmd->add_option("--inaccuracy", args->inaccuracy,
+                        "many-body scenes: a reference the solver cannot deliver to its stated "
+                        "accuracy (the tangential dashpot's smoothing): error (exit 2), or warn "
+                        "(used, with the warning on stderr and in tradeoff.json "
+                        "reference.warnings)")
+            ->check(CLI::IsMember({"error", "warn"}))
+            ->capture_default_str();
     cmd->add_flag("--past-reference", args->past_reference,
                   "run every ladder to --max-rungs, past the reference's cost");
     cmd->add_flag("--quick", args->quick, "short ladder (at most 5 steps), one timing repeat");
-    cmd->callback([args, at, sample, rungs, accuracy] {
+    cmd->callback([args, at, sample, rungs, accuracy, inaccuracy] {
+        args->inaccuracy_given = inaccuracy->count() > 0;
         args->at_given = at->count() > 0;
         args->sample_given = sample->count() > 0;
         args->rungs_given = rungs->count() > 0;

@@ -22,6 +22,8 @@ void tradeoff_many(const Scene& scene, const studies::ManyTradeoffOptions& opt) 
                r.scene, r.points.size(), failed, studies::to_string(r.measure), r.collision_time,
                tangential ? "the frictional reference's contact" : "the reference's median episode",
                r.reference_wall_s, r.reference_events, r.reference_cached ? " (cached)" : "");
+    for (const std::string& w : r.reference_warnings)
+        fmt::print("  the reference was accepted with a warning (--inaccuracy warn): {}\n", w);
     for (const auto& c : r.choices) {
         const std::string who = studies::tradeoff_many_detail::cheaper(r, c);
         if (!c.best) {

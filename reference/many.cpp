@@ -547,8 +547,8 @@ Result solve_many(const Scene& scene, const ManyOptions& opt, ManyReport* report
             dashpot->where, dashpots > 1 ? fmt::format(" (and {} more rules)", dashpots - 1) : "",
             opt.stick_speed);
         if (opt.base.inaccuracy == Inaccuracy::error)
-            throw InputError(why + "; `demlab reference --inaccuracy warn` accepts it with this "
-                                   "as a warning");
+            throw InputError(why + "; `--inaccuracy warn` (demlab reference, tradeoff, advise) "
+                                   "accepts it with this as a warning");
         if (report != nullptr) report->warnings.push_back(why);
     }
     const Scene s = calibrate_rules(scene, opt.base);

@@ -101,6 +101,11 @@ struct AdviseOptions {
     unsigned threads = 0;
     bool verbose = true;
     reference::Options reference{};
+    /// The scene check's reference only: a reference the solver cannot
+    /// deliver to its stated accuracy (the many-body dashpot's smoothing) is
+    /// refused (the check is skipped), or with warn used and its warning
+    /// carried into the check's report.
+    reference::Inaccuracy check_inaccuracy = reference::Inaccuracy::error;
 };
 
 /// One method at one step on one quantile.
@@ -159,9 +164,10 @@ struct SceneCheck {
 /// score_many.
 struct SceneReference {
     bool available = false;
-    std::string pending; // why not (available false)
-    Result result;       // a declared-pair scene's
-    ManyRecord many;     // a many-body scene's (its energy.csv too)
+    std::string pending;               // why not (available false)
+    std::vector<std::string> warnings; // accepted under check_inaccuracy warn
+    Result result;                     // a declared-pair scene's
+    ManyRecord many;                   // a many-body scene's (its energy.csv too)
 };
 /// When the advice misses the target on the scene itself: the cheapest
 /// (method, step) that meets it there, among each method's step and up to
@@ -257,5 +263,8 @@ std::string text(const AdviseResult& r);
 std::string plot(const AdviseResult& r, const std::string& image);
 /// Returns plot()'s message.
 std::string write(const AdviseResult& r, const std::string& dir);
+/// Whether write() puts check/reference and check/run in the folder: a
+/// declared-pairs scene whose advised run was checked against its reference.
+bool writes_check_folders(const AdviseResult& r);
 
 } // namespace demlab::studies::advise

@@ -32,12 +32,14 @@ SceneReference many_reference(const Scene& calibrated, const AdviseOptions& opt)
     SceneReference ref;
     reference::ManyOptions mo;
     mo.base = opt.reference;
+    mo.base.inaccuracy = opt.check_inaccuracy;
     mo.base.max_events = std::min(mo.base.max_events, many_event_budget);
     try {
         reference::ManyReport rep;
         ref.many.result = reference::solve_many(calibrated, mo, &rep);
         for (const reference::ManyEnergy& e : rep.energy)
             ref.many.energy.add(e.t, e.kinetic, e.dissipated, e.contacts);
+        ref.warnings = rep.warnings;
         ref.available = true;
     } catch (const NumericalError& e) {
         ref.pending = fmt::format("the scene's reference failed: {}", e.what());
@@ -104,7 +106,11 @@ SceneReference scene_reference(const Scene& calibrated, const AdviseOptions& opt
     if (calibrated.detected) return many_reference(calibrated, opt);
     SceneReference ref;
     try {
-        ref.result = reference::solve(calibrated, opt.reference);
+        reference::Options ro = opt.reference;
+        ro.inaccuracy = opt.check_inaccuracy;
+        reference::Report rep;
+        ref.result = reference::solve(calibrated, ro, &rep);
+        ref.warnings = rep.diagnostics.warnings;
         ref.available = true;
     } catch (const NumericalError& e) {
         ref.pending = fmt::format("the scene's reference failed: {}", e.what());

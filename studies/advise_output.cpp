@@ -174,7 +174,8 @@ json result_json(const AdviseResult& r) {
                                                     {"check", check_json(r.refined.check)}}
                                              : json(nullptr)},
             {"rules", rules},
-            {"checks", checks}};
+            {"checks", checks},
+            {"check_reference_warnings", r.reference.warnings}};
 }
 
 std::string points_csv(const AdviseResult& r) {
@@ -249,6 +250,10 @@ std::string text(const AdviseResult& r) {
             rule.worst_error <= r.options.target ? " (meets)" : " (misses)", b.dt / rule.time);
         if (!rule.failure.empty()) s += "            " + rule.failure + "\n";
     }
+    for (const std::string& w : r.reference.warnings)
+        s += fmt::format("scene check's reference accepted with a warning (--inaccuracy warn): "
+                         "{}\n",
+                         w);
     for (const SceneCheck& c : r.checks) {
         s += fmt::format("scene check {} dt {:.4g} s: {}", c.method, c.dt, c.status);
         if (std::isfinite(c.error))
@@ -273,14 +278,18 @@ std::string text(const AdviseResult& r) {
     return s;
 }
 
+bool writes_check_folders(const AdviseResult& r) {
+    const bool advised_ran =
+        !r.checks.empty() &&
+        (r.checks.front().status == "ok" || (r.refined.tried && r.refined.check.status == "ok"));
+    return r.reference.available && advised_ran && !r.population.scene.detected;
+}
+
 std::string write(const AdviseResult& r, const std::string& dir) {
     namespace fs = std::filesystem;
     const fs::path d(dir);
     const FolderLock lock(dir, "-o", "advise.json"); // written last: the folder's marker
-    const bool advised_ran =
-        !r.checks.empty() &&
-        (r.checks.front().status == "ok" || (r.refined.tried && r.refined.check.status == "ok"));
-    if (r.reference.available && advised_ran && !r.population.scene.detected) {
+    if (writes_check_folders(r)) {
         const Scene& scene = r.population.scene;
         fs::create_directories(d / "check");
         write_result((d / "check" / "reference").string(), scene, r.reference.result,

@@ -34,11 +34,22 @@ constexpr std::array<std::pair<ManyMeasure, const char*>, 8> names{{
     {ManyMeasure::tangential, "tangential"},
 }};
 
-// Whether the reference folder was solved with these settings.
+// The warnings a reference folder was accepted with (--inaccuracy warn).
+std::vector<std::string> folder_warnings(const nlohmann::json& s) {
+    const auto& d = s.at("solver").at("diagnostics");
+    return d.contains("warnings") ? d.at("warnings").get<std::vector<std::string>>()
+                                  : std::vector<std::string>{};
+}
+
+// Whether the reference folder was solved with these settings. A folder
+// accepted only as a warning is not reused without --inaccuracy warn: it is
+// solved again, and so refused as `demlab reference` refuses it.
 bool same_reference(const nlohmann::json& s, const Scene& scene, const reference::ManyOptions& o,
                     double sample) {
     try {
         const auto& sv = s.at("solver");
+        if (o.base.inaccuracy == reference::Inaccuracy::error && !folder_warnings(s).empty())
+            return false;
         return s.at("scene").at("hash").get<std::string>() == scene.hash &&
                sv.at("rtol").get<double>() == o.base.rtol &&
                sv.at("atol").get<double>() == o.base.atol &&
@@ -53,6 +64,7 @@ struct Reference {
     ManyRecord record;
     long events = 0;
     bool cached = false;
+    std::vector<std::string> warnings; // what it was accepted with (--inaccuracy warn)
 };
 
 Reference reference_of(const Scene& scene, const ManyTradeoffOptions& opt, double sample) {
@@ -66,7 +78,11 @@ Reference reference_of(const Scene& scene, const ManyTradeoffOptions& opt, doubl
             if (same_reference(f.summary, scene, ro, sample)) {
                 r.record = std::move(f.record);
                 r.events = f.summary["solver"]["diagnostics"]["events"].get<long>();
+                r.warnings = folder_warnings(f.summary);
                 r.cached = true;
+                if (opt.verbose)
+                    for (const std::string& w : r.warnings)
+                        fmt::print(stderr, "warning: {}\n", w);
                 return r;
             }
         } catch (const InputError&) { // another scene's or an old folder: solved again
@@ -75,6 +91,7 @@ Reference reference_of(const Scene& scene, const ManyTradeoffOptions& opt, doubl
     ManyReferenceRun run = write_many_reference(scene, ro, dir, "adams", "csv", opt.verbose);
     r.record = std::move(run.record);
     r.events = run.report.counts.events;
+    r.warnings = run.report.warnings;
     return r;
 }
 
@@ -259,6 +276,7 @@ ManyTradeoffResult run_many_tradeoff(const Scene& input, const ManyTradeoffOptio
         r.reference_steps = ref.record.result.cost.steps;
         r.reference_events = ref.events;
         r.reference_cached = ref.cached;
+        r.reference_warnings = ref.warnings;
         for (const Episode& e : ref.record.result.episodes)
             r.reference_episodes += std::isfinite(e.separation);
         r.collision_time = median_duration(ref.record.result.episodes);

@@ -91,6 +91,9 @@ struct ManyTradeoffResult {
     double reference_wall_s = 0;
     long reference_events = 0, reference_steps = 0, reference_episodes = 0;
     bool reference_cached = false;
+    // what the reference was accepted with under --inaccuracy warn (the
+    // dashpot's smoothing: reference/many.hpp); empty otherwise
+    std::vector<std::string> reference_warnings;
     std::vector<ManyTradeoffPoint> points;
     std::vector<std::size_t> front;      // by wall time
     std::vector<Choice> choices;         // per target, by wall time

@@ -100,9 +100,10 @@ void write_outputs(const ManyTradeoffOptions& opt, ManyTradeoffResult& r) {
                                      ? "the frictional reference's contact duration"
                                      : "the reference's median episode duration";
     j["sample_interval"] = r.sample_interval;
-    j["reference"] = {{"wall_s", r.reference_wall_s}, {"events", r.reference_events},
-                      {"steps", r.reference_steps},   {"episodes", r.reference_episodes},
-                      {"cached", r.reference_cached}, {"folder", "reference"}};
+    j["reference"] = {{"wall_s", r.reference_wall_s},    {"events", r.reference_events},
+                      {"steps", r.reference_steps},      {"episodes", r.reference_episodes},
+                      {"cached", r.reference_cached},    {"folder", "reference"},
+                      {"warnings", r.reference_warnings}};
     if (r.measure == ManyMeasure::tangential) { // solved in memory: reference/oblique
         j["reference"]["folder"] = nullptr;
         j["reference"]["solver"] = "reference/oblique (one frictional impact)";

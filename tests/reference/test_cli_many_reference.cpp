@@ -180,3 +180,58 @@ TEST_CASE("demlab run --reference on a many-body scene with a tangential dashpot
     }
     CHECK(err.back() < err.front() / 8);
 }
+
+TEST_CASE("demlab tradeoff and advise on a many-body scene with a tangential dashpot: refused "
+          "unless --inaccuracy warn, then the reference's warning in their output") {
+    const std::string scene = source_path("tests/data/many/small_gas_friction.toml");
+    const std::string dir = fresh_dir("dashpot-tradeoff");
+    const std::string tradeoff =
+        "tradeoff " + scene + " --methods verlet --max-rungs 2 --quick -o " + dir;
+    const auto refused = run_demlab(tradeoff);
+    CHECK(refused.status == 2);
+    CHECK_THAT(refused.output, Catch::Contains("'tangential_damping'"));
+    CHECK_THAT(refused.output, Catch::Contains("--inaccuracy warn"));
+    const auto r = run_demlab(tradeoff + " --inaccuracy warn");
+    INFO(r.output);
+    REQUIRE(r.status == 0);
+    CHECK_THAT(r.output, Catch::Contains("accepted with a warning"));
+    const auto j = nlohmann::json::parse(demlab::test::slurp(dir + "/tradeoff.json"));
+    REQUIRE(j["reference"]["warnings"].size() == 1);
+    CHECK_THAT(j["reference"]["warnings"][0].get<std::string>(),
+               Catch::Contains("'tangential_damping'"));
+    // the folder solved under warn is not reused without it: refused again
+    const auto again = run_demlab(tradeoff);
+    CHECK(again.status == 2);
+    CHECK_THAT(again.output, Catch::Contains("'tangential_damping'"));
+    // ... and is reused with it (cached), still carrying its warning
+    const auto cached = run_demlab(tradeoff + " --inaccuracy warn");
+    REQUIRE(cached.status == 0);
+    CHECK_THAT(cached.output, Catch::Contains("(cached)"));
+    CHECK_THAT(cached.output, Catch::Contains("accepted with a warning"));
+    fs::remove_all(dir);
+    // a declared-pairs scene has no many-body reference to accept
+    const auto pairs =
+        run_demlab("tradeoff " + source_path("data/scenes/danby_elastic.toml") +
+                   " --quick --inaccuracy warn -o " + fresh_dir("dashpot-tradeoff-pairs"));
+    CHECK(pairs.status == 2);
+    CHECK_THAT(pairs.output, Catch::Contains("--inaccuracy: only for many-body scenes"));
+
+    const std::string adir = fresh_dir("dashpot-advise");
+    const std::string advise =
+        "advise " + scene + " --pilot-budget 1e5 --methods verlet -o " + adir;
+    const auto skipped = run_demlab(advise);
+    INFO(skipped.output);
+    REQUIRE(skipped.status == 0);
+    CHECK_THAT(skipped.output, Catch::Contains("skipped"));
+    CHECK_THAT(skipped.output, Catch::Contains("'tangential_damping'"));
+    CHECK_THAT(skipped.output, !Catch::Contains("check/reference"));
+    const auto checked = run_demlab(advise + " --inaccuracy warn");
+    INFO(checked.output);
+    REQUIRE(checked.status == 0);
+    CHECK_THAT(checked.output, Catch::Contains("accepted with a warning"));
+    const auto a = nlohmann::json::parse(demlab::test::slurp(adir + "/advise.json"));
+    CHECK(a["check_reference_warnings"].size() == 1);
+    REQUIRE(!a["checks"].empty());
+    CHECK(a["checks"][0]["status"].get<std::string>() != "skipped");
+    fs::remove_all(adir);
+}
