@@ -266,9 +266,15 @@ bool Model::stick_limit(int pair, double* y) {
         // relieves when the contact decelerates slowly: friction barely
         // holding). It slips on to a quarter of the speed it has, down to
         // 1e-2 stick_speed; below that it sticks with the force put 1e-10
-        // of the limit inside the cone.
+        // of the limit inside the cone. The slip goes on along the stop
+        // direction the slip_end before set (the spring's, carried): u/|u|
+        // down here is CVODE's velocity error over |u|, and taking it moved
+        // a small_gas_friction episode's rebound by 5e-4 m/s with the
+        // sample interval (docs/many-reference.md, "Slip -> stick").
         if (outside && un > 1e-2 * stick_speed) {
-            p.e = t.u / un;
+            const Vec3 c = p.e - p.e.dot(t.k.n) * t.k.n;
+            const double cn = c.norm();
+            p.e = cn > 0 && c.dot(t.u) > 0 ? Vec3(c / cn) : Vec3(t.u / un);
             p.stop_speed = un / 4;
             set3(y + os() + 3 * pair, limit / t.kt * p.e);
             p.slide = Slide::slip;
