@@ -253,9 +253,21 @@ bool Model::stick_limit(int pair, double* y) {
         const double limit = p.fr.mu * t.Fn, un = t.u.norm();
         const Vec3 e = -t.T / T;
         const bool outside = (limit * e + t.gamma * t.u).squaredNorm() > limit * limit;
+        // Within 2 stick_speed of rest (the most a slip_end leaves) the
+        // slip resumed is the one that just stopped: it goes on along the
+        // stop direction slip_end set (the spring's, carried), as u/|u|
+        // down here is CVODE's velocity error over |u| (taking it moved a
+        // small_gas_friction rebound by 5e-4 m/s with the sample interval,
+        // and the gas by 1e-4 m with rtol: docs/many-reference.md, "The
+        // slip resumed at rest").
+        const Vec3 c = p.e - p.e.dot(t.k.n) * t.k.n;
+        const double cn = c.norm();
+        const bool resumed = un <= 2 * stick_speed && cn > 0 && c.dot(t.u) > 0;
+        const Vec3 d = resumed ? Vec3(c / cn) : Vec3(t.u / un);
+        const double ud = t.u.dot(d); // > 0: the slip root u . d - stop_speed starts positive
         if (outside && un > stick_speed) {
-            p.e = t.u / un;
-            p.stop_speed = stick_speed;
+            p.e = d;
+            p.stop_speed = resumed ? std::min(stick_speed, ud / 4) : stick_speed;
             set3(y + os() + 3 * pair, limit / t.kt * p.e);
             p.slide = Slide::slip;
             return true;
@@ -266,16 +278,10 @@ bool Model::stick_limit(int pair, double* y) {
         // relieves when the contact decelerates slowly: friction barely
         // holding). It slips on to a quarter of the speed it has, down to
         // 1e-2 stick_speed; below that it sticks with the force put 1e-10
-        // of the limit inside the cone. The slip goes on along the stop
-        // direction the slip_end before set (the spring's, carried): u/|u|
-        // down here is CVODE's velocity error over |u|, and taking it moved
-        // a small_gas_friction episode's rebound by 5e-4 m/s with the
-        // sample interval (docs/many-reference.md, "Slip -> stick").
+        // of the limit inside the cone, along d (above).
         if (outside && un > 1e-2 * stick_speed) {
-            const Vec3 c = p.e - p.e.dot(t.k.n) * t.k.n;
-            const double cn = c.norm();
-            p.e = cn > 0 && c.dot(t.u) > 0 ? Vec3(c / cn) : Vec3(t.u / un);
-            p.stop_speed = un / 4;
+            p.e = d;
+            p.stop_speed = ud / 4;
             set3(y + os() + 3 * pair, limit / t.kt * p.e);
             p.slide = Slide::slip;
             return true;
