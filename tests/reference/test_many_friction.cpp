@@ -7,6 +7,7 @@
 // is refused naming the key.
 #include "common/closed_forms.hpp"
 #include "common/errors.hpp"
+#include "common/scene.hpp"
 #include "common/scene_builder.hpp"
 #include "reference/many.hpp"
 #include "reference/oblique.hpp"
@@ -413,4 +414,24 @@ TEST_CASE("many-body friction: box27f (damped, frictional, six walls) is solved,
             CHECK_THAT(e.what(), Catch::Contains("a shorter end_time (at most about"));
         }
     }
+}
+
+TEST_CASE("many-body friction: a dashpot's slip resumed at rest keeps the stop direction, so the "
+          "rebound does not depend on the sample interval or rtol",
+          "[many][friction]") {
+    // small_gas_friction's g20-g24 episode alone: the unloading contact
+    // stops slipping at 88.2 us, and the cone, shrinking faster than the
+    // dashpot relieves, is reached again at once with |u| at stick_speed.
+    // The slip resumed there took u/|u| (CVODE's velocity error over |u|)
+    // for its direction: the end state moved by 1.7e-3 (of 1 mm and 0.3
+    // m/s) between samples every 1.5e-4 and 1e-6 s. Measured since: 3e-8.
+    const Scene s = read_scene(test::source_path("tests/data/many/unloading_stop_dashpot.toml"));
+    const std::vector<double> base = end_state(s, options());
+    reference::ManyOptions fine = options();
+    fine.base.sample_dt = 1e-6;
+    const double ds = max_difference(base, end_state(s, fine));
+    const double dr = max_difference(base, end_state(s, options(1e-12)));
+    INFO("sample 1e-6 s: " << ds << ", rtol 1e-12: " << dr);
+    CHECK(ds < 1e-6);
+    CHECK(dr < 1e-6);
 }
