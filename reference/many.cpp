@@ -541,9 +541,11 @@ Result solve_many(const Scene& scene, const ManyOptions& opt, ManyReport* report
             "{}{}: key 'tangential_damping': the many-body reference ends a dashpot's slip with "
             "a stated smoothing (slip stops at |u| = {:g} of the speed scale, along the slip's "
             "own direction: docs/many-reference.md, \"The tangential dashpot\"), whose accuracy "
-            "is established on single impacts and short runs only (the engine converges to it "
-            "to about 3e-7 m on tests/data/many/box27f_dashpot.toml, not to the reference's "
-            "1e-10)",
+            "is established on single impacts and short runs only: on "
+            "tests/data/many/small_gas_friction.toml it reproduces itself to about 2e-6 m in "
+            "rtol, and fixed steps do not converge to it (verlet 4e-5 m at every dt from 2e-7 "
+            "to 2.5e-8 s: the step size changes the direction a slip stops in), on "
+            "tests/data/many/box27f_dashpot.toml to about 3e-7 m; not the reference's 1e-10)",
             dashpot->where, dashpots > 1 ? fmt::format(" (and {} more rules)", dashpots - 1) : "",
             opt.stick_speed);
         if (opt.base.inaccuracy == Inaccuracy::error)
