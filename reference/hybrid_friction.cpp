@@ -258,8 +258,8 @@ bool Model::stick_limit(int pair, double* y) {
         // stop direction slip_end set (the spring's, carried), as u/|u|
         // down here is CVODE's velocity error over |u| (taking it moved a
         // small_gas_friction rebound by 5e-4 m/s with the sample interval,
-        // and the gas by 1e-4 m with rtol: docs/many-reference.md, "The
-        // slip resumed at rest").
+        // and the gas by up to 1.3e-4 m with rtol: docs/many-reference.md,
+        // "Slip -> stick on many bodies").
         const Vec3 c = p.e - p.e.dot(t.k.n) * t.k.n;
         const double cn = c.norm();
         const bool resumed = un <= 2 * stick_speed && cn > 0 && c.dot(t.u) > 0;
