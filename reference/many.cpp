@@ -544,7 +544,8 @@ Result solve_many(const Scene& scene, const ManyOptions& opt, ManyReport* report
             "is established on single impacts and short runs only: on "
             "tests/data/many/small_gas_friction.toml it reproduces itself to about 2e-6 m in "
             "rtol, and fixed steps do not converge to it (verlet 4e-5 m at every dt from 2e-7 "
-            "to 2.5e-8 s: the step size changes the direction a slip stops in), on "
+            "to 2.5e-8 s: after a stop on an unloading contact the train of truncations has "
+            "no dt -> 0 limit, a rebound moving by up to 1e-3 of the impact speed), on "
             "tests/data/many/box27f_dashpot.toml to about 3e-7 m; not the reference's 1e-10)",
             dashpot->where, dashpots > 1 ? fmt::format(" (and {} more rules)", dashpots - 1) : "",
             opt.stick_speed);
