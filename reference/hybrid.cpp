@@ -33,6 +33,11 @@ Model::Model(const Scene& scene)
         p.end = end_rule(c.law);
         p.fr = c.friction;
         frictional_ = frictional_ || c.friction.active();
+        if (c.friction.active() && c.friction.rolling_mu > 0) {
+            rolling_ = true;
+            rolling_pairs_.push_back(static_cast<int>(i));
+        }
+        p.r_eff = c.r_eff;
         if (p.wall) {
             const Wall& w = scene.walls[c.b];
             p.R = A.radius;
@@ -48,6 +53,7 @@ Model::Model(const Scene& scene)
             p.Dn = p.D.norm();
             p.x0 = p.R - p.Dn;
         }
+        p.q = inv_i_[c.a] + (p.wall ? 0.0 : inv_i_[c.b]);
         p.force_scale =
             p.R / std::visit([&](const auto& l) { return std::abs(l.elastic(p.R)); }, c.law);
         pairs.push_back(p);
@@ -61,6 +67,7 @@ Model::Model(const Scene& scene)
             },
             c.law);
     }
+    if (rolling_) roll_m_.assign(pairs.size(), Vec3::Zero());
 }
 
 template <class F>
@@ -168,6 +175,7 @@ int Model::rhs(const double* y, double* yd) {
         }
     });
     if (finite && frictional_) friction_rhs(y, yd);
+    if (finite && rolling_) rolling_rhs(y, yd);
     return finite ? 0 : -1;
 }
 
@@ -186,6 +194,7 @@ void Model::roots(const double* y, double* g) {
         g[2 * i + 1] = p.arm == Arm::none ? 1.0 : kin(p, y).v - p.rate_guard;
     });
     if (frictional_) friction_roots(y, g + 2 * pairs.size());
+    if (rolling_) rolling_roots(y, g + 4 * pairs.size());
 }
 
 int Model::guard_boundaries(const double* y) {
@@ -242,6 +251,8 @@ void Model::directions(int* dir) const {
         dir[2 * i + 1] = p.arm == Arm::min ? 1 : p.arm == Arm::none ? 0 : -1;
     }
     if (frictional_) friction_directions(dir + 2 * pairs.size());
+    for (std::size_t i = 0; rolling_ && i < pairs.size(); ++i)
+        dir[4 * pairs.size() + i] = -1;
 }
 
 double Model::overlap_accel(int pair, const double* y, const double* yd) const {

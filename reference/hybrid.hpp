@@ -33,7 +33,12 @@
 //   g[2p + 2i]     = the mode switch: stick -> slip (mu Fn - |T|) or slip
 //                    -> stick (the slip-continuation function), else 1;
 //   g[2p + 2i + 1] = the law's force (damped laws with the overlap end
-//                    rule: the contact unloads while it pulls), else 1.
+//                    rule: the contact unloads while it pulls), else 1;
+// and with rolling resistance (a rule with rolling_mu > 0) one more per
+// pair, after the 4 p above (hybrid_rolling.cpp, docs/many-reference.md,
+// "Rolling resistance"):
+//   g[4p + i]      = rolling -> stuck (w_t . e - roll_stop) or stuck ->
+//                    rolling (rolling_mu R* Fn - |M needed| + guard), else 1.
 #pragma once
 #include "common/friction.hpp"
 #include "common/laws.hpp"
@@ -52,6 +57,11 @@ enum class Mode : unsigned char { free, contact };
 /// in 3-D): the spring follows the contact points (stick), sits on the slip
 /// limit mu Fn / kt(x) (slip), or is 0 while a damped law pulls (unloaded).
 enum class Slide : unsigned char { stick, slip, unloaded };
+
+/// The rolling mode of a contact with rolling resistance (hybrid_rolling.cpp):
+/// none (rolling_mu = 0), rolling (the torque rolling_mu R* Fn against the
+/// relative rolling velocity w_t) or stuck (w_t held at 0 by the torque needed).
+enum class Roll : unsigned char { none, rolling, stuck };
 
 /// What the second root function of a pair watches (the overlap rate v).
 enum class Arm : unsigned char {
@@ -124,6 +134,12 @@ struct Pair {
     double guard_force = 0, guard_speed = 0;
     double slip_floor = 0; // hybrid_friction.cpp: where a slip direction's rate is bounded
     double stop_speed = 0; // with a dashpot: the slip root's |u| (Model::stick_speed, or below)
+    // Rolling resistance (hybrid_rolling.cpp): the mode, the direction the
+    // rolling began along (its stop root's), R*, the summed 1/I of the two
+    // bodies (q), the stop's angular speed and the stuck root's guard.
+    Roll roll = Roll::none;
+    Vec3 re = Vec3::Zero();
+    double r_eff = 0, q = 0, roll_stop = 0, guard_torque = 0;
 };
 
 /// A frictional contact's kinematics and forces at a state.
@@ -161,9 +177,12 @@ public:
         return 2L * nb_ * dim_ +
                (frictional_ ? 3L * (nb_ + static_cast<long>(pairs.size())) + 2 : 0);
     }
-    /// Root functions: 2 per pair, 4 with friction.
-    int root_count() const { return static_cast<int>(pairs.size()) * (frictional_ ? 4 : 2); }
+    /// Root functions: 2 per pair, 4 with friction, 5 with rolling resistance.
+    int root_count() const {
+        return static_cast<int>(pairs.size()) * (frictional_ ? (rolling_ ? 5 : 4) : 2);
+    }
     bool frictional() const { return frictional_; }
+    bool rolling() const { return rolling_; }
 
     void initial_state(double* y) const;
     /// 0 on success; -1 (unrecoverable) with `failure` set on a non-finite force.
@@ -238,6 +257,27 @@ public:
     void force_zero(int pair, double* y);
     /// The friction roots' directions (dir + 2 p).
     void friction_directions(int* dir) const;
+    // Rolling resistance (hybrid_rolling.cpp; models with rolling only).
+    /// The contact's relative rolling velocity w_t (w_a - w_b, its part
+    /// along n removed), its twist rate wn and its torque limit rolling_mu R* Fn.
+    struct Rolling {
+        Vec3 wt = Vec3::Zero();
+        double wn = 0, limit = 0;
+    };
+    Rolling rolling_state(int pair, const Tangent& t, const double* y) const;
+    /// The torque on a of the pair's rolling resistance at the last rhs.
+    Vec3 rolling_torque(int pair) const { return roll_m_[pair]; }
+    /// At onset: rolling when |w_t| > roll_stop, else stuck; the guard.
+    void roll_onset(int pair, const double* y);
+    /// At separation: no rolling mode.
+    void roll_drop(int pair);
+    /// The rolling root of the pair fired: stuck -> rolling, rolling ->
+    /// stuck, or (w_t turned away from re) re renewed. True for a switch.
+    bool roll_switch(int pair, double* y);
+    /// Every restart: stuck contacts whose needed torque is at the limit
+    /// roll, the others' w_t is projected to 0 (the constraint's drift);
+    /// the rotational energy this changes goes into W_t. The number released.
+    int roll_restart(double* y);
     /// The velocity tolerance scale (the guards' speed scale).
     double speed_scale = 1;
     /// Contacts with a tangential dashpot: the slip speed |u| at which slip
@@ -258,6 +298,16 @@ private:
     long oe() const { return os() + 3L * static_cast<long>(pairs.size()); }
     void friction_rhs(const double* y, double* yd) const;
     void friction_roots(const double* y, double* g);
+    void rolling_rhs(const double* y, double* yd);
+    void rolling_roots(const double* y, double* g);
+    /// One group of stuck contacts (coupled through shared bodies): the
+    /// torques mu (2 per contact, in each contact's tangent basis) of least
+    /// sum q |M|^2 with P_k (delta_a - delta_b) = b_k, delta_c = 1/I_c sum
+    /// of the torques on c (hybrid_rolling.cpp).
+    void stuck_solve(const std::vector<int>& group, const std::vector<Vec3>& n,
+                     const std::vector<Vec3>& b, std::vector<Vec3>& M) const;
+    void stuck_groups();
+    void seed_rolling(int pair, const Vec3& dir, double* y);
     Vec3 load(const double* p) const {
         return dim_ == 3 ? Vec3(p[0], p[1], p[2]) : Vec3(p[0], p[1], 0.0);
     }
@@ -280,6 +330,11 @@ private:
     std::vector<double> inv_i_; // 1 / (2/5 m r^2), 0 for a fixed body
     bool frictional_ = false;
     std::vector<double> scratch_; // a right-hand side for the slip roots
+    bool rolling_ = false;
+    std::vector<int> rolling_pairs_;      // pairs with rolling_mu > 0
+    std::vector<Vec3> roll_m_;            // their torque on a at the last rhs
+    std::vector<std::vector<int>> stuck_; // the stuck contacts, by group
+    bool stuck_dirty_ = true;             // stuck_ to be rebuilt
     std::vector<char> moves_;
     std::vector<Vec3> X_; // absolute positions at the last restart
     std::vector<Law> laws_;

@@ -529,11 +529,6 @@ Result solve_many(const Scene& scene, const ManyOptions& opt, ManyReport* report
     int dashpots = 0;
     for (const ContactRule& r : scene.rules) {
         if (!r.friction.active()) continue;
-        if (r.friction.rolling_mu > 0)
-            throw InputError(fmt::format(
-                "{}: key 'rolling_mu': the many-body reference has no rolling resistance "
-                "(docs/many-reference.md, \"Friction\"); `demlab run` runs it",
-                r.where));
         if (r.friction.damping > 0 && dashpots++ == 0) dashpot = &r;
     }
     if (dashpot != nullptr) {

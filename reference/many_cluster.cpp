@@ -86,6 +86,10 @@ struct Cluster::Impl {
                 p.guard_speed = o->guard_speed;
                 p.slip_floor = o->slip_floor;
                 p.stop_speed = o->stop_speed;
+                p.roll = o->roll;
+                p.re = o->re;
+                p.roll_stop = o->roll_stop;
+                p.guard_torque = o->guard_torque;
             }
         }
     }
@@ -136,6 +140,7 @@ struct Cluster::Impl {
             model.spring_onset(i, y.data(),
                                1e-9 * closed_form::estimated_collision_time(model.law(i), p.m,
                                                                             std::max(k.v, 1e-300)));
+        if (model.rolling()) model.roll_onset(i, y.data());
         event(t, EventKind::onset, i);
     }
 
@@ -150,6 +155,7 @@ struct Cluster::Impl {
         p.arm = Arm::closest;
         p.episode = -1;
         if (model.frictional()) model.spring_drop(i, y.data());
+        if (model.rolling()) model.roll_drop(i);
         event(t, EventKind::separation, i);
     }
 
@@ -248,6 +254,16 @@ void Cluster::Impl::on_roots(double tau) {
         ++c.friction_switches;
         restart = true;
     }
+    // Rolling resistance: rolling -> stuck, stuck -> rolling (hybrid_rolling.cpp).
+    for (int i = 0; i < np && model.rolling(); ++i) {
+        Pair& p = model.pairs[i];
+        if (p.mode != Mode::contact || decided[i] != p.mode || p.roll == Roll::none ||
+            info[4 * np + i] == 0)
+            continue;
+        model.roll_switch(i, y.data());
+        ++c.friction_switches;
+        restart = true;
+    }
     if (!restart) {
         model.roots(y.data(), g.data());
         for (int i = 0; i < np && !restart; ++i) {
@@ -263,6 +279,7 @@ void Cluster::Impl::on_roots(double tau) {
         }
     }
     if (restart) {
+        if (model.rolling()) c.friction_switches += model.roll_restart(y.data());
         model.rebase(y.data());
         t_base = t;
         c.guarded_boundaries += model.guard_boundaries(y.data());
@@ -290,6 +307,7 @@ void Cluster::Impl::run(double t0, double t1) {
         bool boundary = false;
         if (model.decide(i, y.data(), yd.data(), &boundary) == Mode::contact) begin(i, t0);
     }
+    if (model.rolling()) shared.counts.friction_switches += model.roll_restart(y.data());
     shared.counts.guarded_boundaries += model.guard_boundaries(y.data());
     set_tolerances();
     integ = std::make_unique<Integrator>(false, model, y, atol, shared.opt.rtol,
@@ -370,6 +388,10 @@ std::vector<OpenContact> Cluster::open_contacts() const {
             o.guard_speed = p.guard_speed;
             o.slip_floor = p.slip_floor;
             o.stop_speed = p.stop_speed;
+            o.roll = p.roll;
+            o.re = p.re;
+            o.roll_stop = p.roll_stop;
+            o.guard_torque = p.guard_torque;
         }
         out.push_back(o);
     }

@@ -29,6 +29,10 @@ struct OpenContact {
     Slide slide = Slide::stick;
     Vec3 e = Vec3::Zero();
     double guard_force = 0, guard_speed = 0, slip_floor = 0, stop_speed = 0;
+    // Rolling resistance: the mode, the rolling's direction, its stop and guard.
+    Roll roll = Roll::none;
+    Vec3 re = Vec3::Zero();
+    double roll_stop = 0, guard_torque = 0;
 };
 
 /// What all clusters of a run share.

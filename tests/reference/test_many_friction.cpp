@@ -320,16 +320,11 @@ TEST_CASE("many-body friction: a frictional cluster with a tangential dashpot ke
     CHECK(dh < max_difference(d11, ref));
 }
 
-TEST_CASE("many-body friction: rolling resistance is refused naming the key, a dashpot unless "
-          "its smoothing is accepted as a warning",
+TEST_CASE("many-body friction: a dashpot is refused unless its smoothing is accepted as a "
+          "warning",
           "[many][friction]") {
     Scene s = frictional_cluster(0.01);
-    SECTION("rolling_mu") {
-        s.rules[1].friction.rolling_mu = 0.1;
-        CHECK_THROWS_WITH(reference::solve_many(s, options(), nullptr),
-                          Catch::Contains("'rolling_mu'"));
-    }
-    SECTION("tangential_damping") {
+    {
         s.end_time = 2e-4;
         s.rules[1].friction.damping = 0.3;
         reference::ManyOptions strict = options();
