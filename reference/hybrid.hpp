@@ -136,10 +136,11 @@ struct Pair {
     double stop_speed = 0; // with a dashpot: the slip root's |u| (Model::stick_speed, or below)
     // Rolling resistance (hybrid_rolling.cpp): the mode, the direction the
     // rolling began along (its stop root's), R*, the summed 1/I of the two
-    // bodies (q), the stop's angular speed and the stuck root's guard.
+    // bodies (q), the stop's angular speed, the stuck root's guard and the
+    // rolling direction's blend (the torque is along w_t + roll_blend re).
     Roll roll = Roll::none;
     Vec3 re = Vec3::Zero();
-    double r_eff = 0, q = 0, roll_stop = 0, guard_torque = 0;
+    double r_eff = 0, q = 0, roll_stop = 0, guard_torque = 0, roll_blend = 0;
 };
 
 /// A frictional contact's kinematics and forces at a state.
@@ -267,7 +268,8 @@ public:
     Rolling rolling_state(int pair, const Tangent& t, const double* y) const;
     /// The torque on a of the pair's rolling resistance at the last rhs.
     Vec3 rolling_torque(int pair) const { return roll_m_[pair]; }
-    /// At onset: rolling when |w_t| > roll_stop, else stuck; the guard.
+    /// At onset: rolling when |w_t| > roll_stop, else stuck; the guard and
+    /// the blend from the contact's torque and time scales.
     void roll_onset(int pair, const double* y);
     /// At separation: no rolling mode.
     void roll_drop(int pair);

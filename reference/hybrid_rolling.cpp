@@ -44,6 +44,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <numeric>
 
 namespace demlab::reference::detail {
@@ -175,11 +176,13 @@ void Model::rolling_rhs(const double* y, double* yd) {
         if (p.mode != Mode::contact || p.roll != Roll::rolling) continue;
         const Tangent t = tangent(i, y);
         const Rolling r = rolling_state(i, t, y);
-        const double len = r.wt.norm();
-        const Vec3 M = -r.limit * (len > 0 ? Vec3(r.wt / len) : p.re);
+        const Vec3 re = p.re - p.re.dot(t.k.n) * t.k.n; // carried into the tangent plane
+        const Vec3 d = r.wt + p.roll_blend * re;
+        const double len = d.norm();
+        const Vec3 M = -r.limit * (len > 0 ? Vec3(d / len) : re);
         roll_m_[i] = M;
         apply(p, M);
-        yd[oe() + 1] += M.dot(r.wt);
+        yd[oe() + 1] += M.dot(r.wt); // (M . n = 0: the power on the bodies)
     }
     // The stuck groups after every other torque: their alpha's are the rest.
     std::vector<Vec3> n, b, M, wt;
@@ -229,10 +232,18 @@ void Model::roll_onset(int pair, const double* y) {
     stuck_dirty_ = true;
     p.roll = Roll::none;
     if (!p.fr.active() || !(p.fr.rolling_mu > 0) || !(p.q > 0)) return;
+    // the contact's scales at a tenth of its overlap scale (as the guards
+    // of hybrid_friction.cpp): its force, and the half period of the
+    // linearised contact there, tc = pi sqrt(m x / F)
     const double x = p.overlap_scale > 0 ? p.overlap_scale / 10 : p.R;
-    p.guard_torque = 1e-13 * p.fr.rolling_mu * p.r_eff *
-                     std::visit([&](const auto& l) { return std::abs(l.elastic(x)); }, laws_[pair]);
+    const double F = std::visit([&](const auto& l) { return std::abs(l.elastic(x)); }, laws_[pair]);
+    const double tc = F > 0 ? std::numbers::pi * std::sqrt(p.m * x / F) : 0.0;
+    p.guard_torque = 1e-13 * p.fr.rolling_mu * p.r_eff * F;
     p.roll_stop = stick_speed / p.r_eff;
+    // The blend: the rate at which the torque scale L turns w_t (L q) over
+    // 1e-3 tc, so that the direction's stiffness L q / |w_t + blend re| is at
+    // most 1e3 / tc; at least the seed's 10 roll_stop.
+    p.roll_blend = std::max(10 * p.roll_stop, p.fr.rolling_mu * p.r_eff * F * p.q * 1e-3 * tc);
     const Rolling r = rolling_state(pair, tangent(pair, y), y);
     const double len = r.wt.norm();
     if (len > p.roll_stop) {
@@ -298,22 +309,31 @@ int Model::roll_restart(double* y) {
     stuck_dirty_ = true;
     scratch_.resize(static_cast<std::size_t>(size()));
     int released = 0;
-    // Release, one at a time (each changes the others' torques), the stuck
-    // contact furthest past its limit.
+    // Release the stuck contacts whose needed torque is at the limit
+    // (within their guard: ties at rounding level, as a symmetric scene's,
+    // go together), all at once, until none is (a release changes the
+    // others' torques).
+    std::vector<int> out;
     for (std::size_t pass = 0; pass < rolling_pairs_.size(); ++pass) {
         rhs(y, scratch_.data());
-        int worst = -1;
-        double most = 0;
+        out.clear();
         for (int i : rolling_pairs_) {
             const Pair& p = pairs[i];
             if (p.mode != Mode::contact || p.roll != Roll::stuck) continue;
             const double m = roll_m_[i].norm();
-            const double g = rolling_state(i, tangent(i, y), y).limit - m + p.guard_torque;
-            if (g <= 0 && m > 0 && (worst < 0 || g < most)) worst = i, most = g;
+            if (m > 0 && rolling_state(i, tangent(i, y), y).limit - m <= p.guard_torque)
+                out.push_back(i);
         }
-        if (worst < 0) break;
-        seed_rolling(worst, -roll_m_[worst] / roll_m_[worst].norm(), y);
-        ++released;
+        if (out.empty()) break;
+        const std::vector<Vec3> dirs = [&] {
+            std::vector<Vec3> d;
+            for (int i : out)
+                d.push_back(-roll_m_[i] / roll_m_[i].norm());
+            return d;
+        }();
+        for (std::size_t k = 0; k < out.size(); ++k)
+            seed_rolling(out[k], dirs[k], y);
+        released += static_cast<int>(out.size());
     }
     // The stuck contacts' w_t to 0: the least-norm impulses of the same
     // system (P_k (dw_a - dw_b) = -w_t,k).

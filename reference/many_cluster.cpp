@@ -90,6 +90,7 @@ struct Cluster::Impl {
                 p.re = o->re;
                 p.roll_stop = o->roll_stop;
                 p.guard_torque = o->guard_torque;
+                p.roll_blend = o->roll_blend;
             }
         }
     }
@@ -392,6 +393,7 @@ std::vector<OpenContact> Cluster::open_contacts() const {
             o.re = p.re;
             o.roll_stop = p.roll_stop;
             o.guard_torque = p.guard_torque;
+            o.roll_blend = p.roll_blend;
         }
         out.push_back(o);
     }

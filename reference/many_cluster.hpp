@@ -32,7 +32,7 @@ struct OpenContact {
     // Rolling resistance: the mode, the rolling's direction, its stop and guard.
     Roll roll = Roll::none;
     Vec3 re = Vec3::Zero();
-    double roll_stop = 0, guard_torque = 0;
+    double roll_stop = 0, guard_torque = 0, roll_blend = 0;
 };
 
 /// What all clusters of a run share.

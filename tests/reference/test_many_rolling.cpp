@@ -190,3 +190,56 @@ TEST_CASE("many-body rolling: a rolling cluster keeps its energy balance and con
     CHECK(max_difference(d12, ref) < max_difference(d11, ref));
     CHECK(max_difference(d11, ref) < 1e-8);
 }
+
+TEST_CASE("many-body rolling: stuck contacts in a cycle (two spheres on a floor, touching, a third "
+          "dropped on them) are solved symmetrically",
+          "[many][friction][rolling]") {
+    // a and b rest on the floor touching each other, c falls onto both, off
+    // their line in y: the contacts a-floor, b-floor, a-b (and c's) stick
+    // and form cycles, whose equations are redundant (the common twist of a
+    // and b about z is free: rank 5 of 6 for the first three); the torques
+    // are the least-norm choice (hybrid_rolling.cpp), unique, so the mirror
+    // symmetry x -> -x of the scene holds: b is a's mirror image, spins
+    // mirrored as pseudovectors (w_x, -w_y, -w_z); the rolling torques'
+    // work is in the energy balance.
+    const double d = 1e-7, z = r - resting_overlap();
+    Scene s = SceneBuilder("rolling-cycle")
+                  .end_time(0.03)
+                  .sample_dt(0.0075)
+                  .gravity(Vec3(0, 0, -g))
+                  .wall("floor", Vec3::Zero(), Vec3::UnitZ())
+                  .body("a", m, r, Vec3(-2 * r, 0, 2 * r), Vec3::Zero())
+                  .body("b", m, r, Vec3(2 * r, 0, 2 * r), Vec3::Zero())
+                  .body("c", m, r, Vec3(0, 0.3e-3, 5.5 * r), Vec3(0, 0, -0.1))
+                  .build();
+    s.bodies[0].x = Vec3(-(r - d / 2), 0, z); // (the builder refuses undeclared overlaps)
+    s.bodies[1].x = Vec3(r - d / 2, 0, z);
+    s.detected = true;
+    s.contacts.clear();
+    s.rules.push_back(
+        rule(ContactRule::Kind::body_pairs, Hertz{kb}, rolling_friction(0.5, kb, 0.3)));
+    s.rules.push_back(
+        rule(ContactRule::Kind::bodies_with_wall, Hertz{kw}, rolling_friction(0.5, kw, 0.3)));
+    reference::ManyReport rep;
+    const Result res = reference::solve_many(s, options(), &rep);
+    const std::size_t last = res.trajectory.samples() - 1;
+    const Vec3 pa = res.trajectory.pos(last, 0), pb = res.trajectory.pos(last, 1);
+    const Vec3 wa = rep.spin[0], wb = rep.spin[1];
+    const double dp = (pa - Vec3(-pb.x(), pb.y(), pb.z())).norm();
+    const double dw = (wa - Vec3(wb.x(), -wb.y(), -wb.z())).norm() * r;
+    const double scale = rep.energy.front().kinetic + rep.energy.front().rotational;
+    INFO("a " << pa.transpose() << ", b " << pb.transpose() << "; |mirror| " << dp << " m; spins "
+              << wa.transpose() << " / " << wb.transpose() << ", |mirror| r " << dw
+              << " m/s; balance " << balance(rep) << " J of " << scale << " J; switches "
+              << rep.counts.friction_switches << "; episodes " << res.episodes.size());
+    CHECK(rep.counts.largest_cluster == 3);
+    CHECK(res.episodes.size() >= 5); // a-b, a-floor, b-floor, c-a, c-b
+    // Symmetric only to the switches' smoothing: ties of mirror contacts
+    // are released together (hybrid_rolling.cpp), but their stop roots fire
+    // at separate restarts (measured 1.7e-8 m, 1.4e-6 m/s; releasing one at
+    // a time gave 5e-7 m, 5e-5 m/s). This scene does not converge in rtol
+    // (docs/many-reference.md, "Rolling resistance": open).
+    CHECK(dp < 1e-4 * r);
+    CHECK(dw < 1e-4 * 0.1);
+    CHECK(std::abs(balance(rep)) < 1e-9 * scale);
+}
