@@ -86,12 +86,54 @@ TEST_CASE("demlab reference refuses on a many-body scene what it cannot do and n
         CHECK(r.output.find(c.want) != std::string::npos);
         CHECK_FALSE(fs::exists(fs::path(dir) / "summary.json"));
     }
-    // rolling resistance, which the reference does not model
-    const auto f = run_demlab("reference " + source_path("data/scenes/pile.toml") + " -o " + dir);
+    // the pile (rolling resistance, solved; a tangential dashpot, refused
+    // without --inaccuracy warn), and with it over a small budget: refused
+    // naming the flag and what fits (the cost rate of its first landings)
+    const std::string pile = source_path("data/scenes/pile.toml");
+    const auto f = run_demlab("reference " + pile + " -o " + dir);
     INFO(f.output);
     CHECK(f.status == 2);
-    CHECK(f.output.find("'rolling_mu'") != std::string::npos);
+    CHECK(f.output.find("'tangential_damping'") != std::string::npos);
     CHECK_FALSE(fs::exists(fs::path(dir) / "summary.json"));
+    const auto b =
+        run_demlab("reference " + pile + " -o " + dir + " --inaccuracy warn --max-minutes 0.01");
+    INFO(b.output);
+    CHECK(b.status == 2);
+    CHECK(b.output.find("--max-minutes") != std::string::npos);
+    CHECK(b.output.find("a shorter end_time") != std::string::npos);
+    CHECK_FALSE(fs::exists(fs::path(dir) / "summary.json"));
+}
+
+TEST_CASE("demlab run --reference on a many-body scene with rolling resistance: the engine's "
+          "error falls with the step") {
+    // box27f_elastic with rolling_mu = 0.1 on every rule (5 ms): verlet at
+    // four steps against the reference's rolling model (rolling, stuck;
+    // reference/hybrid_rolling.cpp). The engine's capped torque converges to
+    // it at first order: measured 3.03e-5, 1.66e-5, 8.81e-6, 4.53e-6 m
+    // (falls 1.82, 1.89, 1.95; docs/many-reference.md, "Rolling
+    // resistance"); a limit the engine does not have would stall it.
+    const std::string scene = source_path("tests/data/many/box27f_rolling.toml");
+    const std::string ref = fresh_dir("rolling-ref");
+    const auto r = run_demlab("reference " + scene + " -o " + ref);
+    INFO(r.output);
+    REQUIRE(r.status == 0);
+    std::vector<double> err;
+    for (const std::string dt : {"5e-06", "2.5e-06", "1.25e-06", "6.25e-07"}) {
+        const std::string dir = fresh_dir("rolling-run-" + dt);
+        const auto v = run_demlab("run " + scene + " --method verlet --dt " + dt + " -o " + dir +
+                                  " --reference " + ref);
+        INFO(v.output);
+        REQUIRE(v.status == 0);
+        const auto j = nlohmann::json::parse(demlab::test::slurp(dir + "/summary.json"));
+        err.push_back(j["error"]["final_position"].get<double>());
+        fs::remove_all(dir);
+    }
+    fs::remove_all(ref);
+    for (std::size_t k = 1; k < err.size(); ++k) {
+        INFO("dt halving " << k << ": " << err[k - 1] << " -> " << err[k]);
+        CHECK(err[k] < err[k - 1] / 1.7);
+    }
+    CHECK(err.back() < err.front() / 5.5);
 }
 
 TEST_CASE("demlab run --reference on a frictional many-body scene: the engine's error falls with "
