@@ -252,7 +252,7 @@ void Model::directions(int* dir) const {
     }
     if (frictional_) friction_directions(dir + 2 * pairs.size());
     for (std::size_t i = 0; rolling_ && i < pairs.size(); ++i)
-        dir[4 * pairs.size() + i] = -1;
+        dir[4 * pairs.size() + i] = pairs[i].roll == Roll::rolling && !pairs[i].roll_armed ? 1 : -1;
 }
 
 double Model::overlap_accel(int pair, const double* y, const double* yd) const {

@@ -37,8 +37,10 @@
 // and with rolling resistance (a rule with rolling_mu > 0) one more per
 // pair, after the 4 p above (hybrid_rolling.cpp, docs/many-reference.md,
 // "Rolling resistance"):
-//   g[4p + i]      = rolling -> stuck (w_t . e - roll_stop) or stuck ->
-//                    rolling (rolling_mu R* Fn - |M needed| + guard), else 1.
+//   g[4p + i]      = rolling -> stuck (w_t . e - roll_stop; before it is
+//                    armed, w_t . e leaving [-roll_stop, 2 roll_stop]) or
+//                    stuck -> rolling (rolling_mu R* Fn - |M needed| +
+//                    guard), else 1.
 #pragma once
 #include "common/friction.hpp"
 #include "common/laws.hpp"
@@ -141,6 +143,7 @@ struct Pair {
     Roll roll = Roll::none;
     Vec3 re = Vec3::Zero();
     double r_eff = 0, q = 0, roll_stop = 0, guard_torque = 0, roll_blend = 0;
+    bool roll_armed = false; // rolling: its stop root armed (w_t . re has left 0)
 };
 
 /// A frictional contact's kinematics and forces at a state.
@@ -309,7 +312,7 @@ private:
     void stuck_solve(const std::vector<int>& group, const std::vector<Vec3>& n,
                      const std::vector<Vec3>& b, std::vector<Vec3>& M) const;
     void stuck_groups();
-    void seed_rolling(int pair, const Vec3& dir, double* y);
+    void start_rolling(int pair, const Vec3& dir);
     Vec3 load(const double* p) const {
         return dim_ == 3 ? Vec3(p[0], p[1], p[2]) : Vec3(p[0], p[1], 0.0);
     }

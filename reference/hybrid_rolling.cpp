@@ -28,15 +28,22 @@
 // stick_speed / R* (a stated smoothing; a step that passes the stop still
 // changes its sign). Stuck -> rolling is L - |M| + guard falling through 0
 // (guard 1e-13 of the contact's torque scale); the rolling then starts
-// along -M/|M| (where w_t goes when the torque is capped) with w_t seeded
-// to 10 roll_stop by an impulse (from w_t = 0 its direction is undefined,
-// and the stop root would start below 0). At every restart the stuck
-// contacts' w_t is projected to 0 by the least-norm impulse (CVODE's
-// integration of the constraint's derivative drifts), stuck contacts whose
-// needed torque is past the limit are released, and the rotational energy
-// the impulses change is added to W_t, the tangential work, which holds the
-// rolling torques' work too (M . w_t, 0 while stuck). Derivation and
-// measurements: docs/many-reference.md, "Rolling resistance".
+// from w_t = 0 along re = -M/|M| (where w_t goes when the torque is
+// capped), its stop root armed only once w_t . re passes 2 roll_stop, or
+// back to stuck if it falls below -roll_stop (the torque then exceeds the
+// need: a contact at its limit whose w_t the others hold at 0 stays rolling
+// with its torque at the limit). Near w_t = 0 the direction w_t/|w_t| is
+// stiff (rate L q/|w_t|): the torque is along w_t + roll_blend re, the
+// blend at 1e-3 of the contact's half period times L q (a stated
+// smoothing: exact while w_t is along re, the direction off by at most
+// roll_blend/|w_t| else). At every restart the stuck contacts' w_t is
+// projected to 0 by the least-norm impulse (CVODE's integration of the
+// constraint's derivative drifts), stuck contacts whose needed torque is at
+// the limit are released (together: ties of a symmetric scene), and the
+// rotational energy the projection changes is added to W_t, the tangential
+// work, which holds the rolling torques' work too (M . w_t, 0 while
+// stuck). Derivation and measurements: docs/many-reference.md, "Rolling
+// resistance".
 #include "reference/hybrid.hpp"
 #include "reference/tangential_law.hpp"
 
@@ -222,8 +229,12 @@ void Model::rolling_roots(const double* y, double* g) {
         if (p.mode != Mode::contact || p.roll == Roll::none) continue;
         const Tangent t = tangent(i, y);
         const Rolling r = rolling_state(i, t, y);
-        g[i] = p.roll == Roll::rolling ? r.wt.dot(p.re) - p.roll_stop
-                                       : r.limit - roll_m_[i].norm() + p.guard_torque;
+        const double along = r.wt.dot(p.re), rs = p.roll_stop;
+        // rolling: its stop (falling); started from stuck and not yet armed,
+        // w_t . re leaving [-rs, 2 rs] either way (rising)
+        g[i] = p.roll == Roll::stuck ? r.limit - roll_m_[i].norm() + p.guard_torque
+               : p.roll_armed        ? along - rs
+                                     : (along - 2 * rs) * (along + rs) / rs;
     }
 }
 
@@ -242,12 +253,13 @@ void Model::roll_onset(int pair, const double* y) {
     p.roll_stop = stick_speed / p.r_eff;
     // The blend: the rate at which the torque scale L turns w_t (L q) over
     // 1e-3 tc, so that the direction's stiffness L q / |w_t + blend re| is at
-    // most 1e3 / tc; at least the seed's 10 roll_stop.
+    // most 1e3 / tc; at least 10 roll_stop.
     p.roll_blend = std::max(10 * p.roll_stop, p.fr.rolling_mu * p.r_eff * F * p.q * 1e-3 * tc);
     const Rolling r = rolling_state(pair, tangent(pair, y), y);
     const double len = r.wt.norm();
     if (len > p.roll_stop) {
         p.roll = Roll::rolling;
+        p.roll_armed = true;
         p.re = r.wt / len;
     } else {
         p.roll = Roll::stuck; // roll_restart projects it and releases it if it cannot hold
@@ -259,24 +271,13 @@ void Model::roll_drop(int pair) {
     stuck_dirty_ = true;
 }
 
-void Model::seed_rolling(int pair, const Vec3& dir, double* y) {
+void Model::start_rolling(int pair, const Vec3& dir) {
+    // from w_t = 0 (stuck): the torque along -dir at once (the blend), the
+    // stop root not armed until w_t . dir has left 0 (roll_roots)
     Pair& p = pairs[pair];
-    const Rolling r = rolling_state(pair, tangent(pair, y), y);
-    // the impulse J on a (-J on b) that takes w_t to 10 roll_stop along dir
-    const Vec3 J = (10 * p.roll_stop * dir - r.wt) / p.q;
-    double dE = 0;
-    auto kick = [&](int c, const Vec3& j) {
-        if (!(inv_i_[c] > 0)) return;
-        double* w = y + ow() + 3 * c;
-        const Vec3 w0 = load3(w), w1 = w0 + inv_i_[c] * j;
-        dE += 0.5 * (w1.squaredNorm() - w0.squaredNorm()) / inv_i_[c];
-        w[0] = w1[0], w[1] = w1[1], w[2] = w1[2];
-    };
-    kick(p.a, J);
-    if (!p.wall) kick(p.b, -J);
-    y[oe() + 1] += dE;
     p.roll = Roll::rolling;
     p.re = dir;
+    p.roll_armed = false;
     stuck_dirty_ = true;
 }
 
@@ -284,7 +285,16 @@ bool Model::roll_switch(int pair, double* y) {
     Pair& p = pairs[pair];
     if (p.roll == Roll::rolling) {
         const Rolling r = rolling_state(pair, tangent(pair, y), y);
-        const double len = r.wt.norm();
+        const double along = r.wt.dot(p.re), len = r.wt.norm();
+        if (!p.roll_armed) { // started from stuck: w_t . re left [-roll_stop, 2 roll_stop]
+            if (along > 0) {
+                p.roll_armed = true; // rolling on along re: its stop root armed
+                return false;
+            }
+            p.roll = Roll::stuck; // turned back: the torque exceeds the need
+            stuck_dirty_ = true;
+            return true;
+        }
         if (len > 2 * p.roll_stop) { // w_t turned away from re: renew it, roll on
             p.re = r.wt / len;
             return false;
@@ -300,7 +310,7 @@ bool Model::roll_switch(int pair, double* y) {
     rhs(y, scratch_.data());
     const double m = roll_m_[pair].norm();
     if (!(m > 0)) return false;
-    seed_rolling(pair, -roll_m_[pair] / m, y);
+    start_rolling(pair, -roll_m_[pair] / m);
     return true;
 }
 
@@ -309,34 +319,10 @@ int Model::roll_restart(double* y) {
     stuck_dirty_ = true;
     scratch_.resize(static_cast<std::size_t>(size()));
     int released = 0;
-    // Release the stuck contacts whose needed torque is at the limit
-    // (within their guard: ties at rounding level, as a symmetric scene's,
-    // go together), all at once, until none is (a release changes the
-    // others' torques).
-    std::vector<int> out;
-    for (std::size_t pass = 0; pass < rolling_pairs_.size(); ++pass) {
-        rhs(y, scratch_.data());
-        out.clear();
-        for (int i : rolling_pairs_) {
-            const Pair& p = pairs[i];
-            if (p.mode != Mode::contact || p.roll != Roll::stuck) continue;
-            const double m = roll_m_[i].norm();
-            if (m > 0 && rolling_state(i, tangent(i, y), y).limit - m <= p.guard_torque)
-                out.push_back(i);
-        }
-        if (out.empty()) break;
-        const std::vector<Vec3> dirs = [&] {
-            std::vector<Vec3> d;
-            for (int i : out)
-                d.push_back(-roll_m_[i] / roll_m_[i].norm());
-            return d;
-        }();
-        for (std::size_t k = 0; k < out.size(); ++k)
-            seed_rolling(out[k], dirs[k], y);
-        released += static_cast<int>(out.size());
-    }
-    // The stuck contacts' w_t to 0: the least-norm impulses of the same
-    // system (P_k (dw_a - dw_b) = -w_t,k).
+    // First the stuck contacts' w_t to 0 (those just stopped too): the
+    // least-norm impulses of the same system (P_k (dw_a - dw_b) = -w_t,k);
+    // a contact released below then starts from w_t = 0, inside its
+    // unarmed root's band.
     stuck_groups();
     std::vector<Vec3> n, b, J;
     for (const std::vector<int>& group : stuck_) {
@@ -367,6 +353,33 @@ int Model::roll_restart(double* y) {
         for (int c : touched)
             if (inv_i_[c] > 0) E1 += 0.5 * spin(y, c).squaredNorm() / inv_i_[c];
         y[oe() + 1] += E1 - E0;
+    }
+    // Release the stuck contacts whose needed torque is at the limit
+    // (within their guard: ties at rounding level, as a symmetric scene's,
+    // go together), all at once, until none is (a release changes the
+    // others' torques).
+    std::vector<int> out;
+    for (std::size_t pass = 0; pass < rolling_pairs_.size(); ++pass) {
+        rhs(y, scratch_.data());
+        out.clear();
+        for (int i : rolling_pairs_) {
+            const Pair& p = pairs[i];
+            if (p.mode != Mode::contact || p.roll != Roll::stuck) continue;
+            const double m = roll_m_[i].norm();
+            if (m > 0 && rolling_state(i, tangent(i, y), y).limit - m <= p.guard_torque)
+                out.push_back(i);
+        }
+        if (out.empty()) break;
+        const std::vector<Vec3> dirs = [&] {
+            std::vector<Vec3> d;
+            for (int i : out)
+                d.push_back(-roll_m_[i] / roll_m_[i].norm());
+            return d;
+        }();
+        for (std::size_t k = 0; k < out.size(); ++k) {
+            start_rolling(out[k], dirs[k]);
+        }
+        released += static_cast<int>(out.size());
     }
     return released;
 }

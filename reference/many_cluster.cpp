@@ -91,6 +91,7 @@ struct Cluster::Impl {
                 p.roll_stop = o->roll_stop;
                 p.guard_torque = o->guard_torque;
                 p.roll_blend = o->roll_blend;
+                p.roll_armed = o->roll_armed;
             }
         }
     }
@@ -394,6 +395,7 @@ std::vector<OpenContact> Cluster::open_contacts() const {
             o.roll_stop = p.roll_stop;
             o.guard_torque = p.guard_torque;
             o.roll_blend = p.roll_blend;
+            o.roll_armed = p.roll_armed;
         }
         out.push_back(o);
     }

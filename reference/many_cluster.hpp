@@ -33,6 +33,7 @@ struct OpenContact {
     Roll roll = Roll::none;
     Vec3 re = Vec3::Zero();
     double roll_stop = 0, guard_torque = 0, roll_blend = 0;
+    bool roll_armed = false;
 };
 
 /// What all clusters of a run share.

@@ -192,16 +192,17 @@ TEST_CASE("many-body rolling: a rolling cluster keeps its energy balance and con
 }
 
 TEST_CASE("many-body rolling: stuck contacts in a cycle (two spheres on a floor, touching, a third "
-          "dropped on them) are solved symmetrically",
+          "dropped on them) balance their energy and converge in rtol",
           "[many][friction][rolling]") {
-    // a and b rest on the floor touching each other, c falls onto both, off
-    // their line in y: the contacts a-floor, b-floor, a-b (and c's) stick
-    // and form cycles, whose equations are redundant (the common twist of a
-    // and b about z is free: rank 5 of 6 for the first three); the torques
-    // are the least-norm choice (hybrid_rolling.cpp), unique, so the mirror
-    // symmetry x -> -x of the scene holds: b is a's mirror image, spins
-    // mirrored as pseudovectors (w_x, -w_y, -w_z); the rolling torques'
-    // work is in the energy balance.
+    // a and b rest on the floor touching each other, c falls onto both (off
+    // their line in x and y): the contacts a-floor, b-floor, a-b (and c's)
+    // stick and form cycles, whose equations are redundant (the common twist
+    // of a and b about z is free: rank 5 of 6 for the first three); the
+    // torques are the least-norm choice (hybrid_rolling.cpp). With c on
+    // the mirror plane x = 0 the scene is symmetric, but the mirror
+    // contacts' switches then fire in an order rounding decides, and the end
+    // state moves by 4e-7 m between rtols (docs/many-reference.md, "Rolling
+    // resistance"); off it they converge.
     const double d = 1e-7, z = r - resting_overlap();
     Scene s = SceneBuilder("rolling-cycle")
                   .end_time(0.03)
@@ -210,7 +211,7 @@ TEST_CASE("many-body rolling: stuck contacts in a cycle (two spheres on a floor,
                   .wall("floor", Vec3::Zero(), Vec3::UnitZ())
                   .body("a", m, r, Vec3(-2 * r, 0, 2 * r), Vec3::Zero())
                   .body("b", m, r, Vec3(2 * r, 0, 2 * r), Vec3::Zero())
-                  .body("c", m, r, Vec3(0, 0.3e-3, 5.5 * r), Vec3(0, 0, -0.1))
+                  .body("c", m, r, Vec3(0.1e-3, 0.3e-3, 5.5 * r), Vec3(0, 0, -0.1))
                   .build();
     s.bodies[0].x = Vec3(-(r - d / 2), 0, z); // (the builder refuses undeclared overlaps)
     s.bodies[1].x = Vec3(r - d / 2, 0, z);
@@ -221,25 +222,19 @@ TEST_CASE("many-body rolling: stuck contacts in a cycle (two spheres on a floor,
     s.rules.push_back(
         rule(ContactRule::Kind::bodies_with_wall, Hertz{kw}, rolling_friction(0.5, kw, 0.3)));
     reference::ManyReport rep;
-    const Result res = reference::solve_many(s, options(), &rep);
-    const std::size_t last = res.trajectory.samples() - 1;
-    const Vec3 pa = res.trajectory.pos(last, 0), pb = res.trajectory.pos(last, 1);
-    const Vec3 wa = rep.spin[0], wb = rep.spin[1];
-    const double dp = (pa - Vec3(-pb.x(), pb.y(), pb.z())).norm();
-    const double dw = (wa - Vec3(wb.x(), -wb.y(), -wb.z())).norm() * r;
+    const Result res = reference::solve_many(s, options(1e-13), &rep);
     const double scale = rep.energy.front().kinetic + rep.energy.front().rotational;
-    INFO("a " << pa.transpose() << ", b " << pb.transpose() << "; |mirror| " << dp << " m; spins "
-              << wa.transpose() << " / " << wb.transpose() << ", |mirror| r " << dw
-              << " m/s; balance " << balance(rep) << " J of " << scale << " J; switches "
-              << rep.counts.friction_switches << "; episodes " << res.episodes.size());
+    INFO("balance " << balance(rep) << " J of " << scale << " J; switches "
+                    << rep.counts.friction_switches << "; episodes " << res.episodes.size());
     CHECK(rep.counts.largest_cluster == 3);
     CHECK(res.episodes.size() >= 5); // a-b, a-floor, b-floor, c-a, c-b
-    // Symmetric only to the switches' smoothing: ties of mirror contacts
-    // are released together (hybrid_rolling.cpp), but their stop roots fire
-    // at separate restarts (measured 1.7e-8 m, 1.4e-6 m/s; releasing one at
-    // a time gave 5e-7 m, 5e-5 m/s). This scene does not converge in rtol
-    // (docs/many-reference.md, "Rolling resistance": open).
-    CHECK(dp < 1e-4 * r);
-    CHECK(dw < 1e-4 * 0.1);
+    CHECK(rep.counts.friction_switches >= 20);
     CHECK(std::abs(balance(rep)) < 1e-9 * scale);
+    // measured against rtol 1e-14: 3.4e-11 (1e-11), 9.6e-12 (1e-12), 3.9e-12 (1e-13)
+    const std::vector<double> ref = end_state(s, options(1e-13)),
+                              d11 = end_state(s, options(1e-11)),
+                              d12 = end_state(s, options(1e-12));
+    INFO("1e-11: " << max_difference(d11, ref) << ", 1e-12: " << max_difference(d12, ref));
+    CHECK(max_difference(d12, ref) < max_difference(d11, ref));
+    CHECK(max_difference(d11, ref) < 1e-9);
 }
