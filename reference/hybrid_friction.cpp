@@ -30,7 +30,7 @@
 // when the truncated stick force -(mu Fn e + gamma u) is still outside the
 // cone, else it sticks on (a truncation). Derivation and measurements:
 // docs/many-reference.md, "The tangential dashpot".
-// Rolling resistance is not modelled (solve_many refuses it).
+// Rolling resistance: hybrid_rolling.cpp.
 #include "reference/hybrid.hpp"
 #include "reference/tangential_law.hpp"
 

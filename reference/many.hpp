@@ -1,6 +1,7 @@
 // The event-driven reference for many-body scenes (Scene::detected: [[fill]]
-// blocks, contacts by detection), with friction (Coulomb springs, no
-// tangential damping or rolling resistance). docs/many-reference.md.
+// blocks, contacts by detection), with friction (Coulomb springs, the
+// tangential dashpot under Inaccuracy::warn, rolling resistance).
+// docs/many-reference.md.
 //
 // Time is cut into windows. At the start of each the bodies' candidate
 // pairs (centre distance < R + skin, and bodies within r + skin of a wall)
@@ -91,9 +92,8 @@ struct ManyReport {
 };
 
 /// Solves a many-body scene (rules calibrated first: calibrate_rules).
-/// Throws InputError for rolling resistance (key 'rolling_mu'), a tangential
-/// dashpot unless opt.base.inaccuracy is warn (key 'tangential_damping': its
-/// slip -> stick is smoothed, dashpot_caveat), a budget that would be
+/// Throws InputError for a tangential dashpot unless opt.base.inaccuracy is warn (key
+/// 'tangential_damping': its slip -> stick is smoothed, dashpot_caveat), a budget that would be
 /// exceeded (--max-events) or a cluster that spans a periodic box, and
 /// NumericalError (time, bodies) on a CVODE failure.
 Result solve_many(const Scene& scene, const ManyOptions& opt, ManyReport* report);

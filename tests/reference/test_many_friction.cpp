@@ -3,8 +3,9 @@
 // many-body path equals reference/oblique (on a wall and between two
 // spheres, without and with a tangential dashpot), a frictional cluster on
 // a floor keeps its energy balance with the works integrated in the state
-// and converges in rtol (also with a dashpot), and what it does not model
-// is refused naming the key.
+// and converges in rtol (also with a dashpot), and a dashpot is refused
+// naming the key unless its smoothing is accepted as a warning (rolling
+// resistance: test_many_rolling.cpp).
 #include "common/closed_forms.hpp"
 #include "common/errors.hpp"
 #include "common/scene_builder.hpp"
