@@ -45,7 +45,6 @@
 // stuck). Derivation and measurements: docs/many-reference.md, "Rolling
 // resistance".
 #include "reference/hybrid.hpp"
-#include "reference/tangential_law.hpp"
 
 #include <Eigen/Eigenvalues>
 
