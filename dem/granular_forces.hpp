@@ -10,11 +10,28 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
+#include <new>
 #include <type_traits>
 #include <vector>
 
 namespace demlab::dem {
+
+/// An allocator of 64-byte aligned blocks (one cache line): for records
+/// whose size is a multiple of a line, so that one record is whole lines.
+template <class T>
+struct LineAligned {
+    using value_type = T;
+    LineAligned() = default;
+    template <class U>
+    LineAligned(const LineAligned<U>&) noexcept {}
+    T* allocate(std::size_t n) {
+        return static_cast<T*>(::operator new (n * sizeof(T), std::align_val_t{64}));
+    }
+    void deallocate(T* p, std::size_t) noexcept { ::operator delete (p, std::align_val_t{64}); }
+    friend bool operator==(LineAligned, LineAligned) { return true; }
+};
 
 /// Bodies as structure of arrays: free bodies at [0, nfree), fixed ones
 /// after them. p* is the velocity the forces see (the splitting's
@@ -42,10 +59,12 @@ struct Bodies {
         for (auto* a : {&wx, &wy, &wz, &awx, &awy, &awz, &pwx, &pwy, &pwz, &inv_I})
             a->assign(static_cast<std::size_t>(n), 0.0);
         kin.assign(kin_stride * static_cast<std::size_t>(n), 0.0);
+        pos.assign(pos_stride * static_cast<std::size_t>(n), 0.0);
     }
-    /// kin of bodies [b0, b1) from the state and the angular velocities
-    /// the forces see.
-    void pack_kin(int b0, int b1, const double* pwx_, const double* pwy_, const double* pwz_) {
+    /// kin and pos of bodies [b0, b1) from the state and the velocities
+    /// (pv*) and angular velocities (pw*) the forces see.
+    void pack_kin(int b0, int b1, const double* pvx_, const double* pvy_, const double* pvz_,
+                  const double* pwx_, const double* pwy_, const double* pwz_) {
         for (int k = b0; k < b1; ++k) {
             const auto u = static_cast<std::size_t>(k);
             double* q = kin.data() + kin_stride * u;
@@ -54,6 +73,9 @@ struct Bodies {
             q[3] = rk * wx[u], q[4] = rk * wy[u], q[5] = rk * wz[u];
             q[6] = rk * pwx_[u], q[7] = rk * pwy_[u], q[8] = rk * pwz_[u];
             q[9] = rk * inv_I[u];
+            q[10] = pvx_[u], q[11] = pvy_[u], q[12] = pvz_[u], q[13] = inv_m[u];
+            double* o = pos.data() + pos_stride * u;
+            o[0] = x[u], o[1] = y[u], o[2] = z[u], o[3] = rk;
         }
     }
     /// Every per-body array of doubles the run holds (rotation ones only
@@ -70,13 +92,15 @@ struct Bodies {
         const auto v = const_cast<Bodies*>(this)->arrays();
         return {v.begin(), v.end()};
     }
-    // What a frictional evaluation reads of a body beyond the normal
-    // contact, interleaved (kin_stride doubles a body, in one or two cache
-    // lines instead of ten arrays): v and r w (the state's), r w as the
-    // forces see it (pw*), and r / I. A copy written before each evaluation
-    // (not state: not permuted or checkpointed).
-    static constexpr std::size_t kin_stride = 10;
-    std::vector<double> kin;
+    // What a frictional evaluation reads of a body beyond the separation,
+    // interleaved (kin_stride doubles a body: two whole cache lines instead
+    // of fourteen arrays): v and r w (the state's), r w as the forces see it
+    // (pw*), r / I, v as the forces see it (p*), 1 / m; two doubles unused.
+    // And its separation's operands, x, y, z, r (pos_stride a body, half a
+    // line). Copies written before each evaluation (not state: not
+    // permuted or checkpointed).
+    static constexpr std::size_t kin_stride = 16, pos_stride = 4;
+    std::vector<double, LineAligned<double>> kin, pos;
 };
 
 /// Plane walls as arrays (Scene::walls order); hw2 = half_width^2 (inf:

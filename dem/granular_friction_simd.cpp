@@ -86,10 +86,6 @@ inline V sel(M m, V a, V b) {
     return {_mm256_blendv_pd(b.v, a.v, m)};
 } // m ? a : b
 
-// a[idx[0..3]] (four scalar loads: cheaper here than a gather)
-inline V pick(const double* a, const std::int64_t (&idx)[4]) {
-    return {_mm256_set_pd(a[idx[3]], a[idx[2]], a[idx[1]], a[idx[0]])};
-}
 // Rows r0..r3 of four doubles into columns c0..c3.
 inline void transpose(__m256d r0, __m256d r1, __m256d r2, __m256d r3, V& c0, V& c1, V& c2, V& c3) {
     const __m256d t0 = _mm256_unpacklo_pd(r0, r1), t1 = _mm256_unpackhi_pd(r0, r1);
@@ -97,21 +93,21 @@ inline void transpose(__m256d r0, __m256d r1, __m256d r2, __m256d r3, V& c0, V& 
     c0.v = _mm256_permute2f128_pd(t0, t2, 0x20), c1.v = _mm256_permute2f128_pd(t1, t3, 0x20);
     c2.v = _mm256_permute2f128_pd(t0, t2, 0x31), c3.v = _mm256_permute2f128_pd(t1, t3, 0x31);
 }
-// Four bodies' Bodies::kin records (ten doubles each), by component.
-inline void kin_of(const double* kin, const std::int64_t (&idx)[4], V (&c)[10]) {
+// Four bodies' Bodies::kin records (sixteen doubles each, two cache lines,
+// aligned), by component: c[0..13] (the last two doubles are unused).
+inline void kin_of(const double* kin, const std::int64_t (&idx)[4], V (&c)[14]) {
     const double* r[4];
     for (int u = 0; u < 4; ++u)
-        r[u] = kin + 10 * idx[u]; // Bodies::kin_stride
-    transpose(_mm256_loadu_pd(r[0]), _mm256_loadu_pd(r[1]), _mm256_loadu_pd(r[2]),
-              _mm256_loadu_pd(r[3]), c[0], c[1], c[2], c[3]);
-    transpose(_mm256_loadu_pd(r[0] + 4), _mm256_loadu_pd(r[1] + 4), _mm256_loadu_pd(r[2] + 4),
-              _mm256_loadu_pd(r[3] + 4), c[4], c[5], c[6], c[7]);
-    const __m128d a0 = _mm_loadu_pd(r[0] + 8), a1 = _mm_loadu_pd(r[1] + 8);
-    const __m128d a2 = _mm_loadu_pd(r[2] + 8), a3 = _mm_loadu_pd(r[3] + 8);
-    c[8].v = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_unpacklo_pd(a0, a1)),
-                                  _mm_unpacklo_pd(a2, a3), 1);
-    c[9].v = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_unpackhi_pd(a0, a1)),
-                                  _mm_unpackhi_pd(a2, a3), 1);
+        r[u] = kin + 16 * idx[u]; // Bodies::kin_stride
+    V c14, c15;
+    transpose(_mm256_load_pd(r[0]), _mm256_load_pd(r[1]), _mm256_load_pd(r[2]),
+              _mm256_load_pd(r[3]), c[0], c[1], c[2], c[3]);
+    transpose(_mm256_load_pd(r[0] + 4), _mm256_load_pd(r[1] + 4), _mm256_load_pd(r[2] + 4),
+              _mm256_load_pd(r[3] + 4), c[4], c[5], c[6], c[7]);
+    transpose(_mm256_load_pd(r[0] + 8), _mm256_load_pd(r[1] + 8), _mm256_load_pd(r[2] + 8),
+              _mm256_load_pd(r[3] + 8), c[8], c[9], c[10], c[11]);
+    transpose(_mm256_load_pd(r[0] + 12), _mm256_load_pd(r[1] + 12), _mm256_load_pd(r[2] + 12),
+              _mm256_load_pd(r[3] + 12), c[12], c[13], c14, c15);
 }
 
 // u = (relative velocity) - a x n with its normal part removed (slip_velocity)
@@ -155,18 +151,17 @@ void lanes(FrictionBatch& b, const FrictionBatchParams& p) {
         const V dist = vsqrt(ld(b.d2 + l)), inv = one / dist;
         const V nx = ld(b.dx + l) * inv, ny = ld(b.dy + l) * inv, nz = ld(b.dz + l) * inv;
         const V ov = ld(b.R + l) - dist;
-        const V dvx = pick(p.vx, ii) - pick(p.vx, jj), dvy = pick(p.vy, ii) - pick(p.vy, jj),
-                dvz = pick(p.vz, ii) - pick(p.vz, jj);
+        V ki[14], kj[14]; // kin: 0-2 v, 3-5 r w, 6-8 r pw, 9 r/I, 10-12 pv, 13 1/m
+        kin_of(p.kin, ii, ki);
+        kin_of(p.kin, jj, kj);
+        const V dvx = ki[10] - kj[10], dvy = ki[11] - kj[11], dvz = ki[12] - kj[12];
         const V rate = neg(dvx * nx + dvy * ny + dvz * nz);
-        const V mi = pick(p.inv_m, ii), mj = pick(p.inv_m, jj);
+        const V mi = ki[13], mj = kj[13];
         const V m = one / (mi + mj);
         V F = k * spow15(ov) + a * vsqrt(m * k) * spow025(ov) * rate; // Tsuji::force
         if (p.force_end) F = sel(lt(F, fl), fl, F);                   // std::max(F, floor)
         V fx = F * nx, fy = F * ny, fz = F * nz;
         // the slip velocities (pair_force_friction)
-        V ki[10], kj[10];
-        kin_of(p.kin, ii, ki);
-        kin_of(p.kin, jj, kj);
         V d0, d1, d2, p0, p1, p2;
         slip(ki[0] - kj[0], ki[1] - kj[1], ki[2] - kj[2], ki[3] + kj[3], ki[4] + kj[4],
              ki[5] + kj[5], nx, ny, nz, d0, d1, d2);
@@ -260,7 +255,7 @@ std::size_t scan(const FrictionScan& a, std::size_t k, std::size_t k1, FrictionB
     const auto* keys = static_cast<const std::int32_t*>(a.keys); // 3 words a pair
     const std::int32_t* episode = a.episode;
     double* last = a.last;
-    const double *x = a.x, *y = a.y, *z = a.z, *r = a.r;
+    const double* pos = a.pos;
     const V lx = set(a.lx), ly = set(a.ly), lz = set(a.lz);
     const __m128i jlast = _mm_set1_epi32(a.jend - 1), none = _mm_set1_epi32(-1);
     const __m128i zero = _mm_setzero_si128(), up = _mm_set_epi32(3, 2, 1, 0);
@@ -280,12 +275,12 @@ std::size_t scan(const FrictionScan& a, std::size_t k, std::size_t k1, FrictionB
         const __m128i slots = _mm_loadu_si128(reinterpret_cast<const __m128i*>(episode + k));
         const std::int64_t i0 = w[0], i1 = w[3], i2 = w[6], i3 = w[9];
         const std::int64_t j0 = w[1], j1 = w[4], j2 = w[7], j3 = w[10];
-        V dx = V{_mm256_set_pd(x[i3], x[i2], x[i1], x[i0])} -
-               V{_mm256_set_pd(x[j3], x[j2], x[j1], x[j0])};
-        V dy = V{_mm256_set_pd(y[i3], y[i2], y[i1], y[i0])} -
-               V{_mm256_set_pd(y[j3], y[j2], y[j1], y[j0])};
-        V dz = V{_mm256_set_pd(z[i3], z[i2], z[i1], z[i0])} -
-               V{_mm256_set_pd(z[j3], z[j2], z[j1], z[j0])};
+        V xi, yi, zi, ri, xj, yj, zj, rj; // the bodies' pos records by component
+        transpose(_mm256_load_pd(pos + 4 * i0), _mm256_load_pd(pos + 4 * i1),
+                  _mm256_load_pd(pos + 4 * i2), _mm256_load_pd(pos + 4 * i3), xi, yi, zi, ri);
+        transpose(_mm256_load_pd(pos + 4 * j0), _mm256_load_pd(pos + 4 * j1),
+                  _mm256_load_pd(pos + 4 * j2), _mm256_load_pd(pos + 4 * j3), xj, yj, zj, rj);
+        V dx = xi - xj, dy = yi - yj, dz = zi - zj;
         if constexpr (Periodic) { // the image bytes, sign-extended: image[u] * l
             const __m128i m = _mm_shuffle_epi32(
                 _mm_blend_epi32(_mm_blend_epi32(w0, w1, 0x2), w2, 0x9), _MM_SHUFFLE(3, 0, 1, 2));
@@ -295,8 +290,7 @@ std::size_t scan(const FrictionScan& a, std::size_t k, std::size_t k1, FrictionB
             dx = dx - mx * lx, dy = dy - my * ly, dz = dz - mz * lz;
         }
         const V d2 = dx * dx + dy * dy + dz * dz;
-        const V R = V{_mm256_set_pd(r[i3], r[i2], r[i1], r[i0])} +
-                    V{_mm256_set_pd(r[j3], r[j2], r[j1], r[j0])};
+        const V R = ri + rj;
         const int touching = _mm256_movemask_pd(lt(d2, R * R));
         const int open = _mm_movemask_ps(_mm_castsi128_ps(_mm_cmpgt_epi32(slots, none)));
         const int cross = _mm_movemask_ps(_mm_castsi128_ps(_mm_cmpgt_epi32(jv, jlast)));

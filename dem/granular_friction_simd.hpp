@@ -69,9 +69,7 @@ struct FrictionBatchParams {
     double mu, kt, damping;
     bool mindlin;
     double dt;
-    const double *vx, *vy, *vz; // the velocities the forces see
-    const double* inv_m;
-    const double* kin;    // Bodies::kin, kin_stride doubles a body
+    const double* kin;    // Bodies::kin, 16 doubles (two cache lines) a body, 64-byte aligned
     const double* spring; // PairSet::spring as x, y, z by slot
 };
 
@@ -86,7 +84,7 @@ struct FrictionScan {
     const void* keys;
     const std::int32_t* episode;
     double* last;
-    const double *x, *y, *z, *r;
+    const double* pos; // Bodies::pos: x, y, z, r a body, 32-byte aligned
     double lx, ly, lz;
     bool periodic;
     std::int32_t jend;         // a pair whose second body is here or beyond is a cross pair

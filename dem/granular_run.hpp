@@ -299,9 +299,9 @@ public:
         out.bytes = static_cast<std::size_t>(B.n) * (15 * sizeof(double) + sizeof(std::int32_t) +
                                                      sizeof(int) + 3 * sizeof(double)) +
                     C.bytes() + search.bytes() + names.bytes();
-        if constexpr (Fric) // the rotation and B.kin
+        if constexpr (Fric) // the rotation, B.kin and B.pos
             out.bytes += static_cast<std::size_t>(B.n) * 10 * sizeof(double) +
-                         B.kin.capacity() * sizeof(double);
+                         (B.kin.capacity() + B.pos.capacity()) * sizeof(double);
         return std::move(out);
     }
 

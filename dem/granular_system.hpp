@@ -122,7 +122,7 @@ struct ManySystem {
     /// end, as the splitting's).
     template <bool Track = true>
     void accel(Bodies& B, ContactLayer& C, const EvalContext& e) {
-        if constexpr (Fric) B.pack_kin(0, B.n, e.wx, e.wy, e.wz);
+        if constexpr (Fric) B.pack_kin(0, B.n, e.vx, e.vy, e.vz, e.wx, e.wy, e.wz);
         forces<Track>(B, C, e);
     }
 
@@ -169,17 +169,18 @@ struct ManySystem {
                         const double* y0, const double* z0, double limit_sq, double h1, double h2,
                         Rebuild&& rebuild) {
         const int T = threads, nf = B.nfree;
-        // kick_drift packs B.kin of the free bodies for e (its angular
-        // velocities are B.pw* exactly when h2 != 0)
+        // kick_drift packs B.kin and B.pos of the free bodies for e (its
+        // velocities are B.p* and B.pw* exactly when h2 != 0)
         assert(!Fric || (h2 != 0) == (e.wx == B.pwx.data()));
+        assert(!Fric || (h2 != 0) == (e.vx == B.px.data()));
         if (T <= 1) {
             // with Fric the free bodies' accelerations are reset in the
             // drift's pass (one pass less over six arrays a step)
             if (!(kick_drift<Fric>(B, 0, nf, x0, y0, z0, h1, e.dt, h2, g) <= limit_sq)) {
                 rebuild();
-                if constexpr (Fric) B.pack_kin(0, B.n, e.wx, e.wy, e.wz);
+                if constexpr (Fric) B.pack_kin(0, B.n, e.vx, e.vy, e.vz, e.wx, e.wy, e.wz);
             } else if constexpr (Fric) {
-                B.pack_kin(nf, B.n, e.wx, e.wy, e.wz); // the fixed bodies
+                B.pack_kin(nf, B.n, e.vx, e.vy, e.vz, e.wx, e.wy, e.wz); // the fixed bodies
             }
             forces<true>(B, C, e, Fric ? nf : 0);
             if (h2 != 0)
@@ -204,8 +205,8 @@ struct ManySystem {
             moved[ut] = kick_drift(B, std::min(C.part[ut], nf), std::min(C.part[ut + 1], nf), x0,
                                    y0, z0, h1, e.dt, h2); // the bodies this thread owns
             if constexpr (Fric)                           // and its fixed ones
-                B.pack_kin(std::max(C.part[ut], nf), std::max(C.part[ut + 1], nf), e.wx, e.wy,
-                           e.wz);
+                B.pack_kin(std::max(C.part[ut], nf), std::max(C.part[ut + 1], nf), e.vx, e.vy, e.vz,
+                           e.wx, e.wy, e.wz);
             DEMLAB_OMP(barrier)
             double m = 0;
             for (int u = 0; u < nt; ++u)
@@ -215,7 +216,7 @@ struct ManySystem {
                 {
                     try {
                         rebuild();
-                        if constexpr (Fric) B.pack_kin(0, B.n, e.wx, e.wy, e.wz);
+                        if constexpr (Fric) B.pack_kin(0, B.n, e.vx, e.vy, e.vz, e.wx, e.wy, e.wz);
                     } catch (...) {
                         failed = std::current_exception();
                     }
@@ -391,13 +392,10 @@ private:
                                     fr.damping,
                                     fr.model == Tangential::mindlin,
                                     e.dt,
-                                    e.vx,
-                                    e.vy,
-                                    e.vz,
-                                    B.inv_m.data(),
                                     B.kin.data(),
                                     reinterpret_cast<const double*>(S.spring.data())};
-        static_assert(sizeof(Spring) == 3 * sizeof(double));
+        static_assert(sizeof(Spring) == 3 * sizeof(double) && Bodies::kin_stride == 16 &&
+                      Bodies::pos_stride == 4);
         FrictionBatch b;
         // the chunk's scatter order: a lane of b (>= 0) or cross pair -1 - it
         constexpr int cap = 4 * friction_batch;
@@ -443,10 +441,7 @@ private:
         const FrictionScan scan{.keys = S.keys.data(),
                                 .episode = S.episode.data(),
                                 .last = S.last.data(),
-                                .x = B.x.data(),
-                                .y = B.y.data(),
-                                .z = B.z.data(),
-                                .r = B.r.data(),
+                                .pos = B.pos.data(),
                                 .lx = e.lx,
                                 .ly = e.ly,
                                 .lz = e.lz,
@@ -613,8 +608,8 @@ private:
     }
 
     // Bodies [b0, b1): kick h1, drift dt, predicted velocity v + h2 a (when
-    // h2 != 0), and with Fric their B.kin (the forces then see B.pw*
-    // when h2 != 0, else B.v*, B.w*); returns their largest squared
+    // h2 != 0), and with Fric their B.kin and B.pos (the forces then see B.p*,
+    // B.pw* when h2 != 0, else B.v*, B.w*); returns their largest squared
     // displacement from (x0, y0, z0). With Reset, each body's
     // accelerations are then set as init_accel sets them (gravity g).
     template <bool Reset = false>
@@ -640,7 +635,8 @@ private:
             double *bx = B.awx.data(), *by = B.awy.data(), *bz = B.awz.data();
             double *qx = B.pwx.data(), *qy = B.pwy.data(), *qz = B.pwz.data();
             const double *r = B.r.data(), *inv_I = B.inv_I.data();
-            double* kin = B.kin.data();
+            const double* inv_m = B.inv_m.data();
+            double *kin = B.kin.data(), *pos = B.pos.data();
             for (int k = b0; k < b1; ++k) {
                 wx[k] += h1 * bx[k], wy[k] += h1 * by[k], wz[k] += h1 * bz[k];
                 double* q = kin + Bodies::kin_stride * static_cast<std::size_t>(k);
@@ -650,10 +646,14 @@ private:
                     qx[k] = wx[k] + h2 * bx[k], qy[k] = wy[k] + h2 * by[k],
                     qz[k] = wz[k] + h2 * bz[k];
                     q[6] = r[k] * qx[k], q[7] = r[k] * qy[k], q[8] = r[k] * qz[k];
+                    q[10] = px[k], q[11] = py[k], q[12] = pz[k];
                 } else {
                     q[6] = q[3], q[7] = q[4], q[8] = q[5];
+                    q[10] = vx[k], q[11] = vy[k], q[12] = vz[k];
                 }
-                q[9] = r[k] * inv_I[k];
+                q[9] = r[k] * inv_I[k], q[13] = inv_m[k];
+                double* o = pos + Bodies::pos_stride * static_cast<std::size_t>(k);
+                o[0] = x[k], o[1] = y[k], o[2] = z[k], o[3] = r[k];
                 if constexpr (Reset) bx[k] = by[k] = bz[k] = 0.0;
             }
         }
