@@ -119,13 +119,13 @@ inline void slip(V vx, V vy, V vz, V ax, V ay, V az, V nx, V ny, V nz, V& u0, V&
     u0 = ux - un * nx, u1 = uy - un * ny, u2 = uz - un * nz;
 }
 
-// spow15 and spow025 of laws.hpp: copysign(|x| sqrt|x|, x), copysign(sqrt sqrt|x|, x)
-inline V spow15(V x) {
-    const V a = vabs(x);
-    return copysign(a * vsqrt(a), x);
+// spow15 and spow025 of laws.hpp, copysign(|x| sqrt|x|, x) and
+// copysign(sqrt sqrt|x|, x), from sq = sqrt|x| (computed once a pair)
+inline V spow15(V x, V sq) {
+    return copysign(vabs(x) * sq, x);
 }
-inline V spow025(V x) {
-    return copysign(vsqrt(vsqrt(vabs(x))), x);
+inline V spow025(V x, V sq) {
+    return copysign(vsqrt(sq), x);
 }
 
 // Every line mirrors the scalar loop (granular_forces.hpp pair_contact,
@@ -158,8 +158,9 @@ void lanes(FrictionBatch& b, const FrictionBatchParams& p) {
         const V rate = neg(dvx * nx + dvy * ny + dvz * nz);
         const V mi = ki[13], mj = kj[13];
         const V m = one / (mi + mj);
-        V F = k * spow15(ov) + a * vsqrt(m * k) * spow025(ov) * rate; // Tsuji::force
-        if (p.force_end) F = sel(lt(F, fl), fl, F);                   // std::max(F, floor)
+        const V sq = vsqrt(vabs(ov));
+        V F = k * spow15(ov, sq) + a * vsqrt(m * k) * spow025(ov, sq) * rate; // Tsuji::force
+        if (p.force_end) F = sel(lt(F, fl), fl, F);                           // std::max(F, floor)
         V fx = F * nx, fy = F * ny, fz = F * nz;
         // the slip velocities (pair_force_friction)
         V d0, d1, d2, p0, p1, p2;
@@ -191,7 +192,9 @@ void lanes(FrictionBatch& b, const FrictionBatchParams& p) {
         sz = sel(rescale, sz * qs, sz);
         sx = sx + dt * d0, sy = sy + dt * d1, sz = sz + dt * d2;
         // the trial force, the Coulomb test and the slip branch
-        const V kt = p.mindlin ? kt0 * vsqrt(sel(lt(ov, zero), zero, ov)) : kt0;
+        // Mindlin's kt0 sqrt(max(ov, 0)): sq where ov > 0, else max(ov, 0)
+        // itself (+0, -0 or NaN, each its own root)
+        const V kt = p.mindlin ? kt0 * sel(gt(ov, zero), sq, sel(lt(ov, zero), zero, ov)) : kt0;
         const V g = p.damping != 0 ? damping * vsqrt(m * kt) : zero;
         const V nkt = neg(kt);
         V tx = nkt * sx - g * p0, ty = nkt * sy - g * p1, tz = nkt * sz - g * p2;
