@@ -143,7 +143,18 @@ void lanes(FrictionBatch& b, const FrictionBatchParams& p) {
     const V k = set(p.k), a = set(p.a), fl = set(p.floor), mu = set(p.mu), kt0 = set(p.kt),
             damping = set(p.damping), dt = set(p.dt);
     const __m256i xyz = _mm256_set_epi64x(0, -1, -1, -1);
+    // the second bodies' kin records, lanes ahead (the first bodies' come
+    // in list order)
+    constexpr int ahead = 16;
+    const auto fetch = [&](int l) {
+        const double* q = p.kin + 16 * std::int64_t{b.j[l]};
+        __builtin_prefetch(q), __builtin_prefetch(q + 8);
+    };
+    for (int l = 0; l < std::min(n, ahead); ++l)
+        fetch(l);
     for (int l = 0; l < nw; l += 4) {
+        for (int u = l + ahead; u < std::min(n, l + ahead + 4); ++u)
+            fetch(u);
         std::int64_t ii[4], jj[4];
         for (int u = 0; u < 4; ++u)
             ii[u] = b.i[l + u], jj[u] = b.j[l + u];
