@@ -106,6 +106,15 @@ struct PairSet {
     // law); recomputed from the radii with every new key array
     // (pair_scales), so neither carried nor saved. Empty in every other run.
     std::vector<double> scale;
+    // per pair, in a table-method run of a law whose normalised damping
+    // depends on the impact speed (with `impacts` set): the speed the
+    // contact's curve family is read at, set by the lookup at the onset
+    // step (x <= 0, touching within the step; the episode opens one step
+    // later, at the first touching evaluation, so the pool cannot hold it)
+    // and cleared while the pair is apart (dem/granular_table_loop.hpp).
+    // Carried by key like `last`; empty in every other run.
+    std::vector<double> impact;
+    bool impacts = false;
 
     std::size_t size() const { return keys.size(); }
     bool open(std::size_t k) const { return episode[k] != no_episode; }
@@ -115,6 +124,7 @@ struct PairSet {
     void carry(std::vector<Key>& next, std::vector<std::uint8_t>& next_rule) {
         std::vector<double> nl(next.size(), std::numeric_limits<double>::quiet_NaN());
         std::vector<std::int32_t> ne(next.size(), no_episode);
+        std::vector<double> ni(impacts ? next.size() : 0, 0.0);
         std::size_t o = 0;
         for (std::size_t k = 0; k < next.size(); ++k) {
             const std::uint64_t want = sort_key(next[k]);
@@ -123,6 +133,7 @@ struct PairSet {
             if (o < keys.size() && sort_key(keys[o]) == want) {
                 nl[k] = last[o];
                 ne[k] = episode[o];
+                if (impacts) ni[k] = impact[o];
                 ++o;
             }
         }
@@ -132,6 +143,7 @@ struct PairSet {
         rule.swap(next_rule);
         last.swap(nl);
         episode.swap(ne);
+        if (impacts) impact.swap(ni);
         compact();
     }
 
@@ -170,7 +182,7 @@ struct PairSet {
         return keys.capacity() * sizeof(Key) + rule.capacity() + last.capacity() * sizeof(double) +
                episode.capacity() * sizeof(std::int32_t) + pool.capacity() * sizeof(OpenEpisode) +
                free_slots.capacity() * sizeof(std::int32_t) + spring.capacity() * sizeof(Spring) +
-               scale.capacity() * sizeof(double);
+               scale.capacity() * sizeof(double) + impact.capacity() * sizeof(double);
     }
 
 private:

@@ -21,7 +21,8 @@ void resort(PairSet<Key>& s) {
         for (std::size_t k = 0; k < p.size(); ++k)
             v[k] = old[p[k]];
     };
-    apply(s.keys), apply(s.rule), apply(s.last), apply(s.episode); // the pool is by slot
+    apply(s.keys), apply(s.rule), apply(s.last), apply(s.episode),
+        apply(s.impact); // the pool is by slot
 }
 
 } // namespace

@@ -26,6 +26,7 @@
 #include "common/errors.hpp"
 #include "dem/granular_kernels.hpp"
 #include "dem/table_curve.hpp"
+#include "dem/table_family.hpp"
 #include "dem/table_motion.hpp"
 
 #include <fmt/core.h>
@@ -55,13 +56,28 @@ struct Sums {
     }
 };
 
+// Law types whose normalised damping may depend on the impact speed
+// (docs/table-method.md, section 8): their runs keep each pair's impact
+// speed (PairSet::impact) and read it through the lookups' speed_step (a
+// curve family where the law needs one, the plain step where it does not).
+// Every other law's kernel is the loop without it.
+template <class W>
+inline constexpr bool speed_law = std::is_same_v<W, KuwabaraKono> || std::is_same_v<W, General>;
+
 template <class W, bool ForceEnd, bool Periodic, bool Strang, class Lookup>
 class TableLoop {
 public:
     using Run = ManyRun<W, ForceEnd, Periodic>;
+    static constexpr bool Speed = speed_law<W>;
 
     TableLoop(Run& run, std::vector<Served<Lookup>> pairs, std::vector<Served<Lookup>> walls)
-        : run_(run), pairs_(std::move(pairs)), walls_(std::move(walls)) {}
+        : run_(run), pairs_(std::move(pairs)), walls_(std::move(walls)) {
+        if constexpr (Speed) {
+            ContactLayer& C = run.C;
+            C.pairs.impact.assign(C.pairs.size(), 0.0), C.walls.impact.assign(C.walls.size(), 0.0);
+            C.pairs.impacts = C.walls.impacts = true; // carried by every rebuild from now on
+        }
+    }
 
     // Step 1 and 2 at the state of time t: tracks, then the increments.
     DEMLAB_HOT void pass(double t) {
@@ -97,6 +113,7 @@ public:
             const double wd = wx * dx + wy * dy + wz * dz;
             const bool touching = d2 < R * R;
             if (!touching) {
+                if constexpr (Speed) S.impact[k] = 0; // set again by the onset's lookup
                 const bool open = S.episode[k] >= 0;
                 if (open) [[unlikely]] {
                     const double dist = std::sqrt(d2);
@@ -134,7 +151,8 @@ public:
             const Served<Lookup>& sv = pairs_[S.rule.empty() ? 0 : S.rule[k]];
             const double m = 1.0 / (B.inv_m[i] + B.inv_m[j]);
             double dv, dxc;
-            if (!increment(sv, m, ov, rate, h, dv, dxc, t, i, j, false)) continue;
+            double* vimp = Speed ? &S.impact[k] : nullptr;
+            if (!increment(sv, m, ov, rate, h, dv, dxc, t, i, j, false, vimp)) continue;
             const double fv = -m * dv, fx = -m * dxc;
             const double ai = B.inv_m[i], aj = B.inv_m[j];
             double nx = n0x, ny = n0y, nz = n0z;
@@ -154,7 +172,8 @@ public:
             s_.vx[j] -= (fv * aj) * nx, s_.vy[j] -= (fv * aj) * ny, s_.vz[j] -= (fv * aj) * nz;
             s_.xx[j] -= (fx * aj) * nx, s_.xy[j] -= (fx * aj) * ny, s_.xz[j] -= (fx * aj) * nz;
             if constexpr (Strang) {
-                applied_.push_back({i, j, false, nx, ny, nz, fv, fx, ov, rate, m, &sv});
+                applied_.push_back(
+                    {i, j, false, nx, ny, nz, fv, fx, ov, rate, m, Speed ? *vimp : 0.0, &sv});
                 ++count_[i], ++count_[j];
             }
         }
@@ -173,6 +192,7 @@ public:
             double rate = -(B.vx[i] * nx + B.vy[i] * ny + B.vz[i] * nz);
             const bool touching = ov > 0 && in_range;
             if (!touching) {
+                if constexpr (Speed) Q.impact[k] = 0;
                 if (Q.episode[k] >= 0) [[unlikely]]
                     granular_detail::ending(Q, k, wout, c.body, c.wall, true,
                                             granular_detail::crossing(e.t, e.dt, Q.last[k], ov),
@@ -188,12 +208,14 @@ public:
             const Served<Lookup>& sv = walls_[Q.rule.empty() ? 0 : Q.rule[k]];
             const double m = B.m[i];
             double dv, dxc;
-            if (!increment(sv, m, ov, rate, h, dv, dxc, t, i, w, true)) continue;
+            double* vimp = Speed ? &Q.impact[k] : nullptr;
+            if (!increment(sv, m, ov, rate, h, dv, dxc, t, i, w, true, vimp)) continue;
             const double fv = -m * dv, fx = -m * dxc, ai = B.inv_m[i];
             s_.vx[i] += (fv * ai) * nx, s_.vy[i] += (fv * ai) * ny, s_.vz[i] += (fv * ai) * nz;
             s_.xx[i] += (fx * ai) * nx, s_.xy[i] += (fx * ai) * ny, s_.xz[i] += (fx * ai) * nz;
             if constexpr (Strang) {
-                applied_.push_back({i, w, true, nx, ny, nz, fv, fx, ov, rate, m, &sv});
+                applied_.push_back(
+                    {i, w, true, nx, ny, nz, fv, fx, ov, rate, m, Speed ? *vimp : 0.0, &sv});
                 ++count_[i];
             }
         }
@@ -224,11 +246,12 @@ public:
 private:
     // One contact's increment as the first pass applied it (the -strang
     // methods): bodies (b: the wall for a wall contact), the normal it was
-    // applied along, -m dv and -m dx, the state it was looked up from.
+    // applied along, -m dv and -m dx, the state it was looked up from (and
+    // a speed law's impact speed after that lookup).
     struct Applied {
         std::size_t i, b;
         bool wall;
-        double nx, ny, nz, fv, fx, x, v, m;
+        double nx, ny, nz, fv, fx, x, v, m, vimp;
         const Served<Lookup>* sv;
     };
 
@@ -260,8 +283,9 @@ private:
                        (s_.vy[a.b] + a.fv * aj * a.ny) * a.ny +
                        (s_.vz[a.b] + a.fv * aj * a.nz) * a.nz;
             }
-            double dv = 0, dx = 0;
-            if (!increment(*a.sv, a.m, a.x, a.v - 0.5 * rel, h, dv, dx, t, a.i, a.b, a.wall))
+            double dv = 0, dx = 0, vimp = a.vimp; // the pair's speed, read, not kept
+            if (!increment(*a.sv, a.m, a.x, a.v - 0.5 * rel, h, dv, dx, t, a.i, a.b, a.wall,
+                           Speed ? &vimp : nullptr))
                 dv = dx = 0;
             redo_.push_back({k, -a.m * dv, -a.m * dx});
         }
@@ -287,9 +311,12 @@ private:
     };
 
     // The pair's increment over h from (x, v) by its table, scaled back
-    // (false: free motion, nothing to add).
+    // (false: free motion, nothing to add). A speed law's pair reads and
+    // updates its impact speed *vimp (in the table's scaled units: the
+    // scaled pair's impact speed, v0 / l).
     bool increment(const Served<Lookup>& sv, double m, double x, double v, double h, double& dv,
-                   double& dx, double t, std::size_t a, std::size_t b, bool wall) const {
+                   double& dx, double t, std::size_t a, std::size_t b, bool wall,
+                   double* vimp) const {
         if (!sv.lookup) return false;
         double l = 1;
         if (sv.power != 0) {
@@ -298,37 +325,52 @@ private:
         }
         TableStep r;
         if (l == 1) {
-            r = step(*sv.lookup, x, v, h);
+            r = step(*sv.lookup, x, v, h, vimp);
         } else {
             const double il = 1 / l;
-            r = step(*sv.lookup, x * il, v * il, h);
+            r = step(*sv.lookup, x * il, v * il, h, vimp);
             r.inc.dv *= l, r.inc.dx *= l;
         }
         if (r.status == TableStep::off_curve) [[unlikely]]
             off_curve(t, a, b, wall, x, v);
+        if constexpr (Speed)
+            if (r.status == TableStep::off_family) [[unlikely]]
+                off_family(t, a, b, wall, *vimp * l);
         if (r.status != TableStep::ok) return false;
         dv = r.inc.dv, dx = r.inc.dx;
         return true;
     }
-    static TableStep step(const Lookup& l, double x, double v, double h) {
-        if constexpr (std::is_same_v<Lookup, MotionLookup>)
-            return (void)h, l.step(x, v);
+    static TableStep step(const Lookup& l, double x, double v, double h, double* vimp) {
+        if constexpr (Speed)
+            return l.speed_step(x, v, h, *vimp);
+        else if constexpr (std::is_same_v<Lookup, MotionLookup>)
+            return (void)h, (void)vimp, l.step(x, v);
         else
-            return l.step(x, v, h);
+            return (void)vimp, l.step(x, v, h);
     }
-    [[noreturn, gnu::cold]] void off_curve(double t, std::size_t a, std::size_t b, bool wall,
-                                           double x, double v) const {
-        const Scene& sc = run_.scene;
+    [[noreturn, gnu::cold]] void off_family(double t, std::size_t a, std::size_t b, bool wall,
+                                            double v_imp) const {
+        throw NumericalError(
+            NumericalKind::table_out_of_range,
+            fmt::format("table method at t = {} s, bodies {}: impact speed {} m/s is beyond the "
+                        "impact speeds the rule's family of normalised curves covers (its "
+                        "damping depends on the impact speed; the family covers the rule's speed "
+                        "bound, 1.25 x the bodies' speeds)",
+                        t, who(a, b, wall), v_imp));
+    }
+    std::string who(std::size_t a, std::size_t b, bool wall) const {
         const auto id = [&](std::size_t k) {
             return run_.names[static_cast<std::size_t>(run_.B.id[k])];
         };
+        return wall ? id(a) + " (with wall " + run_.scene.walls[b].id + ")" : id(a) + ", " + id(b);
+    }
+    [[noreturn, gnu::cold]] void off_curve(double t, std::size_t a, std::size_t b, bool wall,
+                                           double x, double v) const {
         throw NumericalError(
             NumericalKind::table_out_of_range,
             fmt::format("table method at t = {} s, bodies {}: overlap {} m, rate {} m/s lies past "
                         "the end of a normalised curve whose contact never ended",
-                        t,
-                        wall ? id(a) + " (with wall " + sc.walls[b].id + ")" : id(a) + ", " + id(b),
-                        x, v));
+                        t, who(a, b, wall), x, v));
     }
 
     Run& run_;
@@ -408,21 +450,41 @@ ManyResult many_table(ManyRun<W, ForceEnd, Periodic>& run, TableMethod m) {
     if (m.curve) {
         std::vector<std::unique_ptr<CurveLookup>> own;
         std::vector<const CurveLookup*> ptrs;
+        std::vector<std::unique_ptr<FamilyLookup>> fams;
+        std::vector<std::unique_ptr<SpeedCurveLookup>> speed;
+        std::vector<const SpeedCurveLookup*> sptrs;
         for (std::size_t g = 0; g < plan.groups.size(); ++g) {
             const ManyTableGroup& G = plan.groups[g];
-            own.push_back(std::make_unique<CurveLookup>(ts.curves[g],
-                                                        table::normalise(G.law, G.m_ref).k_over_m));
+            const double km = table::normalise_family(G.law, G.m_ref).k_over_m;
+            own.push_back(std::make_unique<CurveLookup>(ts.curves[g], km));
             ptrs.push_back(own.back().get());
+            if constexpr (granular_table_detail::speed_law<W>) {
+                const auto* f = g < ts.families.size() ? ts.families[g].get() : nullptr;
+                fams.push_back(f ? std::make_unique<FamilyLookup>(ts.families[g], km, true)
+                                 : nullptr);
+                speed.push_back(std::make_unique<SpeedCurveLookup>(
+                    SpeedCurveLookup{own.back().get(), fams.back().get()}));
+                sptrs.push_back(speed.back().get());
+            }
         }
-        return m.strang
-                   ? granular_table_detail::table_loop<W, ForceEnd, Periodic, true>(run, plan, ptrs)
-                   : granular_table_detail::table_loop<W, ForceEnd, Periodic, false>(run, plan,
-                                                                                     ptrs);
+        if constexpr (granular_table_detail::speed_law<W>)
+            return m.strang
+                       ? granular_table_detail::table_loop<W, ForceEnd, Periodic, true>(run, plan,
+                                                                                        sptrs)
+                       : granular_table_detail::table_loop<W, ForceEnd, Periodic, false>(run, plan,
+                                                                                         sptrs);
+        else
+            return m.strang
+                       ? granular_table_detail::table_loop<W, ForceEnd, Periodic, true>(run, plan,
+                                                                                        ptrs)
+                       : granular_table_detail::table_loop<W, ForceEnd, Periodic, false>(run, plan,
+                                                                                         ptrs);
     }
     std::vector<std::unique_ptr<MotionLookup>> own;
     std::vector<const MotionLookup*> ptrs;
     for (std::size_t g = 0; g < plan.groups.size(); ++g) {
-        own.push_back(std::make_unique<MotionLookup>(ts.motion[g], run.dt));
+        own.push_back(std::make_unique<MotionLookup>(ts.motion[g], run.dt,
+                                                     granular_table_detail::speed_law<W>));
         ptrs.push_back(own.back().get());
     }
     return m.strang

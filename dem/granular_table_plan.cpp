@@ -51,7 +51,12 @@ Shape shape_of(const Law& law) {
     return std::visit(
         [](const auto& l) -> Shape {
             using L = std::decay_t<decltype(l)>;
-            if constexpr (std::is_same_v<L, Tsuji> || std::is_same_v<L, Hertz>)
+            // kuwabara-kono too: k x^1.5 + c x^0.5 v with x = l x', v = l v',
+            // l = (m/m_ref)^2, is (m/m_ref) times the same law at m_ref, so
+            // the scaled pair is that of m_ref, its impact speed scaled too
+            // (lambda(m, v0) = lambda(m_ref, v0 / l))
+            if constexpr (std::is_same_v<L, Tsuji> || std::is_same_v<L, Hertz> ||
+                          std::is_same_v<L, KuwabaraKono>)
                 return {1.5, true};
             else if constexpr (std::is_same_v<L, PowerLaw>)
                 return {l.alpha, l.alpha != 1};
@@ -105,25 +110,12 @@ ManyTablePlan many_table_plan(const Scene& scene, const std::string& method) {
                 "{}: --method {}: friction (mu = {}) is not served by the table methods: a "
                 "table holds the normal contact alone (run it with verlet or se)",
                 rule.where, method, rule.friction.mu));
+        // a law without a table: its own message (speed-dependent laws are
+        // served by a curve family, the contact's impact speed kept per pair)
         try {
-            (void)table::normalise(rule.law, 1.0); // a law without a table: its own message
+            (void)table::normalise_family(rule.law, 1.0);
         } catch (const InputError& e) {
-            // A speed-dependent law: the few-body table methods serve it
-            // (its contacts' impact speeds kept by their stepper); this
-            // kernel keeps none per pair and reads one curve per law shape.
-            const bool family = [&] {
-                try {
-                    return !table::normalise_family(rule.law, 1.0).speed_free();
-                } catch (const InputError&) {
-                    return false;
-                }
-            }();
-            throw InputError(fmt::format(
-                "{}: --method {}: {}{}", rule.where, method, e.what(),
-                family ? "; the many-body table kernel does not serve it yet (it keeps no impact "
-                         "speed per pair; the few-body table methods do, docs/table-method.md "
-                         "section 8)"
-                       : ""));
+            throw InputError(fmt::format("{}: --method {}: {}", rule.where, method, e.what()));
         }
         Range ra, rb;
         bool fa = false, fb = false;
@@ -190,11 +182,27 @@ std::vector<std::string> check_many_tables(const ManyTablePlan& plan, const tabl
     std::vector<std::string> warnings;
     for (std::size_t i = 0; i < n; ++i) {
         const ManyTableGroup& g = plan.groups[i];
+        const table::Normalisation norm = table::normalise_family(g.law, g.m_ref);
+        const table::CurveFamily* family =
+            curve && i < ts.families.size() ? ts.families[i].get() : nullptr;
         if (curve) {
             if (!ts.curves[i]) throw InputError("--method table-curve: no curve for " + g.rules);
-            const table::NormalForm want = table::normalise(g.law, g.m_ref).form;
-            const table::NormalForm& have = ts.curves[i]->form;
-            if (have.alpha != want.alpha || have.lambda != want.lambda || have.end != want.end ||
+            if (norm.speed_free() == (family != nullptr))
+                throw InputError(fmt::format(
+                    "the curve for {} {}", g.rules,
+                    family ? "holds a family of curves, but its law is speed-free"
+                           : "is a single curve, but its law's damping depends on the impact "
+                             "speed and needs a family of curves"));
+            const table::NormalForm want = norm.form;
+            const table::NormalForm& have =
+                family ? family->curves.front().form : ts.curves[i]->form;
+            const auto near = [](double a, double b) {
+                return std::abs(a - b) <= 1e-12 * std::abs(b);
+            };
+            if (have.alpha != want.alpha || have.end != want.end ||
+                (family ? !near(family->lambda_unit, want.lambda) ||
+                              !near(family->exponent, norm.exponent)
+                        : have.lambda != want.lambda) ||
                 (want.lambda != 0 && (have.beta != want.beta || have.gamma != want.gamma)))
                 throw InputError(
                     fmt::format("the curve for {} does not match its normal form", g.rules));
@@ -203,6 +211,10 @@ std::vector<std::string> check_many_tables(const ManyTablePlan& plan, const tabl
         if (!ts.motion[i]) throw InputError("--method table: no table for " + g.rules);
         const table::MotionTable& t = *ts.motion[i];
         std::string m = table::mismatch(t.id, table::identify(g.law, g.m_ref));
+        if (m.empty() && norm.speed_free() != t.family.empty())
+            m = norm.speed_free() ? "the table holds a curve family, the law is speed-free"
+                                  : "the table has no curve family, which the law's "
+                                    "speed-dependent damping needs";
         if (!(std::abs(t.dt - ts.table_dt) <= 1e-12 * ts.table_dt))
             m += fmt::format("{}step: table {} s, the run asked for {} s", m.empty() ? "" : "; ",
                              t.dt, ts.table_dt);

@@ -105,6 +105,15 @@ double CurveLookup::time_at_phase(double ph, int* iterates) const {
 }
 
 TableStep CurveLookup::step(double x, double v, double h) const {
+    return step_impl<false>(x, v, h, nullptr);
+}
+
+TableStep CurveLookup::step(double x, double v, double h, double& v0) const {
+    return step_impl<true>(x, v, h, &v0);
+}
+
+template <bool WantV0>
+TableStep CurveLookup::step_impl(double x, double v, double h, double* v0_out) const {
     const table::Curve& c = *c_;
     const table::CurveSamples& d = c.samples();
     if (x <= 0) {
@@ -113,6 +122,7 @@ TableStep CurveLookup::step(double x, double v, double h) const {
         const double s = h + x / v; // time in contact
         const double L = std::pow(v * v / km_, 1 / (alpha_ + 1));
         const table::CurveState e = state(d, s * v / L);
+        if constexpr (WantV0) *v0_out = v;
         return {{v * (e.v - 1), L * e.x - v * s}, TableStep::ok};
     }
     // The phase is the angle of (v, y): y^2 = (k/m) x^(alpha+1).
@@ -131,6 +141,7 @@ TableStep CurveLookup::step(double x, double v, double h) const {
         v0 = v / sn.v;
     else
         v0 = std::sqrt(km_ * std::pow(x / sn.x, alpha_ + 1));
+    if constexpr (WantV0) *v0_out = v0;
     const double L = std::pow(v0 * v0 / km_, 1 / (alpha_ + 1));
     const double dts = h * v0 / L;
     const table::CurveState s1 = state(d, tn + dts);

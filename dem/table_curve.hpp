@@ -42,6 +42,9 @@ public:
     /// phase lies past the end of a curve that never ended (an overdamped
     /// contact the curve could not follow); the caller reports it.
     TableStep step(double x, double v, double h) const;
+    /// The same, and the impact speed v0 the state implies on this curve
+    /// (steps 1-3 above; v for an approaching state touching within h).
+    TableStep step(double x, double v, double h, double& v0) const;
     /// t* on the curve where the interpolant's phase equals `phase` (0 ..
     /// the phase at the end); `iterates`, when given, receives the Newton
     /// iterates it took (for tests and measurements).
@@ -50,6 +53,8 @@ public:
     double k_over_m() const { return km_; }
 
 private:
+    template <bool WantV0>
+    TableStep step_impl(double x, double v, double h, double* v0_out) const;
     // The samples' phases and accelerations come from the curve's
     // SampleCache (table_file.hpp): derived once per loaded curve, on its
     // first use, not per lookup or per run (a family's members that no

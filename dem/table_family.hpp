@@ -43,13 +43,30 @@ inline bool track_impact(double x, double v, double h, double k_over_m, double a
 
 class FamilyLookup {
 public:
-    FamilyLookup(std::shared_ptr<const table::CurveFamily> family, double k_over_m);
+    /// tracking: step() keeps the contact's impact speed consistent with its
+    /// state (step_tracked) instead of the onset's (the many-body kernel,
+    /// whose contacts other contacts and the normal's turning perturb).
+    FamilyLookup(std::shared_ptr<const table::CurveFamily> family, double k_over_m,
+                 bool tracking = false);
     /// The contact-only change over h from (x, v) of a contact whose impact
     /// speed is v_imp (updated: track_impact). off_family: v_imp is beyond
     /// the family's v_max; off_curve as CurveLookup's.
     TableStep step(double x, double v, double h, double& v_imp) const;
     /// The same for a contact whose impact speed is known (not updated).
     TableStep step_at(double x, double v, double h, double v_imp) const;
+    /// The same from the impact speed v_imp as a first guess, which it
+    /// replaces by the speed consistent with the state: on member j the state
+    /// implies an impact speed v0_j (CurveLookup::step), and the contact's is
+    /// the fixed point v = V(lambda(v)), V the Catmull-Rom combination of the
+    /// v0_j over lambda. Solved on the stencil of the guess (the members'
+    /// steps do not depend on lambda, only their weights do), at most 4
+    /// iterates; a fixed point in another cell of the grid is taken by the
+    /// next step. With no perturbation the state stays on its curve and the
+    /// fixed point is the onset's speed; with one (the normal's turning, other
+    /// contacts, gravity) the onset's lambda is no longer the contact's and
+    /// the damping read would be wrong by a factor that does not shrink with
+    /// the step (docs/table-method.md, section 8, "at scale").
+    TableStep step_tracked(double x, double v, double h, double& v_imp) const;
     const table::CurveFamily& family() const { return *f_; }
     double k_over_m() const { return km_; }
     double alpha() const { return alpha_; }
@@ -58,6 +75,7 @@ private:
     std::shared_ptr<const table::CurveFamily> f_;
     std::vector<CurveLookup> members_;
     double km_, alpha_;
+    bool tracking_ = false;
 };
 
 /// The curve methods' lookup in a run with a speed-dependent law: a

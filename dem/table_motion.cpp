@@ -29,13 +29,15 @@ std::pair<long, double> repeats_of(double h, double dt) {
 }
 } // namespace
 
-MotionLookup::MotionLookup(std::shared_ptr<const table::MotionTable> t, double h)
+MotionLookup::MotionLookup(std::shared_ptr<const table::MotionTable> t, double h, bool tracking)
     : t_(std::move(t)),
       index_(t_->index ? t_->index : std::make_shared<const table::MotionIndex>(*t_)),
       curve_(std::shared_ptr<const table::Curve>(t_, &t_->curve), table_k_over_m(*t_)) {
     if (!t_->family.empty())
         family_ = std::make_unique<const FamilyLookup>(
-            std::shared_ptr<const table::CurveFamily>(t_, &t_->family), curve_.k_over_m());
+            std::shared_ptr<const table::CurveFamily>(t_, &t_->family), curve_.k_over_m(),
+            tracking);
+    tracking_ = tracking;
     h_ = h > 0 ? h : t_->dt;
     const auto [n, f] = repeats_of(h_, t_->dt);
     repeats_ = n;
@@ -80,13 +82,14 @@ TableStep MotionLookup::repeated(double x, double v, long n, double f, double h)
     return {{vs - v, xs - x - v * h}, TableStep::ok};
 }
 
-TableStep MotionLookup::from_family(double x, double v, double v_imp) const {
+TableStep MotionLookup::from_family(double x, double v, double& v_imp) const {
     const table::MotionTable& t = *t_;
     if (x <= 0 || x > t.x_max || std::abs(v) > t.v_max)
         ++outside_;
     else
         ++from_curve_;
-    return family_->step_at(x, v, t.dt, v_imp);
+    return tracking_ ? family_->step_tracked(x, v, t.dt, v_imp)
+                     : family_->step_at(x, v, t.dt, v_imp);
 }
 
 // table_step with the impact speed kept (track_impact) and the family as

@@ -29,7 +29,10 @@ namespace demlab::dem {
 class MotionLookup {
 public:
     /// h: the run's step, which step(x, v) advances by (0: the table step).
-    explicit MotionLookup(std::shared_ptr<const table::MotionTable> t, double h = 0);
+    /// tracking: the family fallback keeps the impact speed consistent with
+    /// the state (FamilyLookup::step_tracked; the many-body kernel).
+    explicit MotionLookup(std::shared_ptr<const table::MotionTable> t, double h = 0,
+                          bool tracking = false);
     /// One table step from (x, v): the grids inline, the curve out of line.
     TableStep table_step(double x, double v) const {
         const double h = t_->dt;
@@ -68,7 +71,7 @@ private:
     TableStep repeated(double x, double v, long n, double f, double h) const;
     TableStep speed_table_step(double x, double v, double& v_imp) const;
     TableStep speed_repeated(double x, double v, long n, double f, double h, double& v_imp) const;
-    TableStep from_family(double x, double v, double v_imp) const;
+    TableStep from_family(double x, double v, double& v_imp) const;
 
     std::shared_ptr<const table::MotionTable> t_;
     std::shared_ptr<const table::MotionIndex> index_;
@@ -76,7 +79,7 @@ private:
     std::unique_ptr<const FamilyLookup> family_; // speed-dependent laws only
     long repeats_ = 1;
     double rest_ = 0, h_ = 0;
-    bool single_ = true;
+    bool single_ = true, tracking_ = false;
     mutable long outside_ = 0, from_curve_ = 0;
 };
 

@@ -55,6 +55,7 @@ std::shared_ptr<const table::TableSet> many_tables_for(const Scene& scene,
         out->table_dt = ts.table_dt;
         out->motion.push_back(ts.motion.at(0));
         out->curves.push_back(ts.curves.at(0));
+        out->families.push_back(ts.families.empty() ? nullptr : ts.families.at(0));
         out->sources.push_back(ts.sources.at(0));
         out->build_seconds += ts.build_seconds, out->load_seconds += ts.load_seconds;
         out->built += ts.built, out->loaded += ts.loaded;

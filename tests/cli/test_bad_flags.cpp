@@ -306,10 +306,10 @@ TEST_CASE("bad flags: the table methods on many-body scenes") {
              {"--method bd2", "frictional", "Jacobian of the tangential forces"}},
             {"run {friction} -o {out} --method rk4 --dt 1e-6 --checkpoint-every 1e-3",
              {"--checkpoint-every", "frictional", "--method rk4", "does not checkpoint"}},
-            {"run {kk} -o {out} --method table --dt 1e-6",
-             {"[[contact]] rule", "kuwabara-kono", "impact speed"}},
-            {"run {kk} -o {out} --method table-curve --dt 1e-6",
-             {"--method table-curve", "kuwabara-kono"}},
+            {"run {general} -o {out} --method table --dt 1e-6",
+             {"[[contact]] rule", "'general'", "impact speed", "negative power"}},
+            {"run {general} -o {out} --method table-curve --dt 1e-6",
+             {"--method table-curve", "'general'"}},
             {"run {linear} -o {out} --method table-strang --dt 1e-6",
              {"[[contact]] rule", "'linear'", "effective mass", "polydisperse"}},
             {"run {gas} -o {out} --method table --dt 1e-6 --checkpoint-every 1e-3",
@@ -319,6 +319,6 @@ TEST_CASE("bad flags: the table methods on many-body scenes") {
         },
         {{"{gas}", gas("small_gas.toml")},
          {"{friction}", gas("small_gas_friction.toml")},
-         {"{kk}", gas("small_gas_kk.toml")},
+         {"{general}", gas("small_gas_general.toml")},
          {"{linear}", gas("small_gas_linear.toml")}});
 }

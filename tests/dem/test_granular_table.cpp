@@ -5,7 +5,9 @@
 // state survives list rebuilds; polydisperse pairs share one scaled table;
 // and what no table serves is refused naming the rule; the -strang methods
 // converge at second order on an oblique damped pair and on simultaneous
-// contacts (table-curve-strang against the many-body reference).
+// contacts (table-curve-strang against the many-body reference), and on a
+// Kuwabara-Kono oblique pair (a family of curves, the pair's impact speed
+// kept consistent with its state).
 #include "common/closed_forms.hpp"
 #include "common/errors.hpp"
 #include "common/fill.hpp"
@@ -242,10 +244,16 @@ TEST_CASE("table: what no table serves is refused naming the rule", "[granular][
                            .body("a", mass, 1e-3, Vec3(0, 0, 0), Vec3(0.5, 0, 0))
                            .body("b", 2 * mass, 1.2e-3, Vec3(3e-3, 0, 0), Vec3(-0.5, 0, 0))
                            .build());
-    s.rules[0].law = KuwabaraKono{.k = 2.5e6, .c = 1};
+    // damping proportional to v0^-0.2: no finite family covers slow impacts
+    s.rules[0].law = General{.k = 2.5e6, .alpha = 1.5, .c = 1, .beta = 0, .gamma = 1};
     CHECK_THROWS_WITH(dem::many_table_plan(s, "table"), Catch::Contains("test rule") &&
-                                                            Catch::Contains("kuwabara-kono") &&
+                                                            Catch::Contains("'general'") &&
                                                             Catch::Contains("impact speed"));
+    // with damping, general's normal form keeps the mass: one mass only
+    s.rules[0].law = General{.k = 2.5e6, .alpha = 1.5, .c = 1, .beta = 0.5, .gamma = 1};
+    CHECK_THROWS_WITH(dem::many_table_plan(s, "table"), Catch::Contains("test rule") &&
+                                                            Catch::Contains("'general'") &&
+                                                            Catch::Contains("effective mass"));
     s.rules[0].law = Linear{.k = 1e3, .c = 0.01};
     CHECK_THROWS_WITH(dem::many_table_plan(s, "table"), Catch::Contains("test rule") &&
                                                             Catch::Contains("'linear'") &&
@@ -305,10 +313,17 @@ static std::vector<double> curve_strang_errors(const Scene& s, long episodes,
                                                std::initializer_list<double> dts) {
     const dem::ManyTablePlan plan = dem::many_table_plan(s, "table-curve-strang");
     REQUIRE(plan.groups.size() == 1);
+    const dem::ManyTableGroup& g = plan.groups[0];
     auto ts = std::make_shared<table::TableSet>();
     ts->kind = table::TableSet::Kind::curve;
-    ts->curves = {std::make_shared<const table::Curve>(
-        reference::build_curve(plan.groups[0].law, plan.groups[0].m_ref))};
+    if (table::normalise_family(g.law, g.m_ref).speed_free()) {
+        ts->curves = {std::make_shared<const table::Curve>(reference::build_curve(g.law, g.m_ref))};
+    } else { // a family over the impact speeds the plan asks for (section 8)
+        auto f = std::make_shared<const table::CurveFamily>(
+            reference::build_curve_family(g.law, g.m_ref, g.v_max));
+        ts->curves = {std::make_shared<const table::Curve>(f->curves.back())};
+        ts->families = {f};
+    }
     const Result ref = reference::solve_many(s, reference::ManyOptions{}, nullptr);
     const Trajectory& rt = ref.trajectory;
     std::vector<double> out;
@@ -373,4 +388,31 @@ TEST_CASE("table-curve-strang: a sphere striking two at once converges at second
     INFO("velocity error after the collision: " << e[0] << ", " << e[1] << ", " << e[2] << " m/s");
     CHECK(e[0] / e[1] > 3);
     CHECK(e[1] / e[2] > 3);
+}
+
+TEST_CASE("table-curve-strang: a Kuwabara-Kono oblique pair converges at second order (the "
+          "impact speed kept consistent with the state)",
+          "[granular][table]") {
+    // The oblique pair above with a speed-dependent restitution: the family
+    // of curves over lambda (docs/table-method.md, section 8), its lambda
+    // from the pair's impact speed in the contact set. During the contact
+    // the normal's turning moves the state off the curve it entered on, so
+    // the onset's impact speed no longer gives the contact's lambda: read at
+    // it, the error stayed at 2.9e-7 m at 1 ms on the gas64_kk scene from 2
+    // to 0.5 us. The impact speed the state implies (FamilyLookup::
+    // step_tracked) converges at second order.
+    const double r = 1e-3;
+    Scene s = SceneBuilder("oblique kk", 3)
+                  .end_time(1.6e-3)
+                  .sample_dt(1e-4)
+                  .body("A", mass, r, Vec3(0, 0, 0), Vec3(1.0, 0, 0))
+                  .body("B", 2 * mass, 1.2 * r, Vec3(3 * r, r, 0), Vec3::Zero())
+                  .build();
+    s = detected(s);
+    s.rules[0].law = KuwabaraKono{.k = 2.5e6, .c = 5};
+    const std::vector<double> e = curve_strang_errors(s, 1, {4e-6, 2e-6, 1e-6});
+    INFO("velocity error after the collision: " << e[0] << ", " << e[1] << ", " << e[2] << " m/s");
+    CHECK(e[0] / e[1] > 3);
+    CHECK(e[1] / e[2] > 3);
+    CHECK(e[2] < 1e-7);
 }
