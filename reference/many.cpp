@@ -518,21 +518,26 @@ Result ManyRun::go(ManyReport* report) {
     return std::move(res_);
 }
 
-} // namespace
-
-Result solve_many(const Scene& scene, const ManyOptions& opt, ManyReport* report) {
-    if (const std::string why = per_pair_refusal(scene, "the many-body reference (one law per "
-                                                        "rule)");
-        !why.empty())
-        throw InputError(why);
+// The parts of the model the many-body reference solves only through a
+// stated smoothing whose accuracy is below its 1e-10 (run under
+// --inaccuracy warn only): the tangential dashpot's slip -> stick, and the
+// rolling torque's direction near w_t = 0. One sentence each, with the
+// measured accuracy (docs/many-reference.md).
+std::vector<std::string> smoothing_warnings(const Scene& scene, const ManyOptions& opt) {
     const ContactRule* dashpot = nullptr; // the first rule with a tangential dashpot
-    int dashpots = 0;
+    const ContactRule* rolling = nullptr; // the first rule with rolling resistance
+    int dashpots = 0, rollings = 0;
     for (const ContactRule& r : scene.rules) {
         if (!r.friction.active()) continue;
         if (r.friction.damping > 0 && dashpots++ == 0) dashpot = &r;
+        if (r.friction.rolling_mu > 0 && rollings++ == 0) rolling = &r;
     }
-    if (dashpot != nullptr) {
-        const std::string why = fmt::format(
+    const auto more = [](int n) {
+        return n > 1 ? fmt::format(" (and {} more rules)", n - 1) : std::string();
+    };
+    std::vector<std::string> why;
+    if (dashpot != nullptr)
+        why.push_back(fmt::format(
             "{}{}: key 'tangential_damping': the many-body reference ends a dashpot's slip with "
             "a stated smoothing (slip stops at |u| = {:g} of the speed scale, along the slip's "
             "own direction: docs/many-reference.md, \"The tangential dashpot\"), whose accuracy "
@@ -542,13 +547,34 @@ Result solve_many(const Scene& scene, const ManyOptions& opt, ManyReport* report
             "to 2.5e-8 s: after a stop on an unloading contact the train of truncations has "
             "no dt -> 0 limit, a rebound moving by up to 1e-3 of the impact speed), on "
             "tests/data/many/box27f_dashpot.toml to about 3e-7 m; not the reference's 1e-10)",
-            dashpot->where, dashpots > 1 ? fmt::format(" (and {} more rules)", dashpots - 1) : "",
-            opt.stick_speed);
-        if (opt.base.inaccuracy == Inaccuracy::error)
-            throw InputError(why + "; `--inaccuracy warn` (demlab reference, tradeoff, advise) "
-                                   "accepts it with this as a warning");
-        if (report != nullptr) report->warnings.push_back(why);
-    }
+            dashpot->where, more(dashpots), opt.stick_speed));
+    if (rolling != nullptr)
+        why.push_back(fmt::format(
+            "{}{}: key 'rolling_mu': the many-body reference turns a rolling torque's direction "
+            "with a stated smoothing (along w_t + roll_blend re, roll_blend from 1e-3 of the "
+            "contact's half period: docs/many-reference.md, \"Rolling resistance\"), whose "
+            "effect is first order in it: on tests/data/many/box27f_rolling.toml the end state "
+            "moves by 5.1e-8 m when it is halved and by 1.0e-7 m when it is doubled, so the "
+            "reference is accurate to about 1e-7 m there, not to its 1e-10",
+            rolling->where, more(rollings)));
+    return why;
+}
+
+} // namespace
+
+Result solve_many(const Scene& scene, const ManyOptions& opt, ManyReport* report) {
+    if (const std::string why = per_pair_refusal(scene, "the many-body reference (one law per "
+                                                        "rule)");
+        !why.empty())
+        throw InputError(why);
+    const std::vector<std::string> smoothed = smoothing_warnings(scene, opt);
+    if (!smoothed.empty() && opt.base.inaccuracy == Inaccuracy::error)
+        throw InputError(smoothed.front() +
+                         (smoothed.size() > 1 ? "; and " + smoothed.back() : std::string()) +
+                         "; `--inaccuracy warn` (demlab reference, tradeoff, advise) accepts "
+                         "it with this as a warning");
+    if (report != nullptr)
+        report->warnings.insert(report->warnings.end(), smoothed.begin(), smoothed.end());
     const Scene s = calibrate_rules(scene, opt.base);
     ManyRun run(s, opt);
     return run.go(report);

@@ -92,8 +92,9 @@ struct ManyReport {
 };
 
 /// Solves a many-body scene (rules calibrated first: calibrate_rules).
-/// Throws InputError for a tangential dashpot unless opt.base.inaccuracy is warn (key
-/// 'tangential_damping': its slip -> stick is smoothed, dashpot_caveat), a budget that would be
+/// Throws InputError for a tangential dashpot or rolling resistance unless opt.base.inaccuracy is
+/// warn (keys 'tangential_damping', 'rolling_mu': a stated smoothing each, below the reference's
+/// accuracy; with warn they are ManyReport::warnings), a budget that would be
 /// exceeded (--max-events) or a cluster that spans a periodic box, and
 /// NumericalError (time, bodies) on a CVODE failure.
 Result solve_many(const Scene& scene, const ManyOptions& opt, ManyReport* report);

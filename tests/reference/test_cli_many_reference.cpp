@@ -94,6 +94,7 @@ TEST_CASE("demlab reference refuses on a many-body scene what it cannot do and n
     INFO(f.output);
     CHECK(f.status == 2);
     CHECK(f.output.find("'tangential_damping'") != std::string::npos);
+    CHECK(f.output.find("'rolling_mu'") != std::string::npos);
     CHECK_FALSE(fs::exists(fs::path(dir) / "summary.json"));
     const auto b =
         run_demlab("reference " + pile + " -o " + dir + " --inaccuracy warn --max-minutes 0.01");
@@ -114,9 +115,18 @@ TEST_CASE("demlab run --reference on a many-body scene with rolling resistance: 
     // resistance"); a limit the engine does not have would stall it.
     const std::string scene = source_path("tests/data/many/box27f_rolling.toml");
     const std::string ref = fresh_dir("rolling-ref");
-    const auto r = run_demlab("reference " + scene + " -o " + ref);
+    // refused by default: the rolling direction's smoothing (about 1e-7 m
+    // here) is below the reference's accuracy; accepted with a warning
+    const auto refused = run_demlab("reference " + scene + " -o " + ref);
+    CHECK(refused.status == 2);
+    CHECK_THAT(refused.output, Catch::Contains("'rolling_mu'"));
+    const auto r = run_demlab("reference " + scene + " -o " + ref + " --inaccuracy warn");
     INFO(r.output);
     REQUIRE(r.status == 0);
+    const auto summary = nlohmann::json::parse(demlab::test::slurp(ref + "/summary.json"));
+    REQUIRE(summary["solver"]["diagnostics"]["warnings"].size() == 1);
+    CHECK_THAT(summary["solver"]["diagnostics"]["warnings"][0].get<std::string>(),
+               Catch::Contains("'rolling_mu'"));
     std::vector<double> err;
     for (const std::string dt : {"5e-06", "2.5e-06", "1.25e-06", "6.25e-07"}) {
         const std::string dir = fresh_dir("rolling-run-" + dt);

@@ -39,9 +39,12 @@ ContactRule rule(ContactRule::Kind kind, const Law& law, const Friction& fr) {
     return c;
 }
 
+// Rolling resistance runs under Inaccuracy::warn only (its direction's
+// smoothing, "rolling and its warning" below).
 reference::ManyOptions options(double rtol = 1e-12) {
     reference::ManyOptions o;
     o.base.rtol = rtol;
+    o.base.inaccuracy = reference::Inaccuracy::warn;
     return o;
 }
 
@@ -88,8 +91,15 @@ TEST_CASE("many-body rolling: a sphere rolling on a floor decelerates at 5/7 rol
         a * 2 * std::numbers::pi * std::round(0.05 * w / (2 * std::numbers::pi * a)) / w;
     const double ts = v0 / a, xs = v0 * v0 / (2 * a);
     const Scene s = rolling_sphere(v0, mu_r, 1.4 * ts, ts / 20);
+    // the direction's smoothing is below the reference's accuracy off a
+    // plane: refused under the default, one warning under warn
+    reference::ManyOptions strict = options();
+    strict.base.inaccuracy = reference::Inaccuracy::error;
+    CHECK_THROWS_WITH(reference::solve_many(s, strict, nullptr), Catch::Contains("'rolling_mu'"));
     reference::ManyReport rep;
     const Result res = reference::solve_many(s, options(), &rep);
+    REQUIRE(rep.warnings.size() == 1);
+    CHECK_THAT(rep.warnings[0], Catch::Contains("'rolling_mu'"));
     double dx = 0, dv = 0;
     for (std::size_t k = 0; k < res.trajectory.samples(); ++k) {
         const double t = std::min(res.trajectory.t[k], ts);
