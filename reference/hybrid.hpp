@@ -269,8 +269,6 @@ public:
         double wn = 0, limit = 0;
     };
     Rolling rolling_state(int pair, const Tangent& t, const double* y) const;
-    /// The torque on a of the pair's rolling resistance at the last rhs.
-    Vec3 rolling_torque(int pair) const { return roll_m_[pair]; }
     /// At onset: rolling when |w_t| > roll_stop, else stuck; the guard and
     /// the blend from the contact's torque and time scales.
     void roll_onset(int pair, const double* y);
