@@ -10,6 +10,7 @@
 #include "common/errors.hpp"
 #include "common/scene.hpp"
 #include "common/scene_builder.hpp"
+#include "many_friction.hpp"
 #include "reference/many.hpp"
 #include "reference/oblique.hpp"
 #include "scenes.hpp"
@@ -25,6 +26,11 @@ using namespace demlab;
 namespace ob = demlab::reference::oblique;
 
 namespace {
+using test::balance;
+using test::end_state;
+using test::max_difference;
+using test::rule;
+
 // Chung & Ooi's test 4 sphere (alumina, R = 2.5 mm, 3.9 m/s), elastic
 // Hertz on a rigid wall, Mindlin springs from the material.
 constexpr double R = 0.0025, rho = 4000, E = 3.8e11, nu = 0.23, speed = 3.9;
@@ -40,16 +46,6 @@ Friction mindlin(double mu, double k) {
     f.model = Tangential::mindlin;
     f.kt = k;
     return f;
-}
-
-ContactRule rule(ContactRule::Kind kind, int wall, const Law& law, const Friction& fr) {
-    ContactRule r;
-    r.kind = kind;
-    r.wall = wall;
-    r.law = law;
-    r.friction = fr;
-    r.where = "test rule";
-    return r;
 }
 
 // Inaccuracy::warn: the dashpot's smoothed slip -> stick is accepted as a
@@ -219,35 +215,6 @@ Scene frictional_cluster(double end_time, double damping = 0) {
     return s;
 }
 
-// kinetic + rotational + gravity - W_n - W_t at the end minus at the start.
-double balance(const reference::ManyReport& rep) {
-    const reference::ManyEnergy &e0 = rep.energy.front(), &e1 = rep.energy.back();
-    return e1.kinetic + e1.rotational + e1.gravity - rep.work_normal - rep.work_tangential -
-           (e0.kinetic + e0.rotational + e0.gravity);
-}
-
-// The end state (positions, velocities, r w over 1 mm and 0.3 m/s).
-std::vector<double> end_state(const Scene& s, const reference::ManyOptions& opt) {
-    reference::ManyReport q;
-    const Result x = reference::solve_many(s, opt, &q);
-    std::vector<double> out;
-    const std::size_t last = x.trajectory.samples() - 1;
-    for (std::size_t i = 0; i < s.bodies.size(); ++i) {
-        for (int k = 0; k < 3; ++k) {
-            out.push_back(x.trajectory.pos(last, i)[k] / 1e-3);
-            out.push_back(x.trajectory.vel(last, i)[k] / 0.3);
-            out.push_back(q.spin[i][k] * 1e-3 / 0.3);
-        }
-    }
-    return out;
-}
-
-double max_difference(const std::vector<double>& a, const std::vector<double>& b) {
-    double d = 0;
-    for (std::size_t j = 0; j < a.size(); ++j)
-        d = std::max(d, std::abs(a[j] - b[j]));
-    return d;
-}
 } // namespace
 
 TEST_CASE("many-body friction: a frictional cluster keeps its energy balance and converges in "

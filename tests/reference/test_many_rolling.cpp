@@ -5,6 +5,7 @@
 // torques' work in W_t) and converges in rtol, and stuck contacts that form
 // a cycle (two spheres on a floor touching each other) are solved.
 #include "common/scene_builder.hpp"
+#include "many_friction.hpp"
 #include "reference/many.hpp"
 #include "scenes.hpp"
 
@@ -17,6 +18,11 @@
 using namespace demlab;
 
 namespace {
+using test::balance;
+using test::end_state;
+using test::max_difference;
+using test::rule;
+
 constexpr double r = 1e-3, g = 9.81, kw = 1.16e6, kb = 8.2e5;
 const double m = test::sphere_mass(2500, r);
 
@@ -27,16 +33,6 @@ Friction rolling_friction(double mu, double k, double rolling_mu) {
     f.kt = 0.8235 * 1.5 * k;
     f.rolling_mu = rolling_mu;
     return f;
-}
-
-ContactRule rule(ContactRule::Kind kind, const Law& law, const Friction& fr) {
-    ContactRule c;
-    c.kind = kind;
-    c.wall = 0;
-    c.law = law;
-    c.friction = fr;
-    c.where = "test rule";
-    return c;
 }
 
 // Rolling resistance runs under Inaccuracy::warn only (its direction's
@@ -68,7 +64,7 @@ Scene rolling_sphere(double v0, double mu_r, double end_time, double sample_dt) 
     s.detected = true;
     s.contacts.clear();
     s.rules.push_back(
-        rule(ContactRule::Kind::bodies_with_wall, Hertz{kw}, rolling_friction(0.5, kw, mu_r)));
+        rule(ContactRule::Kind::bodies_with_wall, 0, Hertz{kw}, rolling_friction(0.5, kw, mu_r)));
     return s;
 }
 } // namespace
@@ -138,40 +134,12 @@ Scene rolling_cluster(double end_time, double mu_r) {
     s.detected = true;
     s.contacts.clear();
     s.rules.push_back(
-        rule(ContactRule::Kind::body_pairs, Hertz{kb}, rolling_friction(0.3, kb, mu_r)));
+        rule(ContactRule::Kind::body_pairs, 0, Hertz{kb}, rolling_friction(0.3, kb, mu_r)));
     s.rules.push_back(
-        rule(ContactRule::Kind::bodies_with_wall, Hertz{kw}, rolling_friction(0.5, kw, mu_r)));
+        rule(ContactRule::Kind::bodies_with_wall, 0, Hertz{kw}, rolling_friction(0.5, kw, mu_r)));
     return s;
 }
 
-// kinetic + rotational + gravity - W_n - W_t at the end minus at the start.
-double balance(const reference::ManyReport& rep) {
-    const reference::ManyEnergy &e0 = rep.energy.front(), &e1 = rep.energy.back();
-    return e1.kinetic + e1.rotational + e1.gravity - rep.work_normal - rep.work_tangential -
-           (e0.kinetic + e0.rotational + e0.gravity);
-}
-
-// The end state (positions, velocities, r w over 1 mm and 0.3 m/s).
-std::vector<double> end_state(const Scene& s, const reference::ManyOptions& opt) {
-    reference::ManyReport q;
-    const Result x = reference::solve_many(s, opt, &q);
-    std::vector<double> out;
-    const std::size_t last = x.trajectory.samples() - 1;
-    for (std::size_t i = 0; i < s.bodies.size(); ++i)
-        for (int k = 0; k < 3; ++k) {
-            out.push_back(x.trajectory.pos(last, i)[k] / 1e-3);
-            out.push_back(x.trajectory.vel(last, i)[k] / 0.3);
-            out.push_back(q.spin[i][k] * 1e-3 / 0.3);
-        }
-    return out;
-}
-
-double max_difference(const std::vector<double>& a, const std::vector<double>& b) {
-    double d = 0;
-    for (std::size_t j = 0; j < a.size(); ++j)
-        d = std::max(d, std::abs(a[j] - b[j]));
-    return d;
-}
 } // namespace
 
 TEST_CASE("many-body rolling: a rolling cluster keeps its energy balance and converges in rtol",
@@ -228,9 +196,9 @@ TEST_CASE("many-body rolling: stuck contacts in a cycle (two spheres on a floor,
     s.detected = true;
     s.contacts.clear();
     s.rules.push_back(
-        rule(ContactRule::Kind::body_pairs, Hertz{kb}, rolling_friction(0.5, kb, 0.3)));
+        rule(ContactRule::Kind::body_pairs, 0, Hertz{kb}, rolling_friction(0.5, kb, 0.3)));
     s.rules.push_back(
-        rule(ContactRule::Kind::bodies_with_wall, Hertz{kw}, rolling_friction(0.5, kw, 0.3)));
+        rule(ContactRule::Kind::bodies_with_wall, 0, Hertz{kw}, rolling_friction(0.5, kw, 0.3)));
     reference::ManyReport rep;
     const Result res = reference::solve_many(s, options(1e-13), &rep);
     const double scale = rep.energy.front().kinetic + rep.energy.front().rotational;
