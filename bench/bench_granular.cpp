@@ -33,7 +33,9 @@
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
+#include <fstream>
 #include <numbers>
 #include <string>
 #include <vector>
@@ -110,9 +112,57 @@ Scene bed(long long n, bool floor, bool fric = false) {
     return s;
 }
 
+// The settled state (x, v, w of every body, bit for bit) cached in the folder
+// DEMLAB_BENCH_SETTLED names, when it is set: a 10^5 bed's settle takes
+// minutes, its timed steps seconds. Unset (the default, and CI), every run
+// settles its own bed. The cache is the user's: a change of the engine's
+// bits needs a fresh folder. DEMLAB_BENCH_STEPS, when set, replaces the
+// timed steps (1000 at 10^5, else 5000): many short runs side by side
+// (scripts/bench_ab.py) on a machine whose speed drifts.
+std::string settle_cache(long long n, bool floor, double settle, bool fric) {
+    const char* dir = std::getenv("DEMLAB_BENCH_SETTLED");
+    if (!dir || !*dir) return {};
+    char name[160];
+    std::snprintf(name, sizeof name, "/bed_%lld_%d_%d_%a_%a.bin", n, floor ? 1 : 0, fric ? 1 : 0,
+                  settle, dt);
+    return std::string(dir) + name;
+}
+
+bool load_settled(const std::string& path, Scene& s) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) return false;
+    std::vector<double> v(9 * s.bodies.size());
+    in.read(reinterpret_cast<char*>(v.data()), static_cast<std::streamsize>(8 * v.size()));
+    if (in.gcount() != static_cast<std::streamsize>(8 * v.size()) || in.peek() != EOF) return false;
+    for (std::size_t k = 0; k < s.bodies.size(); ++k) {
+        const double* q = v.data() + 9 * k;
+        s.bodies[k].x = Vec3(q[0], q[1], q[2]);
+        s.bodies[k].v = Vec3(q[3], q[4], q[5]);
+        s.bodies[k].w = Vec3(q[6], q[7], q[8]);
+    }
+    return true;
+}
+
+void save_settled(const std::string& path, const Scene& s) {
+    std::vector<double> v;
+    for (const Body& b : s.bodies)
+        for (const Vec3& q : {b.x, b.v, b.w})
+            v.insert(v.end(), {q.x(), q.y(), q.z()});
+    const std::string part = path + ".part";
+    {
+        std::ofstream out(part, std::ios::binary);
+        out.write(reinterpret_cast<const char*>(v.data()),
+                  static_cast<std::streamsize>(8 * v.size()));
+        if (!out) return;
+    }
+    std::rename(part.c_str(), path.c_str());
+}
+
 // The bed after `settle` seconds: a new scene starting from that state.
 Scene settled(long long n, bool floor, double settle, int threads, bool fric) {
     Scene s = bed(n, floor, fric);
+    const std::string cache = settle_cache(n, floor, settle, fric);
+    if (!cache.empty() && load_settled(cache, s)) return s;
     s.end_time = settle;
     s.sample_dt = settle;
     dem::ManyOptions o;
@@ -128,6 +178,7 @@ Scene settled(long long n, bool floor, double settle, int threads, bool fric) {
             if (!m.wx.empty()) b.w = Vec3(m.wx[k], m.wy[k], m.wz[k]);
         }
     });
+    if (!cache.empty()) save_settled(cache, s);
     return s;
 }
 
@@ -135,7 +186,9 @@ void run_bed(benchmark::State& state, bool floor, bool fric = false, const std::
              int one = 0) {
     const long long n = state.range(0);
     const int threads = method.empty() ? static_cast<int>(state.range(1)) : one;
-    const long steps = n >= 100000 ? 1000 : 5000;
+    long steps = n >= 100000 ? 1000 : 5000;
+    if (const char* k = std::getenv("DEMLAB_BENCH_STEPS"); k && std::atol(k) > 0)
+        steps = std::atol(k); // shorter timed runs, for many of them side by side
     Scene s = settled(n, floor, floor ? 0.05 : dt, threads, fric);
     s.end_time = static_cast<double>(steps) * dt;
     s.sample_dt = s.end_time;
