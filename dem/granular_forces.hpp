@@ -43,11 +43,28 @@ struct Bodies {
     std::vector<std::int32_t> id; // scene index of the body stored here
     std::vector<int> group;
     // Rotation, in frictional scenes only (empty otherwise): angular
-    // velocity, angular acceleration (torque / moment of inertia), the
-    // angular velocity the forces see (as p*), and 1 / the moment of
-    // inertia (solid sphere, 2/5 m r^2; 0 for a fixed body).
-    std::vector<double> wx, wy, wz, awx, awy, awz, pwx, pwy, pwz, inv_I;
+    // velocity, the angular velocity the forces see (as p*), and 1 / the
+    // moment of inertia (solid sphere, 2/5 m r^2; 0 for a fixed body).
+    std::vector<double> wx, wy, wz, pwx, pwy, pwz, inv_I;
     bool rotates() const { return !inv_I.empty(); }
+    // A rotating run's accelerations and angular accelerations (torque /
+    // moment of inertia), interleaved: acc_stride doubles a body, one cache
+    // line (a, then alpha, two unused), in place of ax, ay, az (then
+    // empty): a frictional pair adds to all six of both its bodies, which
+    // is one line a body here instead of six. Vec3 a(u) and alpha(u) read
+    // either layout.
+    static constexpr std::size_t acc_stride = 8;
+    std::vector<double, LineAligned<double>> acc;
+    double* acc_of(std::size_t u) { return acc.data() + acc_stride * u; }
+    const double* acc_of(std::size_t u) const { return acc.data() + acc_stride * u; }
+    Vec3 a(std::size_t u) const {
+        if (rotates()) return {acc_of(u)[0], acc_of(u)[1], acc_of(u)[2]};
+        return {ax[u], ay[u], az[u]};
+    }
+    Vec3 alpha(std::size_t u) const {
+        if (rotates()) return {acc_of(u)[3], acc_of(u)[4], acc_of(u)[5]};
+        return Vec3::Zero();
+    }
     void resize(int count) {
         n = count;
         for (auto* a : {&x, &y, &z, &vx, &vy, &vz, &ax, &ay, &az, &px, &py, &pz, &r, &inv_m, &m})
@@ -56,10 +73,13 @@ struct Bodies {
         group.assign(static_cast<std::size_t>(count), -1);
     }
     void add_rotation() {
-        for (auto* a : {&wx, &wy, &wz, &awx, &awy, &awz, &pwx, &pwy, &pwz, &inv_I})
+        for (auto* a : {&wx, &wy, &wz, &pwx, &pwy, &pwz, &inv_I})
             a->assign(static_cast<std::size_t>(n), 0.0);
         kin.assign(kin_stride * static_cast<std::size_t>(n), 0.0);
         pos.assign(pos_stride * static_cast<std::size_t>(n), 0.0);
+        acc.assign(acc_stride * static_cast<std::size_t>(n), 0.0);
+        for (auto* a : {&ax, &ay, &az})
+            std::vector<double>().swap(*a);
     }
     /// kin and pos of bodies [b0, b1) from the state and the velocities
     /// (pv*) and angular velocities (pw*) the forces see.
@@ -78,13 +98,17 @@ struct Bodies {
             o[0] = x[u], o[1] = y[u], o[2] = z[u], o[3] = rk;
         }
     }
-    /// Every per-body array of doubles the run holds (rotation ones only
-    /// when it rotates), in a fixed order: for permutations and checkpoints.
+    /// Every per-body array of one double a body the run holds (rotation
+    /// ones only when it rotates, and then not the accelerations, which are
+    /// in `acc`), in a fixed order: for permutations.
     std::vector<std::vector<double>*> arrays() {
-        std::vector<std::vector<double>*> v{&x,  &y,  &z,  &vx, &vy, &vz,    &ax, &ay,
-                                            &az, &px, &py, &pz, &r,  &inv_m, &m};
+        std::vector<std::vector<double>*> v{&x,  &y,  &z,  &vx, &vy,    &vz,
+                                            &px, &py, &pz, &r,  &inv_m, &m};
         if (rotates())
-            for (auto* a : {&wx, &wy, &wz, &awx, &awy, &awz, &pwx, &pwy, &pwz, &inv_I})
+            for (auto* a : {&wx, &wy, &wz, &pwx, &pwy, &pwz, &inv_I})
+                v.push_back(a);
+        else
+            for (auto* a : {&ax, &ay, &az})
                 v.push_back(a);
         return v;
     }

@@ -97,10 +97,11 @@ public:
         sys.init_accel(B);
         sys.pair_evals += static_cast<long>(C.pairs.size() + C.walls.size());
         const auto add = [&B](std::size_t i, double sign, const Vec3& f, const Vec3& c) {
-            B.ax[i] += sign * B.inv_m[i] * f.x(), B.ay[i] += sign * B.inv_m[i] * f.y();
-            B.az[i] += sign * B.inv_m[i] * f.z();
+            double* a = B.acc_of(i);
+            a[0] += sign * B.inv_m[i] * f.x(), a[1] += sign * B.inv_m[i] * f.y();
+            a[2] += sign * B.inv_m[i] * f.z();
             const double q = B.r[i] * B.inv_I[i]; // torque -r c on either body
-            B.awx[i] -= q * c.x(), B.awy[i] -= q * c.y(), B.awz[i] -= q * c.z();
+            a[3] -= q * c.x(), a[4] -= q * c.y(), a[5] -= q * c.z();
         };
         for (std::size_t k = 0; k < C.pairs.size(); ++k)
             pair_contact<typename Run::L, ForceEnd, Periodic, false>(
@@ -159,8 +160,8 @@ public:
                 });
         for (int k = 0; k < nb; ++k) {
             const auto u = static_cast<std::size_t>(k);
-            a[k] = Vec3(B.ax[u], B.ay[u], B.az[u]);
-            a[nb + k] = Vec3(B.awx[u], B.awy[u], B.awz[u]);
+            a[k] = B.a(u);
+            a[nb + k] = B.alpha(u);
         }
     }
 

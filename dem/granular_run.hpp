@@ -257,6 +257,13 @@ public:
         }
     }
 
+    /// Whether anything reads the bodies' state after step n (a sample, a
+    /// checkpoint, the run's end): the splitting loop may leave a step's
+    /// closing kick to the next step's opening one only where nothing does.
+    bool state_read_after(long n) const {
+        return n == nsteps || (next < times.size() && sample_step(next) == n) || checkpoint_due(n);
+    }
+
     /// The run's state at the end of step `step` (checkpoint.hpp): bodies,
     /// contact set, positions at the last rebuild, statistics, episodes and
     /// samples so far.
@@ -270,13 +277,16 @@ public:
     /// ManyOptions::checkpoint.
     template <class Extra>
     void checkpoint(long n, Extra&& extra) const {
-        if (!opt.checkpoint || opt.checkpoint_steps <= 0 || n % opt.checkpoint_steps != 0 ||
-            n == nsteps)
-            return;
+        if (!checkpoint_due(n)) return;
         ByteWriter w;
         save(w, n);
         extra(w);
         opt.checkpoint(n, w.bytes());
+    }
+
+    bool checkpoint_due(long n) const {
+        return opt.checkpoint && opt.checkpoint_steps > 0 && n % opt.checkpoint_steps == 0 &&
+               n != nsteps;
     }
 
     ManyResult finish() {

@@ -12,12 +12,25 @@ void ManyRun<W, ForceEnd, Periodic, Fric>::save(ByteWriter& w, long step) const 
     w.put(std::string("many-body run"));
     w.put(opt.method), w.put(static_cast<std::int64_t>(nsteps)), w.put(B.n);
     w.put(static_cast<std::int64_t>(step));
-    for (const auto* a : {&B.x, &B.y, &B.z, &B.vx, &B.vy, &B.vz, &B.ax, &B.ay, &B.az, &B.px, &B.py,
-                          &B.pz, &x0, &y0, &z0})
-        w.put(*a);
+    // a rotating run's accelerations are interleaved (Bodies::acc): written
+    // as the columns a frictionless run holds, ax, ay, az, then awx, awy, awz
+    std::vector<double> a[6];
     if constexpr (Fric)
-        for (const auto* a : {&B.wx, &B.wy, &B.wz, &B.awx, &B.awy, &B.awz, &B.pwx, &B.pwy, &B.pwz})
-            w.put(*a);
+        for (std::size_t c = 0; c < 6; ++c) {
+            a[c].resize(static_cast<std::size_t>(B.n));
+            for (std::size_t k = 0; k < a[c].size(); ++k)
+                a[c][k] = B.acc_of(k)[c];
+        }
+    using Column = const std::vector<double>*;
+    const Column ax = Fric ? &a[0] : &B.ax, ay = Fric ? &a[1] : &B.ay, az = Fric ? &a[2] : &B.az;
+    for (const Column v :
+         {&B.x, &B.y, &B.z, &B.vx, &B.vy, &B.vz, ax, ay, az, &B.px, &B.py, &B.pz, &x0, &y0, &z0})
+        w.put(*v);
+    if constexpr (Fric)
+        for (const Column v :
+             {Column{&B.wx}, Column{&B.wy}, Column{&B.wz}, Column{&a[3]}, Column{&a[4]},
+              Column{&a[5]}, Column{&B.pwx}, Column{&B.pwy}, Column{&B.pwz}})
+            w.put(*v);
     w.put(B.id);
     w.put(static_cast<std::uint64_t>(C.pairs.size()));
     for (const Candidate& c : C.pairs.keys)
@@ -55,12 +68,23 @@ long ManyRun<W, ForceEnd, Periodic, Fric>::load(ByteReader& r) {
     if (r.get<int>() != B.n) r.mismatch("number of bodies");
     const auto step = r.get<std::int64_t>();
     if (step < 0 || step > nsteps) r.mismatch("step");
-    for (auto* a : {&B.x, &B.y, &B.z, &B.vx, &B.vy, &B.vz, &B.ax, &B.ay, &B.az, &B.px, &B.py, &B.pz,
-                    &x0, &y0, &z0})
-        r.get_sized(*a, "body state");
+    std::vector<double> a[6]; // a rotating run's accelerations, by column (as save writes them)
     if constexpr (Fric)
-        for (auto* a : {&B.wx, &B.wy, &B.wz, &B.awx, &B.awy, &B.awz, &B.pwx, &B.pwy, &B.pwz})
-            r.get_sized(*a, "body rotation");
+        for (auto& c : a)
+            c.resize(static_cast<std::size_t>(B.n));
+    auto* ax = Fric ? &a[0] : &B.ax;
+    auto* ay = Fric ? &a[1] : &B.ay;
+    auto* az = Fric ? &a[2] : &B.az;
+    for (auto* v :
+         {&B.x, &B.y, &B.z, &B.vx, &B.vy, &B.vz, ax, ay, az, &B.px, &B.py, &B.pz, &x0, &y0, &z0})
+        r.get_sized(*v, "body state");
+    if constexpr (Fric) {
+        for (auto* v : {&B.wx, &B.wy, &B.wz, &a[3], &a[4], &a[5], &B.pwx, &B.pwy, &B.pwz})
+            r.get_sized(*v, "body rotation");
+        for (std::size_t c = 0; c < 6; ++c)
+            for (std::size_t k = 0; k < a[c].size(); ++k)
+                B.acc_of(k)[c] = a[c][k];
+    }
     r.get_sized(B.id, "body order");
     // what follows the id (the bodies are sorted in memory from time to time)
     for (int k = 0; k < B.n; ++k) {

@@ -108,13 +108,16 @@ struct ManySystem {
     void init_accel(Bodies& B, int from = 0) const {
         for (int k = from; k < B.n; ++k) {
             const bool free = k < B.nfree;
-            B.ax[static_cast<std::size_t>(k)] = free ? g.x() : 0.0;
-            B.ay[static_cast<std::size_t>(k)] = free ? g.y() : 0.0;
-            B.az[static_cast<std::size_t>(k)] = free ? g.z() : 0.0;
+            const auto u = static_cast<std::size_t>(k);
+            if constexpr (Fric) {
+                double* a = B.acc_of(u);
+                a[0] = free ? g.x() : 0.0, a[1] = free ? g.y() : 0.0, a[2] = free ? g.z() : 0.0;
+                a[3] = a[4] = a[5] = 0.0;
+            } else {
+                B.ax[u] = free ? g.x() : 0.0, B.ay[u] = free ? g.y() : 0.0;
+                B.az[u] = free ? g.z() : 0.0;
+            }
         }
-        if constexpr (Fric)
-            for (auto* a : {&B.awx, &B.awy, &B.awz})
-                std::fill(a->begin() + from, a->end(), 0.0);
     }
 
     /// B.a* = gravity + contact forces / mass at B.x* and the velocities of
@@ -154,11 +157,14 @@ struct ManySystem {
         }
     }
 
-    /// One step of a splitting scheme: kick h1, drift e.dt and the
+    /// One step of a splitting scheme: the last step's closing kick h0 when
+    /// it was left to this one (h0 != 0: v += h0 a, then v += h1 a, with the
+    /// same a: the same operations as two kicks), kick h1, drift e.dt and the
     /// predicted velocity v + h2 a (h2 != 0), `rebuild()` when some free
     /// body has moved more than sqrt(limit_sq) from (x0, y0, z0) (the
     /// check fused into the drift), the forces at the new positions
-    /// (tracked), and the closing kick h2. On several threads the whole step
+    /// (tracked), and the closing kick h2 when `close` (else the caller
+    /// passes h2 as the next step's h0). On several threads the whole step
     /// is one parallel region: the drift and the check over contiguous
     /// ranges of bodies, the rebuild on one thread (an exception it throws
     /// is re-thrown after the region), the forces with the kick fused in.
@@ -166,8 +172,8 @@ struct ManySystem {
     /// depend on the thread count.
     template <class Rebuild>
     void splitting_step(Bodies& B, ContactLayer& C, const EvalContext& e, const double* x0,
-                        const double* y0, const double* z0, double limit_sq, double h1, double h2,
-                        Rebuild&& rebuild) {
+                        const double* y0, const double* z0, double limit_sq, double h0, double h1,
+                        double h2, bool close, Rebuild&& rebuild) {
         const int T = threads, nf = B.nfree;
         // kick_drift packs B.kin and B.pos of the free bodies for e (its
         // velocities are B.p* and B.pw* exactly when h2 != 0)
@@ -176,21 +182,14 @@ struct ManySystem {
         if (T <= 1) {
             // with Fric the free bodies' accelerations are reset in the
             // drift's pass (one pass less over six arrays a step)
-            if (!(kick_drift<Fric>(B, 0, nf, x0, y0, z0, h1, e.dt, h2, g) <= limit_sq)) {
+            if (!(kick_drift<Fric>(B, 0, nf, x0, y0, z0, h0, h1, e.dt, h2, g) <= limit_sq)) {
                 rebuild();
                 if constexpr (Fric) B.pack_kin(0, B.n, e.vx, e.vy, e.vz, e.wx, e.wy, e.wz);
             } else if constexpr (Fric) {
                 B.pack_kin(nf, B.n, e.vx, e.vy, e.vz, e.wx, e.wy, e.wz); // the fixed bodies
             }
             forces<true>(B, C, e, Fric ? nf : 0);
-            if (h2 != 0)
-                for (int k = 0; k < nf; ++k) {
-                    const auto u = static_cast<std::size_t>(k);
-                    B.vx[u] += h2 * B.ax[u], B.vy[u] += h2 * B.ay[u], B.vz[u] += h2 * B.az[u];
-                    if constexpr (Fric)
-                        B.wx[u] += h2 * B.awx[u], B.wy[u] += h2 * B.awy[u],
-                            B.wz[u] += h2 * B.awz[u];
-                }
+            if (h2 != 0 && close) closing_kick(B, 0, nf, h2);
             return;
         }
         logs.resize(static_cast<std::size_t>(2 * T));
@@ -203,8 +202,8 @@ struct ManySystem {
             const int t = thread_index(), nt = thread_count();
             const auto ut = static_cast<std::size_t>(t);
             moved[ut] = kick_drift(B, std::min(C.part[ut], nf), std::min(C.part[ut + 1], nf), x0,
-                                   y0, z0, h1, e.dt, h2); // the bodies this thread owns
-            if constexpr (Fric)                           // and its fixed ones
+                                   y0, z0, h0, h1, e.dt, h2); // the bodies this thread owns
+            if constexpr (Fric)                               // and its fixed ones
                 B.pack_kin(std::max(C.part[ut], nf), std::max(C.part[ut + 1], nf), e.vx, e.vy, e.vz,
                            e.wx, e.wy, e.wz);
             DEMLAB_OMP(barrier)
@@ -222,7 +221,7 @@ struct ManySystem {
                     }
                 }
             }
-            if (!failed) team<true>(B, C, e, h2);
+            if (!failed) team<true>(B, C, e, close ? h2 : 0.0);
         }
         if (failed) std::rethrow_exception(failed);
         pair_evals += static_cast<long>(C.pairs.size() + C.walls.size());
@@ -354,8 +353,8 @@ private:
         add_friction_pair(B, i, j, fx, fy, fz, cx, cy, cz);
         if (rolling) {
             add_rolling_i(B, i, mx, my, mz);
-            B.awx[j] -= B.inv_I[j] * mx, B.awy[j] -= B.inv_I[j] * my;
-            B.awz[j] -= B.inv_I[j] * mz;
+            double* aj = B.acc_of(j);
+            aj[3] -= B.inv_I[j] * mx, aj[4] -= B.inv_I[j] * my, aj[5] -= B.inv_I[j] * mz;
         }
     }
 
@@ -368,8 +367,9 @@ private:
         add_force(B, j, -fx, -fy, -fz);
         const double qi = B.kin[Bodies::kin_stride * i + 9];
         const double qj = B.kin[Bodies::kin_stride * j + 9];
-        B.awx[i] -= qi * cx, B.awy[i] -= qi * cy, B.awz[i] -= qi * cz;
-        B.awx[j] -= qj * cx, B.awy[j] -= qj * cy, B.awz[j] -= qj * cz;
+        double *ai = B.acc_of(i), *aj = B.acc_of(j);
+        ai[3] -= qi * cx, ai[4] -= qi * cy, ai[5] -= qi * cz;
+        aj[3] -= qj * cx, aj[4] -= qj * cy, aj[5] -= qj * cz;
     }
 
     // scatter_pairs of a Tsuji law's single frictional rule without rolling
@@ -404,6 +404,10 @@ private:
         long lanes = 0;
         const auto flush = [&] {
             lanes += b.n;
+            // the second bodies' accelerations, which the scatter below adds
+            // to, requested before phase B (the first bodies' follow the list)
+            for (int l = 0; l < b.n; ++l)
+                __builtin_prefetch(B.acc_of(static_cast<std::size_t>(b.j[l])), 1);
             if (b.n > 0) friction_batch_avx2(b, p);
             for (int u = 0; u < ni; ++u) {
                 const std::int32_t it = items[u];
@@ -417,10 +421,11 @@ private:
                     // add_friction_pair with the kernel's products
                     const auto i = static_cast<std::size_t>(b.i[it]);
                     const auto j = static_cast<std::size_t>(b.j[it]);
-                    B.ax[i] += b.aix[it], B.ay[i] += b.aiy[it], B.az[i] += b.aiz[it];
-                    B.ax[j] += b.ajx[it], B.ay[j] += b.ajy[it], B.az[j] += b.ajz[it];
-                    B.awx[i] -= b.wix[it], B.awy[i] -= b.wiy[it], B.awz[i] -= b.wiz[it];
-                    B.awx[j] -= b.wjx[it], B.awy[j] -= b.wjy[it], B.awz[j] -= b.wjz[it];
+                    double *ai = B.acc_of(i), *aj = B.acc_of(j);
+                    ai[0] += b.aix[it], ai[1] += b.aiy[it], ai[2] += b.aiz[it];
+                    aj[0] += b.ajx[it], aj[1] += b.ajy[it], aj[2] += b.ajz[it];
+                    ai[3] -= b.wix[it], ai[4] -= b.wiy[it], ai[5] -= b.wiz[it];
+                    aj[3] -= b.wjx[it], aj[4] -= b.wjy[it], aj[5] -= b.wjz[it];
                 } else {
                     const auto x = static_cast<std::size_t>(-1 - it);
                     const auto i = static_cast<std::size_t>(
@@ -499,19 +504,26 @@ private:
     // a += f / m, written as the single thread has always written it
     // (B.a -= m^-1 f for the second body: -(x) * y is exactly -(x * y)).
     static void add_force(Bodies& B, std::size_t u, double fx, double fy, double fz) {
-        B.ax[u] += B.inv_m[u] * fx;
-        B.ay[u] += B.inv_m[u] * fy;
-        B.az[u] += B.inv_m[u] * fz;
+        if constexpr (Fric) {
+            double* a = B.acc_of(u);
+            a[0] += B.inv_m[u] * fx, a[1] += B.inv_m[u] * fy, a[2] += B.inv_m[u] * fz;
+        } else {
+            B.ax[u] += B.inv_m[u] * fx;
+            B.ay[u] += B.inv_m[u] * fy;
+            B.az[u] += B.inv_m[u] * fz;
+        }
     }
     // The first body's share of a frictional pair's torques: of the
     // tangential force (c = n x Ft) and the rolling torque m (only when a
     // rule has rolling resistance: otherwise m = 0).
     static void add_torque_i(Bodies& B, std::size_t i, double cx, double cy, double cz) {
         const double qi = B.kin[Bodies::kin_stride * i + 9]; // r_i / I_i
-        B.awx[i] -= qi * cx, B.awy[i] -= qi * cy, B.awz[i] -= qi * cz;
+        double* a = B.acc_of(i);
+        a[3] -= qi * cx, a[4] -= qi * cy, a[5] -= qi * cz;
     }
     static void add_rolling_i(Bodies& B, std::size_t i, double mx, double my, double mz) {
-        B.awx[i] += B.inv_I[i] * mx, B.awy[i] += B.inv_I[i] * my, B.awz[i] += B.inv_I[i] * mz;
+        double* a = B.acc_of(i);
+        a[3] += B.inv_I[i] * mx, a[4] += B.inv_I[i] * my, a[5] += B.inv_I[i] * mz;
     }
 
     // Wall pairs [k0, k1), each force added to its body.
@@ -571,9 +583,14 @@ private:
         for (int b = b0; b < b1; ++b) {
             const auto u = static_cast<std::size_t>(b);
             const bool free = b < B.nfree;
-            B.ax[u] = free ? g.x() : 0.0, B.ay[u] = free ? g.y() : 0.0;
-            B.az[u] = free ? g.z() : 0.0;
-            if constexpr (Fric) B.awx[u] = B.awy[u] = B.awz[u] = 0.0;
+            if constexpr (Fric) {
+                double* a = B.acc_of(u);
+                a[0] = free ? g.x() : 0.0, a[1] = free ? g.y() : 0.0, a[2] = free ? g.z() : 0.0;
+                a[3] = a[4] = a[5] = 0.0;
+            } else {
+                B.ax[u] = free ? g.x() : 0.0, B.ay[u] = free ? g.y() : 0.0;
+                B.az[u] = free ? g.z() : 0.0;
+            }
         }
         DEMLAB_OMP(barrier)
         for (auto s = static_cast<std::size_t>(C.in_start[ut]);
@@ -585,10 +602,11 @@ private:
             add_force(B, j, -C.fx[q], -C.fy[q], -C.fz[q]);
             if constexpr (Fric) {
                 const double qj = B.kin[Bodies::kin_stride * j + 9];
-                B.awx[j] -= qj * C.cx[q], B.awy[j] -= qj * C.cy[q], B.awz[j] -= qj * C.cz[q];
+                double* a = B.acc_of(j);
+                a[3] -= qj * C.cx[q], a[4] -= qj * C.cy[q], a[5] -= qj * C.cz[q];
                 if (rolling) {
-                    B.awx[j] -= B.inv_I[j] * C.mx[q], B.awy[j] -= B.inv_I[j] * C.my[q];
-                    B.awz[j] -= B.inv_I[j] * C.mz[q];
+                    a[3] -= B.inv_I[j] * C.mx[q], a[4] -= B.inv_I[j] * C.my[q];
+                    a[5] -= B.inv_I[j] * C.mz[q];
                 }
             }
         }
@@ -598,53 +616,71 @@ private:
         scatter_walls<Track>(B, C, e, static_cast<std::size_t>(C.wall_start[ut]),
                              static_cast<std::size_t>(C.wall_start[ut + 1]),
                              logs[static_cast<std::size_t>(threads + t)]);
-        if (h2 == 0) return;
-        for (int b = b0; b < std::min(b1, B.nfree); ++b) {
+        if (h2 != 0) closing_kick(B, b0, std::min(b1, B.nfree), h2);
+    }
+
+    // Bodies [b0, b1): the closing kick v += h2 a (and w += h2 alpha).
+    static void closing_kick(Bodies& B, int b0, int b1, double h2) {
+        for (int b = b0; b < b1; ++b) {
             const auto u = static_cast<std::size_t>(b);
-            B.vx[u] += h2 * B.ax[u], B.vy[u] += h2 * B.ay[u], B.vz[u] += h2 * B.az[u];
-            if constexpr (Fric)
-                B.wx[u] += h2 * B.awx[u], B.wy[u] += h2 * B.awy[u], B.wz[u] += h2 * B.awz[u];
+            if constexpr (Fric) {
+                const double* a = B.acc_of(u);
+                B.vx[u] += h2 * a[0], B.vy[u] += h2 * a[1], B.vz[u] += h2 * a[2];
+                B.wx[u] += h2 * a[3], B.wy[u] += h2 * a[4], B.wz[u] += h2 * a[5];
+            } else {
+                B.vx[u] += h2 * B.ax[u], B.vy[u] += h2 * B.ay[u], B.vz[u] += h2 * B.az[u];
+            }
         }
     }
 
-    // Bodies [b0, b1): kick h1, drift dt, predicted velocity v + h2 a (when
+    // Bodies [b0, b1): the previous step's closing kick h0 (when h0 != 0),
+    // kick h1, drift dt, predicted velocity v + h2 a (when
     // h2 != 0), and with Fric their B.kin and B.pos (the forces then see B.p*,
     // B.pw* when h2 != 0, else B.v*, B.w*); returns their largest squared
     // displacement from (x0, y0, z0). With Reset, each body's
     // accelerations are then set as init_accel sets them (gravity g).
     template <bool Reset = false>
     static double kick_drift(Bodies& B, int b0, int b1, const double* x0, const double* y0,
-                             const double* z0, double h1, double dt, double h2,
+                             const double* z0, double h0, double h1, double dt, double h2,
                              [[maybe_unused]] const Vec3& g = Vec3::Zero()) {
         double *x = B.x.data(), *y = B.y.data(), *z = B.z.data();
         double *vx = B.vx.data(), *vy = B.vy.data(), *vz = B.vz.data();
-        double *ax = B.ax.data(), *ay = B.ay.data(), *az = B.az.data();
         double *px = B.px.data(), *py = B.py.data(), *pz = B.pz.data();
         double m = 0;
-        for (int k = b0; k < b1; ++k) {
-            vx[k] += h1 * ax[k], vy[k] += h1 * ay[k], vz[k] += h1 * az[k];
-            x[k] += dt * vx[k], y[k] += dt * vy[k], z[k] += dt * vz[k];
-            if (h2 != 0)
-                px[k] = vx[k] + h2 * ax[k], py[k] = vy[k] + h2 * ay[k], pz[k] = vz[k] + h2 * az[k];
-            if constexpr (Reset) ax[k] = g.x(), ay[k] = g.y(), az[k] = g.z();
-            const double dx = x[k] - x0[k], dy = y[k] - y0[k], dz = z[k] - z0[k];
-            m = std::max(m, dx * dx + dy * dy + dz * dz);
-        }
-        if constexpr (Fric) {
+        if constexpr (!Fric) {
+            double *ax = B.ax.data(), *ay = B.ay.data(), *az = B.az.data();
+            for (int k = b0; k < b1; ++k) {
+                if (h0 != 0) vx[k] += h0 * ax[k], vy[k] += h0 * ay[k], vz[k] += h0 * az[k];
+                vx[k] += h1 * ax[k], vy[k] += h1 * ay[k], vz[k] += h1 * az[k];
+                x[k] += dt * vx[k], y[k] += dt * vy[k], z[k] += dt * vz[k];
+                if (h2 != 0)
+                    px[k] = vx[k] + h2 * ax[k], py[k] = vy[k] + h2 * ay[k],
+                    pz[k] = vz[k] + h2 * az[k];
+                if constexpr (Reset) ax[k] = g.x(), ay[k] = g.y(), az[k] = g.z();
+                const double dx = x[k] - x0[k], dy = y[k] - y0[k], dz = z[k] - z0[k];
+                m = std::max(m, dx * dx + dy * dy + dz * dz);
+            }
+        } else { // one pass over each body's state, acc, kin and pos
             double *wx = B.wx.data(), *wy = B.wy.data(), *wz = B.wz.data();
-            double *bx = B.awx.data(), *by = B.awy.data(), *bz = B.awz.data();
             double *qx = B.pwx.data(), *qy = B.pwy.data(), *qz = B.pwz.data();
             const double *r = B.r.data(), *inv_I = B.inv_I.data();
             const double* inv_m = B.inv_m.data();
-            double *kin = B.kin.data(), *pos = B.pos.data();
+            double *kin = B.kin.data(), *pos = B.pos.data(), *acc = B.acc.data();
             for (int k = b0; k < b1; ++k) {
-                wx[k] += h1 * bx[k], wy[k] += h1 * by[k], wz[k] += h1 * bz[k];
+                double* a = acc + Bodies::acc_stride * static_cast<std::size_t>(k);
+                if (h0 != 0) {
+                    vx[k] += h0 * a[0], vy[k] += h0 * a[1], vz[k] += h0 * a[2];
+                    wx[k] += h0 * a[3], wy[k] += h0 * a[4], wz[k] += h0 * a[5];
+                }
+                vx[k] += h1 * a[0], vy[k] += h1 * a[1], vz[k] += h1 * a[2];
+                x[k] += dt * vx[k], y[k] += dt * vy[k], z[k] += dt * vz[k];
+                wx[k] += h1 * a[3], wy[k] += h1 * a[4], wz[k] += h1 * a[5];
                 double* q = kin + Bodies::kin_stride * static_cast<std::size_t>(k);
                 q[0] = vx[k], q[1] = vy[k], q[2] = vz[k];
                 q[3] = r[k] * wx[k], q[4] = r[k] * wy[k], q[5] = r[k] * wz[k];
                 if (h2 != 0) {
-                    qx[k] = wx[k] + h2 * bx[k], qy[k] = wy[k] + h2 * by[k],
-                    qz[k] = wz[k] + h2 * bz[k];
+                    px[k] = vx[k] + h2 * a[0], py[k] = vy[k] + h2 * a[1], pz[k] = vz[k] + h2 * a[2];
+                    qx[k] = wx[k] + h2 * a[3], qy[k] = wy[k] + h2 * a[4], qz[k] = wz[k] + h2 * a[5];
                     q[6] = r[k] * qx[k], q[7] = r[k] * qy[k], q[8] = r[k] * qz[k];
                     q[10] = px[k], q[11] = py[k], q[12] = pz[k];
                 } else {
@@ -654,7 +690,10 @@ private:
                 q[9] = r[k] * inv_I[k], q[13] = inv_m[k];
                 double* o = pos + Bodies::pos_stride * static_cast<std::size_t>(k);
                 o[0] = x[k], o[1] = y[k], o[2] = z[k], o[3] = r[k];
-                if constexpr (Reset) bx[k] = by[k] = bz[k] = 0.0;
+                if constexpr (Reset)
+                    a[0] = g.x(), a[1] = g.y(), a[2] = g.z(), a[3] = a[4] = a[5] = 0;
+                const double dx = x[k] - x0[k], dy = y[k] - y0[k], dz = z[k] - z0[k];
+                m = std::max(m, dx * dx + dy * dy + dz * dz);
             }
         }
         return m;

@@ -47,11 +47,17 @@ ManyResult run_splitting(ManyRun<W, ForceEnd, Periodic, Fric>& run, const KickDr
         e.vx = B.px.data(), e.vy = B.py.data(), e.vz = B.pz.data();
         if constexpr (Fric) e.wx = B.pwx.data(), e.wy = B.pwy.data(), e.wz = B.pwz.data();
     }
+    // A step's closing kick (v += h2 a) waits for the next step's opening
+    // one (v += h1 a, the same a), one pass over the bodies instead of two,
+    // unless something reads the state after the step.
+    double pending = 0;
     for (long n = n0 + 1; n <= nsteps; ++n) {
         const double t = static_cast<double>(n) * dt;
         e.t = t;
+        const bool close = run.state_read_after(n);
         run.sys.splitting_step(B, run.C, e, run.origin(0), run.origin(1), run.origin(2),
-                               0.25 * skin * skin, h1, h2, [&] { run.rebuild(t); });
+                               0.25 * skin * skin, pending, h1, h2, close, [&] { run.rebuild(t); });
+        pending = close ? 0.0 : h2;
         run.end_of_step(n, t);
         run.checkpoint(n, [](ByteWriter&) {});
         if ((n & 1023) == 0) progress.tick(n, nsteps);

@@ -127,10 +127,10 @@ model = "hertz-mindlin"
         run.drain();
         const Expected want = liggghts(4.8e10, 0.2, 0.9, R, m, ov, vn, step * vt * dt, vt);
         REQUIRE(std::abs(want.ft) < 0.35 * want.fn); // stick
-        const double fz = run.B.az[b] * run.B.m[b], fx = run.B.ax[b] * run.B.m[b];
+        const double fz = run.B.a(b).z() * run.B.m[b], fx = run.B.a(b).x() * run.B.m[b];
         CHECK(fz == Approx(want.fn).epsilon(1e-13));
         CHECK(fx == Approx(want.ft).epsilon(1e-13));
-        CHECK(std::abs(run.B.ay[b]) == 0.0);
+        CHECK(std::abs(run.B.a(b).y()) == 0.0);
         // the rule's own k (the first pair's R*) would be off by far more
         const double k_rule = std::get<Tsuji>(s.rules[0].law).k;
         CHECK(std::abs(k_rule / (4.0 / 3.0 * 4.8e10 / (2 * 0.96) * std::sqrt(R)) - 1) > 0.01);
@@ -262,8 +262,8 @@ TEST_CASE("Two materials and two radii on one side of a rule: the engine's force
             run.e.t = step * o.dt;
             run.sys.accel(run.B, run.C, run.e);
             run.drain();
-            CHECK(run.B.az[b] * run.B.m[b] == Approx(w.fn).epsilon(1e-13));
-            CHECK(run.B.ax[b] * run.B.m[b] == Approx(step == 0 ? w.ft0 : w.ft1).epsilon(1e-13));
+            CHECK(run.B.a(b).z() * run.B.m[b] == Approx(w.fn).epsilon(1e-13));
+            CHECK(run.B.a(b).x() * run.B.m[b] == Approx(step == 0 ? w.ft0 : w.ft1).epsilon(1e-13));
         }
     }
 }
