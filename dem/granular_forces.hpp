@@ -9,6 +9,7 @@
 #include "dem/granular_pairs.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -176,11 +177,14 @@ inline void touching(PairSet<Key>& S, std::size_t k, TrackLog& log, const EvalCo
         opens(S, k, log, {crossing(e.t, e.dt, prev(), ov), rate, ov, e.t});
         return;
     }
+    // the largest overlap and its time without a branch (one taken about
+    // half the time in a settled bed, so mispredicted): std::max(best, ov)
+    // is ov exactly when ov > best; the time's bits chosen by a mask
     OpenEpisode& ep = S.pool[static_cast<std::size_t>(slot)];
-    if (ov > ep.best) {
-        ep.best = ov;
-        ep.t_best = e.t;
-    }
+    const auto deeper = -static_cast<std::uint64_t>(ov > ep.best);
+    ep.t_best = std::bit_cast<double>((std::bit_cast<std::uint64_t>(e.t) & deeper) |
+                                      (std::bit_cast<std::uint64_t>(ep.t_best) & ~deeper));
+    ep.best = std::max(ep.best, ov);
 }
 
 // A non-touching evaluation of pair k with an open episode: it ends.

@@ -262,6 +262,9 @@ inline void store_front(std::int32_t* p, __m128i v, __m128i idx) {
                      _mm_castps_si128(_mm_permutevar_ps(_mm_castsi128_ps(v), idx)));
 }
 
+// groups of four pairs between a pos prefetch and its use (FrictionScan::far)
+constexpr std::size_t scan_ahead = 4;
+
 template <bool Periodic>
 std::size_t scan(const FrictionScan& a, std::size_t k, std::size_t k1, FrictionBatch& b,
                  std::int32_t* items, int& ni_out, int items_cap) {
@@ -278,6 +281,11 @@ std::size_t scan(const FrictionScan& a, std::size_t k, std::size_t k1, FrictionB
     int n = b.n, ni = ni_out;
     while (k + 4 <= k1 && n <= friction_batch - 4 && ni <= items_cap - 4) {
         const std::int32_t* w = keys + 3 * k;
+        if (a.far && k + 4 * scan_ahead + 4 <= k1) { // the second bodies' pos, groups ahead
+            const std::int32_t* q = w + 12 * scan_ahead;
+            for (const int u : {1, 4, 7, 10})
+                __builtin_prefetch(pos + 4 * std::int64_t{q[u]});
+        }
         const __m128i w0 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(w));
         const __m128i w1 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(w + 4));
         const __m128i w2 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(w + 8));

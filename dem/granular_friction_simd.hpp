@@ -89,7 +89,16 @@ struct FrictionScan {
     bool periodic;
     std::int32_t jend;         // a pair whose second body is here or beyond is a cross pair
     const void *pool, *spring; // the episodes' and springs' records (prefetched by slot)
+    // the bodies' records are far beyond the caches (friction_far_bodies):
+    // the second bodies' pos are prefetched a few groups ahead
+    bool far = false;
 };
+
+/// Bodies from which a frictional run prefetches the second bodies' records
+/// at random (pos in phase A, acc before phase B): their kin, pos and acc
+/// (224 bytes a body) are then beyond about 8 MB, more than the caches hold
+/// (docs/friction.md: the prefetches gain at 10^5 spheres and cost at 10^4).
+inline constexpr int friction_far_bodies = 1 << 15;
 /// The sizes of PairSet's OpenEpisode and Spring (asserted where the scan is called).
 inline constexpr std::size_t friction_episode_bytes = 32, friction_spring_bytes = 24;
 

@@ -19,6 +19,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cassert>
 #include <cstddef>
 #include <exception>
@@ -396,6 +397,7 @@ private:
                                     reinterpret_cast<const double*>(S.spring.data())};
         static_assert(sizeof(Spring) == 3 * sizeof(double) && Bodies::kin_stride == 16 &&
                       Bodies::pos_stride == 4);
+        const bool far = B.n >= friction_far_bodies;
         FrictionBatch b;
         // the chunk's scatter order: a lane of b (>= 0) or cross pair -1 - it
         constexpr int cap = 4 * friction_batch;
@@ -405,19 +407,28 @@ private:
         const auto flush = [&] {
             lanes += b.n;
             // the second bodies' accelerations, which the scatter below adds
-            // to, requested before phase B (the first bodies' follow the list)
-            for (int l = 0; l < b.n; ++l)
-                __builtin_prefetch(B.acc_of(static_cast<std::size_t>(b.j[l])), 1);
+            // to, requested before phase B when they are far (the first
+            // bodies' follow the list)
+            if (far)
+                for (int l = 0; l < b.n; ++l)
+                    __builtin_prefetch(B.acc_of(static_cast<std::size_t>(b.j[l])), 1);
             if (b.n > 0) friction_batch_avx2(b, p);
             for (int u = 0; u < ni; ++u) {
                 const std::int32_t it = items[u];
                 if (it >= 0) {
                     const auto slot = static_cast<std::size_t>(b.slot[it]);
                     S.spring[slot] = {b.sx[it], b.sy[it], b.sz[it]};
+                    // the largest overlap and its time without a branch (GCC
+                    // made the selects one, taken about half the time in a
+                    // settled bed: mispredicted): std::max(best, ov) is ov
+                    // exactly when ov > best, and the time's bits are chosen
+                    // by a mask
                     OpenEpisode& ep = S.pool[slot];
-                    const bool deeper = b.ov[it] > ep.best; // selects, not a branch
-                    ep.t_best = deeper ? e.t : ep.t_best;
-                    ep.best = deeper ? b.ov[it] : ep.best;
+                    const auto deeper = -static_cast<std::uint64_t>(b.ov[it] > ep.best);
+                    ep.t_best =
+                        std::bit_cast<double>((std::bit_cast<std::uint64_t>(e.t) & deeper) |
+                                              (std::bit_cast<std::uint64_t>(ep.t_best) & ~deeper));
+                    ep.best = std::max(ep.best, b.ov[it]);
                     // add_friction_pair with the kernel's products
                     const auto i = static_cast<std::size_t>(b.i[it]);
                     const auto j = static_cast<std::size_t>(b.j[it]);
@@ -453,7 +464,8 @@ private:
                                 .periodic = Periodic,
                                 .jend = jend,
                                 .pool = S.pool.data(),
-                                .spring = S.spring.data()};
+                                .spring = S.spring.data(),
+                                .far = far};
         std::size_t k = k0;
         while (k < k1) {
             k = friction_scan_avx2(scan, k, k1, b, items, ni, cap);
