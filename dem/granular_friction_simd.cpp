@@ -281,10 +281,13 @@ std::size_t scan(const FrictionScan& a, std::size_t k, std::size_t k1, FrictionB
     int n = b.n, ni = ni_out;
     while (k + 4 <= k1 && n <= friction_batch - 4 && ni <= items_cap - 4) {
         const std::int32_t* w = keys + 3 * k;
-        if (a.far && k + 4 * scan_ahead + 4 <= k1) { // the second bodies' pos, groups ahead
-            const std::int32_t* q = w + 12 * scan_ahead;
-            for (const int u : {1, 4, 7, 10})
+        if (a.far && k + 4 * scan_ahead + 4 <= k1) {     // the second bodies' pos, groups ahead,
+            const std::int32_t* q = w + 12 * scan_ahead; // and their kin for phase B
+            for (const int u : {1, 4, 7, 10}) {
                 __builtin_prefetch(pos + 4 * std::int64_t{q[u]});
+                const double* r = a.kin + 16 * std::int64_t{q[u]};
+                __builtin_prefetch(r), __builtin_prefetch(r + 8);
+            }
         }
         const __m128i w0 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(w));
         const __m128i w1 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(w + 4));

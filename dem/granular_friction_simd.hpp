@@ -90,8 +90,9 @@ struct FrictionScan {
     std::int32_t jend;         // a pair whose second body is here or beyond is a cross pair
     const void *pool, *spring; // the episodes' and springs' records (prefetched by slot)
     // the bodies' records are far beyond the caches (friction_far_bodies):
-    // the second bodies' pos are prefetched a few groups ahead
+    // the second bodies' pos and kin are prefetched a few groups ahead
     bool far = false;
+    const double* kin = nullptr; // Bodies::kin (prefetched only)
 };
 
 /// Bodies from which a frictional run prefetches the second bodies' records

@@ -465,7 +465,8 @@ private:
                                 .jend = jend,
                                 .pool = S.pool.data(),
                                 .spring = S.spring.data(),
-                                .far = far};
+                                .far = far,
+                                .kin = B.kin.data()};
         std::size_t k = k0;
         while (k < k1) {
             k = friction_scan_avx2(scan, k, k1, b, items, ni, cap);
