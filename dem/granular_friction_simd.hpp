@@ -96,7 +96,7 @@ struct FrictionScan {
 };
 
 /// Bodies from which a frictional run prefetches the second bodies' records
-/// at random (pos in phase A, acc before phase B): their kin, pos and acc
+/// at random (pos and kin from phase A, acc before phase B): their kin, pos and acc
 /// (224 bytes a body) are then beyond about 8 MB, more than the caches hold
 /// (docs/friction.md: the prefetches gain at 10^5 spheres and cost at 10^4).
 inline constexpr int friction_far_bodies = 1 << 15;

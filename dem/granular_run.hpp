@@ -306,12 +306,14 @@ public:
         out.particle_steps_per_s = cost.wall_s > 0 ? static_cast<double>(B.nfree) *
                                                          static_cast<double>(nsteps) / cost.wall_s
                                                    : 0;
-        out.bytes = static_cast<std::size_t>(B.n) * (15 * sizeof(double) + sizeof(std::int32_t) +
-                                                     sizeof(int) + 3 * sizeof(double)) +
+        // the per-body arrays (Bodies::arrays()), id, group and x0, y0, z0;
+        // with rotation also B.kin, B.pos and B.acc (the accelerations)
+        out.bytes = static_cast<std::size_t>(B.n) *
+                        (B.arrays().size() * sizeof(double) + sizeof(std::int32_t) + sizeof(int) +
+                         3 * sizeof(double)) +
                     C.bytes() + search.bytes() + names.bytes();
-        if constexpr (Fric) // the rotation, B.kin and B.pos
-            out.bytes += static_cast<std::size_t>(B.n) * 10 * sizeof(double) +
-                         (B.kin.capacity() + B.pos.capacity()) * sizeof(double);
+        if constexpr (Fric)
+            out.bytes += (B.kin.capacity() + B.pos.capacity() + B.acc.capacity()) * sizeof(double);
         return std::move(out);
     }
 

@@ -182,7 +182,7 @@ struct ManySystem {
         assert(!Fric || (h2 != 0) == (e.vx == B.px.data()));
         if (T <= 1) {
             // with Fric the free bodies' accelerations are reset in the
-            // drift's pass (one pass less over six arrays a step)
+            // drift's pass (one pass less over B.acc a step)
             if (!(kick_drift<Fric>(B, 0, nf, x0, y0, z0, h0, h1, e.dt, h2, g) <= limit_sq)) {
                 rebuild();
                 if constexpr (Fric) B.pack_kin(0, B.n, e.vx, e.vy, e.vz, e.wx, e.wy, e.wz);

@@ -47,6 +47,8 @@ def main():
     a = p.parse_args()
     if a.rounds < 1:
         sys.exit("bench_ab: --rounds must be at least 1")
+    if len(set(a.binaries)) != len(a.binaries):
+        sys.exit("bench_ab: a binary is named twice (copy it to compare it with itself)")
     runs = {b: [] for b in a.binaries}
     for r in range(a.rounds):
         order = a.binaries if r % 2 == 0 else list(reversed(a.binaries))

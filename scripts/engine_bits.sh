@@ -5,7 +5,8 @@
 # under verlet and se, on one and two threads; every output file must be
 # identical (trajectory.csv, energy.csv, events.csv and episodes.csv where
 # written, the VTK frames), and summary.json without its "cost" and
-# "output" blocks. (A resumed run against an uninterrupted one is
+# "output" blocks; verlet also with the bodies sorted in memory every 200
+# steps. (A resumed run against an uninterrupted one is
 # tests/cli/resume_after_kill.py.)
 #
 #   scripts/engine_bits.sh OLD/demlab NEW/demlab [work folder]
@@ -36,6 +37,9 @@ sed -e 's/^rolling_friction = 0.2/rolling_friction = 0.0/' "$work/pile_rolling.t
 
 same() { # folder A, folder B: every file but summary.json identical, and summary.json but its cost
     status=0
+    if [ "$(cd "$1" && find . -type f | sort)" != "$(cd "$2" && find . -type f | sort)" ]; then
+        echo "DIFFER: the files of $1 and $2"; status=1
+    fi
     for f in "$1"/* "$1"/particles/*; do
         [ -e "$f" ] || continue
         [ -d "$f" ] && continue
@@ -55,16 +59,20 @@ for scene in "$root/tests/data/many/small_gas_friction.toml" "$work/small_gas_fr
              "$work/bed.toml" "$work/bed_friction.toml" "$work/pile_sliding.toml" \
              "$work/pile_rolling.toml"; do
     name=$(basename "$scene" .toml)
-    for method in verlet se; do
-        for threads in 1 2; do
-            for side in old new; do
-                exe=$old
-                [ $side = new ] && exe=$new
-                "$exe" run "$scene" --method $method --dt 2e-6 --threads $threads --trajectory csv \
-                    --vtk -o "$work/$name-$method-$threads-$side" > /dev/null
-            done
-            same "$work/$name-$method-$threads-old" "$work/$name-$method-$threads-new" || all=1
+    # verlet and se on one and two threads, and verlet with the bodies sorted
+    # in memory every 200 steps (the permutation of every per-body record)
+    for run in verlet:1 verlet:2 se:1 se:2 verlet:1:200; do
+        method=${run%%:*} rest=${run#*:}
+        threads=${rest%%:*} sort=0
+        [ "$rest" != "$threads" ] && sort=${rest#*:}
+        tag=$method-$threads-$sort
+        for side in old new; do
+            exe=$old
+            [ $side = new ] && exe=$new
+            "$exe" run "$scene" --method "$method" --dt 2e-6 --threads "$threads" \
+                --sort-every "$sort" --trajectory csv --vtk -o "$work/$name-$tag-$side" > /dev/null
         done
+        same "$work/$name-$tag-old" "$work/$name-$tag-new" || all=1
     done
     echo "$name: compared"
 done

@@ -39,10 +39,11 @@ def demlab_run(bench, flt, chrt):
     r = subprocess.run(cmd, capture_output=True, text=True)
     if r.returncode != 0:
         die(f"{bench} failed (exit {r.returncode}): {r.stderr.strip()}")
-    ns = re.findall(r"\bns_per_particle_step=([0-9.eE+-]+)\b", r.stdout)
+    ns = re.findall(r"\bns_per_particle_step=([0-9.eE+-]+)([kM]?)", r.stdout)
     if len(ns) != 1:
         die(f"{bench}: expected one benchmark for filter '{flt}', found {len(ns)}")
-    return float(ns[0])
+    value, unit = ns[0]
+    return float(value) * {"": 1, "k": 1e3, "M": 1e6}[unit]
 
 
 def main():
