@@ -166,6 +166,17 @@ template <class Key>
     if (S.springs) log.springs.emplace_back();
 }
 
+// An open episode's largest overlap and its time, raised to (ov, t) when ov
+// is deeper, without a branch (one taken about half the time in a settled
+// bed, so mispredicted): std::max(best, ov) is ov exactly when ov > best;
+// the time's bits are chosen by a mask.
+inline void deepen(OpenEpisode& ep, double ov, double t) {
+    const auto deeper = -static_cast<std::uint64_t>(ov > ep.best);
+    ep.t_best = std::bit_cast<double>((std::bit_cast<std::uint64_t>(t) & deeper) |
+                                      (std::bit_cast<std::uint64_t>(ep.t_best) & ~deeper));
+    ep.best = std::max(ep.best, ov);
+}
+
 // A touching evaluation of pair k: opens its episode (onset interpolated
 // from the overlap of the last evaluation, which `prev` computes only then;
 // the episode goes to the log until PairSet::commit) or raises its maximum.
@@ -177,14 +188,7 @@ inline void touching(PairSet<Key>& S, std::size_t k, TrackLog& log, const EvalCo
         opens(S, k, log, {crossing(e.t, e.dt, prev(), ov), rate, ov, e.t});
         return;
     }
-    // the largest overlap and its time without a branch (one taken about
-    // half the time in a settled bed, so mispredicted): std::max(best, ov)
-    // is ov exactly when ov > best; the time's bits chosen by a mask
-    OpenEpisode& ep = S.pool[static_cast<std::size_t>(slot)];
-    const auto deeper = -static_cast<std::uint64_t>(ov > ep.best);
-    ep.t_best = std::bit_cast<double>((std::bit_cast<std::uint64_t>(e.t) & deeper) |
-                                      (std::bit_cast<std::uint64_t>(ep.t_best) & ~deeper));
-    ep.best = std::max(ep.best, ov);
+    deepen(S.pool[static_cast<std::size_t>(slot)], ov, e.t);
 }
 
 // A non-touching evaluation of pair k with an open episode: it ends.

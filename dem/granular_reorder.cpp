@@ -38,13 +38,7 @@ std::vector<std::int32_t> reorder_bodies(const Scene& scene, Bodies& B, ContactL
     std::vector<std::int32_t> order = locality_order(free, scene.dimension, 2 * rmax);
     for (auto* a : B.arrays())
         permute_front(*a, order);
-    if (B.rotates()) { // the interleaved accelerations, a record a body
-        const std::vector<double, LineAligned<double>> old(
-            B.acc.begin(), B.acc.begin() + static_cast<std::ptrdiff_t>(Bodies::acc_stride * nf));
-        for (std::size_t k = 0; k < nf; ++k)
-            std::copy_n(old.data() + Bodies::acc_stride * static_cast<std::size_t>(order[k]),
-                        Bodies::acc_stride, B.acc_of(k));
-    }
+    if (B.rotates()) permute_front(B.acc, order, Bodies::acc_stride); // a record a body
     permute_front(B.id, order);
     permute_front(B.group, order);
 

@@ -23,12 +23,14 @@ namespace demlab::dem {
 /// at k; the free part only), for whatever else holds per-body state.
 std::vector<std::int32_t> reorder_bodies(const Scene& scene, Bodies& B, ContactLayer& C);
 
-/// v[k] = old v[order[k]] for k < order.size().
+/// v[k] = old v[order[k]] for k < order.size(); with stride s, records of s
+/// elements: record k = old record order[k].
 template <class V>
-void permute_front(V& v, const std::vector<std::int32_t>& order) {
-    V old(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(order.size()));
+void permute_front(V& v, const std::vector<std::int32_t>& order, std::size_t s = 1) {
+    V old(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(s * order.size()));
     for (std::size_t k = 0; k < order.size(); ++k)
-        v[k] = old[static_cast<std::size_t>(order[k])];
+        for (std::size_t c = 0; c < s; ++c)
+            v[s * k + c] = old[s * static_cast<std::size_t>(order[k]) + c];
 }
 
 } // namespace demlab::dem

@@ -19,7 +19,6 @@
 
 #include <algorithm>
 #include <array>
-#include <bit>
 #include <cassert>
 #include <cstddef>
 #include <exception>
@@ -106,8 +105,10 @@ struct ManySystem {
     }
 
     // Bodies [from, n): gravity (free ones), no angular acceleration.
-    void init_accel(Bodies& B, int from = 0) const {
-        for (int k = from; k < B.n; ++k) {
+    void init_accel(Bodies& B, int from = 0) const { init_accel(B, from, B.n); }
+    // The same for bodies [from, to).
+    void init_accel(Bodies& B, int from, int to) const {
+        for (int k = from; k < to; ++k) {
             const bool free = k < B.nfree;
             const auto u = static_cast<std::size_t>(k);
             if constexpr (Fric) {
@@ -418,17 +419,7 @@ private:
                 if (it >= 0) {
                     const auto slot = static_cast<std::size_t>(b.slot[it]);
                     S.spring[slot] = {b.sx[it], b.sy[it], b.sz[it]};
-                    // the largest overlap and its time without a branch (GCC
-                    // made the selects one, taken about half the time in a
-                    // settled bed: mispredicted): std::max(best, ov) is ov
-                    // exactly when ov > best, and the time's bits are chosen
-                    // by a mask
-                    OpenEpisode& ep = S.pool[slot];
-                    const auto deeper = -static_cast<std::uint64_t>(b.ov[it] > ep.best);
-                    ep.t_best =
-                        std::bit_cast<double>((std::bit_cast<std::uint64_t>(e.t) & deeper) |
-                                              (std::bit_cast<std::uint64_t>(ep.t_best) & ~deeper));
-                    ep.best = std::max(ep.best, b.ov[it]);
+                    granular_detail::deepen(S.pool[slot], b.ov[it], e.t);
                     // add_friction_pair with the kernel's products
                     const auto i = static_cast<std::size_t>(b.i[it]);
                     const auto j = static_cast<std::size_t>(b.j[it]);
@@ -593,18 +584,7 @@ private:
                     e, C.pairs, k, law_of(C.pairs, k), C.fx[q], C.fy[q], C.fz[q], xout);
         }
         const int b0 = C.part[ut], b1 = C.part[ut + 1];
-        for (int b = b0; b < b1; ++b) {
-            const auto u = static_cast<std::size_t>(b);
-            const bool free = b < B.nfree;
-            if constexpr (Fric) {
-                double* a = B.acc_of(u);
-                a[0] = free ? g.x() : 0.0, a[1] = free ? g.y() : 0.0, a[2] = free ? g.z() : 0.0;
-                a[3] = a[4] = a[5] = 0.0;
-            } else {
-                B.ax[u] = free ? g.x() : 0.0, B.ay[u] = free ? g.y() : 0.0;
-                B.az[u] = free ? g.z() : 0.0;
-            }
-        }
+        init_accel(B, b0, b1);
         DEMLAB_OMP(barrier)
         for (auto s = static_cast<std::size_t>(C.in_start[ut]);
              s < static_cast<std::size_t>(C.in_start[ut + 1]); ++s) {

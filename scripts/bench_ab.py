@@ -20,11 +20,7 @@ import sys
 
 
 def run_once(exe, flt, counter, chrt):
-    cmd = ([
-        "chrt",
-        "-f",
-        "50",
-    ] if chrt else []) + [exe, f"--benchmark_filter={flt}"]
+    cmd = (["chrt", "-f", "50"] if chrt else []) + [exe, f"--benchmark_filter={flt}"]
     r = subprocess.run(cmd, capture_output=True, text=True)
     if r.returncode != 0:
         sys.exit(f"bench_ab: {exe} failed (exit {r.returncode}): {r.stderr.strip()}")
