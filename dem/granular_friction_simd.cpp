@@ -9,7 +9,9 @@
 #include "common/errors.hpp"
 
 #include <algorithm>
+#include <cerrno>
 #include <cstdlib>
+#include <limits>
 #include <string>
 #include <string_view>
 
@@ -28,71 +30,13 @@ namespace demlab::dem {
 #pragma GCC push_options
 #pragma GCC target("avx2")
 #endif
+} // namespace demlab::dem (the vector type's header opens its own)
+#define DEMLAB_AVX2_REGION
+#include "dem/simd_avx2.hpp"
+namespace demlab::dem {
 namespace {
+using namespace avx2;
 
-// Four doubles, one pair a lane; every operation below is one IEEE
-// operation per lane, as the scalar loop's.
-struct V {
-    __m256d v;
-};
-using M = __m256d; // a lane mask
-inline V set(double x) {
-    return {_mm256_set1_pd(x)};
-}
-inline V ld(const double* p) {
-    return {_mm256_load_pd(p)};
-}
-inline void st(double* p, V a) {
-    _mm256_store_pd(p, a.v);
-}
-inline V operator+(V a, V b) {
-    return {_mm256_add_pd(a.v, b.v)};
-}
-inline V operator-(V a, V b) {
-    return {_mm256_sub_pd(a.v, b.v)};
-}
-inline V operator*(V a, V b) {
-    return {_mm256_mul_pd(a.v, b.v)};
-}
-inline V operator/(V a, V b) {
-    return {_mm256_div_pd(a.v, b.v)};
-}
-inline V neg(V a) {
-    return {_mm256_xor_pd(a.v, _mm256_set1_pd(-0.0))};
-} // exact, as unary -
-inline V vabs(V a) {
-    return {_mm256_andnot_pd(_mm256_set1_pd(-0.0), a.v)};
-}
-inline V copysign(V mag, V sgn) {
-    const __m256d s = _mm256_set1_pd(-0.0);
-    return {_mm256_or_pd(_mm256_andnot_pd(s, mag.v), _mm256_and_pd(s, sgn.v))};
-}
-inline V vsqrt(V a) {
-    return {_mm256_sqrt_pd(a.v)};
-}
-inline M lt(V a, V b) {
-    return _mm256_cmp_pd(a.v, b.v, _CMP_LT_OQ);
-}
-inline M gt(V a, V b) {
-    return _mm256_cmp_pd(a.v, b.v, _CMP_GT_OQ);
-}
-inline M ne(V a, V b) {
-    return _mm256_cmp_pd(a.v, b.v, _CMP_NEQ_UQ);
-} // as the scalar !=
-inline M mand(M a, M b) {
-    return _mm256_and_pd(a, b);
-}
-inline V sel(M m, V a, V b) {
-    return {_mm256_blendv_pd(b.v, a.v, m)};
-} // m ? a : b
-
-// Rows r0..r3 of four doubles into columns c0..c3.
-inline void transpose(__m256d r0, __m256d r1, __m256d r2, __m256d r3, V& c0, V& c1, V& c2, V& c3) {
-    const __m256d t0 = _mm256_unpacklo_pd(r0, r1), t1 = _mm256_unpackhi_pd(r0, r1);
-    const __m256d t2 = _mm256_unpacklo_pd(r2, r3), t3 = _mm256_unpackhi_pd(r2, r3);
-    c0.v = _mm256_permute2f128_pd(t0, t2, 0x20), c1.v = _mm256_permute2f128_pd(t1, t3, 0x20);
-    c2.v = _mm256_permute2f128_pd(t0, t2, 0x31), c3.v = _mm256_permute2f128_pd(t1, t3, 0x31);
-}
 // Four bodies' Bodies::kin records (sixteen doubles each, two cache lines,
 // aligned), by component: c[0..13] (the last two doubles are unused).
 inline void kin_of(const double* kin, const std::int64_t (&idx)[4], V (&c)[14]) {
@@ -381,6 +325,18 @@ std::size_t friction_scan_avx2(const FrictionScan&, std::size_t, std::size_t, Fr
 
 const char* friction_kernel_name(FrictionKernel k) {
     return k == FrictionKernel::avx2 ? "avx2" : "scalar";
+}
+
+int pick_friction_far_bodies() {
+    const char* env = std::getenv("DEMLAB_FRICTION_FAR_BODIES");
+    if (!env || !*env) return friction_far_bodies;
+    char* end = nullptr;
+    errno = 0;
+    const long v = std::strtol(env, &end, 10);
+    if (*end != '\0' || errno != 0 || v < 0 || v > std::numeric_limits<int>::max())
+        throw InputError("DEMLAB_FRICTION_FAR_BODIES=" + std::string(env) +
+                         ": expected a count of bodies (an integer >= 0)");
+    return static_cast<int>(v);
 }
 
 FrictionKernel pick_friction_kernel() {

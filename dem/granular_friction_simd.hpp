@@ -100,6 +100,10 @@ struct FrictionScan {
 /// (224 bytes a body) are then beyond about 8 MB, more than the caches hold
 /// (docs/friction.md: the prefetches gain at 10^5 spheres and cost at 10^4).
 inline constexpr int friction_far_bodies = 1 << 15;
+/// friction_far_bodies, or DEMLAB_FRICTION_FAR_BODIES when set (a count
+/// >= 0; InputError, exit 2, otherwise): the tests run the far paths on
+/// small scenes with it.
+int pick_friction_far_bodies();
 /// The sizes of PairSet's OpenEpisode and Spring (asserted where the scan is called).
 inline constexpr std::size_t friction_episode_bytes = 32, friction_spring_bytes = 24;
 
@@ -113,5 +117,29 @@ inline constexpr std::size_t friction_episode_bytes = 32, friction_spring_bytes 
 /// the next group, or flushes.
 std::size_t friction_scan_avx2(const FrictionScan& a, std::size_t k, std::size_t k1,
                                FrictionBatch& b, std::int32_t* items, int& ni, int items_cap);
+
+/// What the frictional kick and drift (ManySystem::kick_drift) reads and
+/// writes: the bodies' arrays (p* as px.., pw* as qx..), their records
+/// (Bodies::kin, pos, acc: 64-byte aligned) and the step's coefficients;
+/// with reset, the accelerations are then set to (g, 0) as init_accel
+/// sets a free body's.
+struct FrictionKick {
+    double *x, *y, *z, *vx, *vy, *vz, *wx, *wy, *wz, *px, *py, *pz, *qx, *qy, *qz;
+    const double *x0, *y0, *z0, *r, *inv_I, *inv_m;
+    double *kin, *pos, *acc;
+    double h0, h1, dt, h2;
+    bool reset;
+    double gx, gy, gz;
+    // kin and pos written with non-temporal stores: for bodies beyond the
+    // caches (friction_far_bodies), whose records would be evicted before
+    // the forces read them, so that reading the lines first is only traffic
+    bool stream;
+};
+
+/// The frictional kick_drift of bodies [b0, b0 + 4 groups) on vector lanes,
+/// each body's results the scalar pass's bits; returns their largest
+/// squared displacement from (x0, y0, z0) (NaN ones ignored, as the scalar
+/// pass's std::max ignores them).
+double friction_kick_avx2(const FrictionKick& a, std::size_t b0, std::size_t groups);
 
 } // namespace demlab::dem

@@ -157,6 +157,7 @@ public:
                     sys.rolling = sys.rolling || f.rolling_mu > 0;
             B.add_rotation();
             sys.kernel = pick_friction_kernel();
+            sys.far_bodies = pick_friction_far_bodies();
             for (int k = 0; k < B.n; ++k) {
                 const auto u = static_cast<std::size_t>(k);
                 const Body& b = scene.bodies[static_cast<std::size_t>(B.id[u])];

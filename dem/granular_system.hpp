@@ -89,6 +89,9 @@ struct ManySystem {
     // without rolling resistance, every other case the scalar loop
     FrictionKernel kernel = FrictionKernel::scalar;
     long lane_pairs = 0; // with Fric: touching body pairs the vector kernel evaluated
+    // with Fric: from this many bodies the records are taken to be beyond
+    // the caches (friction_far_bodies: prefetches, streamed stores)
+    int far_bodies = friction_far_bodies;
 
     const L& law_of(const PairSet<Candidate>& s, std::size_t k) const {
         return laws[s.rule.empty() ? 0 : s.rule[k]];
@@ -398,7 +401,7 @@ private:
                                     reinterpret_cast<const double*>(S.spring.data())};
         static_assert(sizeof(Spring) == 3 * sizeof(double) && Bodies::kin_stride == 16 &&
                       Bodies::pos_stride == 4);
-        const bool far = B.n >= friction_far_bodies;
+        const bool far = B.n >= far_bodies;
         FrictionBatch b;
         // the chunk's scatter order: a lane of b (>= 0) or cross pair -1 - it
         constexpr int cap = 4 * friction_batch;
@@ -531,14 +534,36 @@ private:
     }
 
     // Wall pairs [k0, k1), each force added to its body.
+    // A frictional wall pair's reads of its body and contact, requested
+    // wall_ahead pairs ahead when the bodies are beyond the caches
+    // (friction_far_bodies): a wall's bodies (a bed's bottom layer) lie
+    // scattered over the arrays, a dozen lines a body, so that without it
+    // each pair waits on memory several times over.
+    static constexpr std::size_t wall_ahead = 8;
+    static void prefetch_wall(const Bodies& B, const PairSet<WallCandidate>& S,
+                              const EvalContext& e, std::size_t k) {
+        const auto i = static_cast<std::size_t>(S.keys[k].body);
+        for (const double* p : {B.x.data(), B.y.data(), B.z.data(), B.r.data(), B.m.data(),
+                                B.inv_m.data(), e.vx, e.vy, e.vz})
+            __builtin_prefetch(p + i);
+        const double* q = B.kin.data() + Bodies::kin_stride * i;
+        __builtin_prefetch(q), __builtin_prefetch(q + 8);
+        __builtin_prefetch(B.acc.data() + Bodies::acc_stride * i, 1);
+        const auto slot = static_cast<std::size_t>(std::max(S.episode[k], std::int32_t{0}));
+        __builtin_prefetch(S.pool.data() + slot, 1);
+        __builtin_prefetch(S.spring.data() + slot, 1);
+    }
+
     template <bool Track>
     [[gnu::noinline]] DEMLAB_HOT void scatter_walls(Bodies& B, ContactLayer& C,
                                                     const EvalContext& e, std::size_t k0,
                                                     std::size_t k1, TrackLog& wout) {
         double fx, fy, fz, cx, cy, cz, mx, my, mz;
+        [[maybe_unused]] const bool far = B.n >= far_bodies;
         for (std::size_t k = k0; k < k1; ++k) {
             const auto i = static_cast<std::size_t>(C.walls.keys[k].body);
             if constexpr (Fric) {
+                if (far && k + wall_ahead < k1) prefetch_wall(B, C.walls, e, k + wall_ahead);
                 if (wall_force_friction<L, ForceEnd>(e, C.walls, k, walls, wall_law_of(C.walls, k),
                                                      wall_friction_of(C.walls, k), fx, fy, fz, cx,
                                                      cy, cz, mx, my, mz, wout)) {
@@ -632,10 +657,13 @@ private:
     // B.pw* when h2 != 0, else B.v*, B.w*); returns their largest squared
     // displacement from (x0, y0, z0). With Reset, each body's
     // accelerations are then set as init_accel sets them (gravity g).
+    // With Fric and the avx2 kernel, the bodies in whole groups of four go
+    // through friction_kick_avx2 (the same bits), the rest through the loop
+    // below.
     template <bool Reset = false>
-    static double kick_drift(Bodies& B, int b0, int b1, const double* x0, const double* y0,
-                             const double* z0, double h0, double h1, double dt, double h2,
-                             [[maybe_unused]] const Vec3& g = Vec3::Zero()) {
+    double kick_drift(Bodies& B, int b0, int b1, const double* x0, const double* y0,
+                      const double* z0, double h0, double h1, double dt, double h2,
+                      [[maybe_unused]] const Vec3& g = Vec3::Zero()) const {
         double *x = B.x.data(), *y = B.y.data(), *z = B.z.data();
         double *vx = B.vx.data(), *vy = B.vy.data(), *vz = B.vz.data();
         double *px = B.px.data(), *py = B.py.data(), *pz = B.pz.data();
@@ -659,6 +687,16 @@ private:
             const double *r = B.r.data(), *inv_I = B.inv_I.data();
             const double* inv_m = B.inv_m.data();
             double *kin = B.kin.data(), *pos = B.pos.data(), *acc = B.acc.data();
+            if (kernel == FrictionKernel::avx2 && b1 - b0 >= 4) {
+                const FrictionKick a{
+                    x,   y,   z,  vx, vy, vz, wx,    wy,    wz,    px,    py,
+                    pz,  qx,  qy, qz, x0, y0, z0,    r,     inv_I, inv_m, kin,
+                    pos, acc, h0, h1, dt, h2, Reset, g.x(), g.y(), g.z(), B.n >= far_bodies};
+                const int groups = (b1 - b0) / 4;
+                m = friction_kick_avx2(a, static_cast<std::size_t>(b0),
+                                       static_cast<std::size_t>(groups));
+                b0 += 4 * groups;
+            }
             for (int k = b0; k < b1; ++k) {
                 double* a = acc + Bodies::acc_stride * static_cast<std::size_t>(k);
                 if (h0 != 0) {

@@ -18,22 +18,30 @@ using namespace demlab;
 
 namespace {
 
-// DEMLAB_FRICTION_KERNEL set for one scope
-struct KernelOverride {
-    explicit KernelOverride(const char* name) { setenv("DEMLAB_FRICTION_KERNEL", name, 1); }
-    ~KernelOverride() { unsetenv("DEMLAB_FRICTION_KERNEL"); }
-    KernelOverride(const KernelOverride&) = delete;
-    KernelOverride& operator=(const KernelOverride&) = delete;
+// An environment variable set for one scope (unset: nullptr)
+struct EnvOverride {
+    const char* key;
+    EnvOverride(const char* k, const char* value) : key(k) {
+        if (value)
+            setenv(key, value, 1);
+        else
+            unsetenv(key);
+    }
+    ~EnvOverride() { unsetenv(key); }
+    EnvOverride(const EnvOverride&) = delete;
+    EnvOverride& operator=(const EnvOverride&) = delete;
 };
 
-// 160 spheres of r = 1 mm on a lattice of spacing 2 r (1 + 5e-7), ten
+// 158 spheres of r = 1 mm on a lattice of spacing 2 r (1 + 5e-7), ten
 // layers in a box periodic in x and z, on a floor, with velocities of +-0.3
 // m/s: lasting contacts from the first steps, which collisions open and end.
+// (Not a multiple of four: the vector kick's groups leave bodies to the
+// scalar pass.)
 Scene agitated_bed(EndRule end, Tangential model) {
     const double a = 2e-3 * (1 + 0.5e-6), side = 4 * a;
     FillSpec f;
     f.prefix = "p";
-    f.count = 160;
+    f.count = 158;
     f.region_min = Vec3::Zero();
     f.region_max = Vec3(side, 11 * a, side);
     f.arrangement = Arrangement::lattice;
@@ -76,8 +84,12 @@ struct Outcome {
     long lane_pairs = 0;
 };
 
-Outcome run(const Scene& s, const char* kernel, int threads) {
-    const KernelOverride use(kernel);
+// far: DEMLAB_FRICTION_FAR_BODIES (nullptr: the default threshold, which
+// these scenes are far below; "0": the prefetches and streamed stores of
+// beds beyond the caches)
+Outcome run(const Scene& s, const char* kernel, int threads, const char* far = nullptr) {
+    const EnvOverride use("DEMLAB_FRICTION_KERNEL", kernel);
+    const EnvOverride far_from("DEMLAB_FRICTION_FAR_BODIES", far);
     dem::ManyOptions o;
     o.dt = 2e-6;
     o.threads = threads;
@@ -118,20 +130,38 @@ TEST_CASE("The vector friction kernels give the scalar loop's bits", "[granular]
     REQUIRE(scalar.episodes.size() > 50); // contacts open and end throughout
     for (const char* kernel : vector_kernels()) {
         INFO(kernel);
-        for (int threads : {1, 2}) {
-            INFO(threads << " threads");
-            const Outcome v = run(s, kernel, threads);
-            CHECK(v.lane_pairs > 50000); // over 50 touching pairs a step on the vector kernel
-            CHECK(v.state == scalar.state);
-            CHECK(v.episodes == scalar.episodes);
-        }
+        for (int threads : {1, 2})
+            for (const char* far : {static_cast<const char*>(nullptr), "0"}) {
+                INFO(threads << " threads, far bodies from " << (far ? far : "the default"));
+                const Outcome v = run(s, kernel, threads, far);
+                CHECK(v.lane_pairs > 50000); // over 50 touching pairs a step on the vector kernel
+                CHECK(v.state == scalar.state);
+                CHECK(v.episodes == scalar.episodes);
+            }
     }
 }
 
 TEST_CASE("DEMLAB_FRICTION_KERNEL refuses a name it does not know", "[granular][friction]") {
-    const KernelOverride use("sse9");
+    const EnvOverride use("DEMLAB_FRICTION_KERNEL", "sse9");
     REQUIRE_THROWS_AS(dem::pick_friction_kernel(), InputError);
     REQUIRE_THROWS_WITH(dem::pick_friction_kernel(),
                         Catch::Contains("DEMLAB_FRICTION_KERNEL=sse9") &&
                             Catch::Contains("expected scalar, avx2 or auto"));
+}
+
+TEST_CASE("DEMLAB_FRICTION_FAR_BODIES takes a count and refuses anything else",
+          "[granular][friction]") {
+    {
+        const EnvOverride use("DEMLAB_FRICTION_FAR_BODIES", "12");
+        CHECK(dem::pick_friction_far_bodies() == 12);
+    }
+    CHECK(dem::pick_friction_far_bodies() == dem::friction_far_bodies);
+    for (const char* bad : {"-1", "1e5", "many", "99999999999"}) {
+        INFO(bad);
+        const EnvOverride use("DEMLAB_FRICTION_FAR_BODIES", bad);
+        REQUIRE_THROWS_AS(dem::pick_friction_far_bodies(), InputError);
+        REQUIRE_THROWS_WITH(dem::pick_friction_far_bodies(),
+                            Catch::Contains(std::string("DEMLAB_FRICTION_FAR_BODIES=") + bad) &&
+                                Catch::Contains("an integer >= 0"));
+    }
 }
