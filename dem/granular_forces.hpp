@@ -99,6 +99,14 @@ struct Bodies {
             o[0] = x[u], o[1] = y[u], o[2] = z[u], o[3] = rk;
         }
     }
+    /// pos of bodies [b0, b1) from the state.
+    void pack_pos(int b0, int b1) {
+        for (int k = b0; k < b1; ++k) {
+            const auto u = static_cast<std::size_t>(k);
+            double* o = pos.data() + pos_stride * u;
+            o[0] = x[u], o[1] = y[u], o[2] = z[u], o[3] = r[u];
+        }
+    }
     /// Every per-body array of one double a body the run holds (rotation
     /// ones only when it rotates, and then not the accelerations, which are
     /// in `acc`), in a fixed order: for permutations.
@@ -123,7 +131,9 @@ struct Bodies {
     // (pw*), r / I, v as the forces see it (p*), 1 / m; two doubles unused.
     // And its separation's operands, x, y, z, r (pos_stride a body, half a
     // line). Copies written before each evaluation (not state: not
-    // permuted or checkpointed).
+    // checkpointed); a memory sort permutes kin with the state, since a
+    // rebuild between the kick that wrote it and the forces keeps it
+    // (pos is written again from x, which the rebuild may wrap).
     static constexpr std::size_t kin_stride = 16, pos_stride = 4;
     std::vector<double, LineAligned<double>> kin, pos;
 };
@@ -259,11 +269,27 @@ template <bool Periodic>
     return {dx, dy, dz, dx * dx + dy * dy + dz * dz, B.r[i] + B.r[j]};
 }
 
+/// A velocity the forces see (of one body).
+struct Vel {
+    double x, y, z;
+};
+template <bool Kin>
+[[gnu::always_inline]] inline Vel seen_velocity(const EvalContext& e, std::size_t i) {
+    if constexpr (Kin) {
+        const double* q = e.b->kin.data() + Bodies::kin_stride * i + 10;
+        return {q[0], q[1], q[2]};
+    } else {
+        return {e.vx[i], e.vy[i], e.vz[i]};
+    }
+}
+
 /// Body pair c: true when touching, and then `touched(Touch)` is called.
 /// With Track, updates the pair's track and a completed episode goes to
 /// `ended`; without (the stages of the generic schemes, whose tracking is a
-/// pass of its own at the step's end) the track is untouched.
-template <class L, bool ForceEnd, bool Periodic, bool Track, class Touched>
+/// pass of its own at the step's end) the track is untouched. With Kin (a
+/// frictional run) the velocities the forces see are read from Bodies::kin
+/// (its copy of e's, packed before every evaluation) instead of e.v*.
+template <class L, bool ForceEnd, bool Periodic, bool Track, bool Kin = false, class Touched>
 [[gnu::always_inline]] inline bool pair_contact(const EvalContext& e, PairSet<Candidate>& S,
                                                 std::size_t k, const L& law, TrackLog& log,
                                                 Touched&& touched) {
@@ -276,9 +302,9 @@ template <class L, bool ForceEnd, bool Periodic, bool Track, class Touched>
         if constexpr (!Track) return false;
         if (S.episode[k] >= 0) [[unlikely]] {
             const double dist = std::sqrt(d2), inv = 1 / dist;
+            const Vel vi = seen_velocity<Kin>(e, i), vj = seen_velocity<Kin>(e, j);
             const double rate =
-                -((e.vx[i] - e.vx[j]) * dx + (e.vy[i] - e.vy[j]) * dy + (e.vz[i] - e.vz[j]) * dz) *
-                inv;
+                -((vi.x - vj.x) * dx + (vi.y - vj.y) * dy + (vi.z - vj.z) * dz) * inv;
             const double now = R - dist, prev = R - std::sqrt(S.last[k]);
             granular_detail::ending(S, k, log, c.i, c.j, false,
                                     granular_detail::crossing(e.t, e.dt, prev, now), -rate);
@@ -289,7 +315,8 @@ template <class L, bool ForceEnd, bool Periodic, bool Track, class Touched>
     const double dist = std::sqrt(d2), inv = 1 / dist;
     const double nx = dx * inv, ny = dy * inv, nz = dz * inv;
     const double ov = R - dist;
-    const double dvx = e.vx[i] - e.vx[j], dvy = e.vy[i] - e.vy[j], dvz = e.vz[i] - e.vz[j];
+    const Vel vi = seen_velocity<Kin>(e, i), vj = seen_velocity<Kin>(e, j);
+    const double dvx = vi.x - vj.x, dvy = vi.y - vj.y, dvz = vi.z - vj.z;
     const double rate = -(dvx * nx + dvy * ny + dvz * nz);
     std::int32_t slot = no_episode;
     if constexpr (Track) {
@@ -325,9 +352,9 @@ template <class L, bool ForceEnd, bool Periodic, bool Track = true>
 }
 
 /// Body against plane wall c: true when touching, and then `touched(Touch)`
-/// (j = the wall). The track's `last` holds the overlap; Track as for
-/// pair_contact.
-template <class L, bool ForceEnd, bool Track, class Touched>
+/// (j = the wall). The track's `last` holds the overlap; Track and Kin as
+/// for pair_contact.
+template <class L, bool ForceEnd, bool Track, bool Kin = false, class Touched>
 [[gnu::always_inline]] inline bool wall_contact(const EvalContext& e, PairSet<WallCandidate>& S,
                                                 std::size_t k, const Walls& W, const L& law,
                                                 TrackLog& log, Touched&& touched) {
@@ -340,7 +367,8 @@ template <class L, bool ForceEnd, bool Track, class Touched>
     const double ov = B.r[i] - dist;
     const double qx = ex - dist * nx, qy = ey - dist * ny, qz = ez - dist * nz;
     const bool in_range = qx * qx + qy * qy + qz * qz <= W.hw2[w];
-    const double rate = -(e.vx[i] * nx + e.vy[i] * ny + e.vz[i] * nz);
+    const Vel vi = seen_velocity<Kin>(e, i);
+    const double rate = -(vi.x * nx + vi.y * ny + vi.z * nz);
     if (!(ov > 0 && in_range)) {
         if constexpr (!Track) return false;
         if (S.episode[k] >= 0) [[unlikely]]
@@ -364,7 +392,7 @@ template <class L, bool ForceEnd, bool Track, class Touched>
         F = law.force(ov, rate, B.m[i]);
     }
     if constexpr (ForceEnd) F = std::max(F, e.force_floor);
-    touched(Touch{i, w, nx, ny, nz, ov, F, B.m[i], slot, e.vx[i], e.vy[i], e.vz[i], s});
+    touched(Touch{i, w, nx, ny, nz, ov, F, B.m[i], slot, vi.x, vi.y, vi.z, s});
     return true;
 }
 

@@ -134,7 +134,7 @@ template <class L, bool ForceEnd, bool Periodic>
 pair_force_friction(const EvalContext& e, PairSet<Candidate>& S, std::size_t k, const L& law,
                     const Friction& fr, double& fx, double& fy, double& fz, double& cx, double& cy,
                     double& cz, double& mx, double& my, double& mz, TrackLog& log) {
-    return pair_contact<L, ForceEnd, Periodic, true>(e, S, k, law, log, [&](const Touch& t) {
+    return pair_contact<L, ForceEnd, Periodic, true, true>(e, S, k, law, log, [&](const Touch& t) {
         fx = t.F * t.nx, fy = t.F * t.ny, fz = t.F * t.nz;
         cx = cy = cz = 0;
         mx = my = mz = 0;
@@ -170,7 +170,7 @@ wall_force_friction(const EvalContext& e, PairSet<WallCandidate>& S, std::size_t
                     const L& law, const Friction& fr, double& fx, double& fy, double& fz,
                     double& cx, double& cy, double& cz, double& mx, double& my, double& mz,
                     TrackLog& log) {
-    return wall_contact<L, ForceEnd, true>(e, S, k, W, law, log, [&](const Touch& t) {
+    return wall_contact<L, ForceEnd, true, true>(e, S, k, W, law, log, [&](const Touch& t) {
         fx = t.F * t.nx, fy = t.F * t.ny, fz = t.F * t.nz;
         cx = cy = cz = 0;
         mx = my = mz = 0;

@@ -134,6 +134,9 @@ struct FrictionKick {
     // caches (friction_far_bodies), whose records would be evicted before
     // the forces read them, so that reading the lines first is only traffic
     bool stream;
+    // p* and pw* written to their arrays too (else only into kin, which is
+    // all the pair and wall loops read of them)
+    bool keep_p;
 };
 
 /// The frictional kick_drift of bodies [b0, b0 + 4 groups) on vector lanes,

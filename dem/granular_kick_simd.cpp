@@ -86,8 +86,10 @@ double kick(const FrictionKick& a, std::size_t b0, std::size_t groups) {
         if constexpr (H2) {
             q10 = vx + h2 * a0, q11 = vy + h2 * a1, q12 = vz + h2 * a2;
             const V px = wx + h2 * a3, py = wy + h2 * a4, pz = wz + h2 * a5;
-            stu(a.px + k, q10), stu(a.py + k, q11), stu(a.pz + k, q12);
-            stu(a.qx + k, px), stu(a.qy + k, py), stu(a.qz + k, pz);
+            if (a.keep_p) {
+                stu(a.px + k, q10), stu(a.py + k, q11), stu(a.pz + k, q12);
+                stu(a.qx + k, px), stu(a.qy + k, py), stu(a.qz + k, pz);
+            }
             q6 = r * px, q7 = r * py, q8 = r * pz;
         }
         const V q9 = r * ldu(a.inv_I + k), q13 = ldu(a.inv_m + k);

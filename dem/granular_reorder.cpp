@@ -38,7 +38,10 @@ std::vector<std::int32_t> reorder_bodies(const Scene& scene, Bodies& B, ContactL
     std::vector<std::int32_t> order = locality_order(free, scene.dimension, 2 * rmax);
     for (auto* a : B.arrays())
         permute_front(*a, order);
-    if (B.rotates()) permute_front(B.acc, order, Bodies::acc_stride); // a record a body
+    if (B.rotates()) { // a record a body
+        permute_front(B.acc, order, Bodies::acc_stride);
+        permute_front(B.kin, order, Bodies::kin_stride);
+    }
     permute_front(B.id, order);
     permute_front(B.group, order);
 

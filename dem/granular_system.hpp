@@ -181,15 +181,18 @@ struct ManySystem {
                         double h2, bool close, Rebuild&& rebuild) {
         const int T = threads, nf = B.nfree;
         // kick_drift packs B.kin and B.pos of the free bodies for e (its
-        // velocities are B.p* and B.pw* exactly when h2 != 0)
+        // velocities are B.p* and B.pw* exactly when h2 != 0); the arrays
+        // B.p* and B.pw* themselves are needed only after a step whose state
+        // is read (a checkpoint holds them) and by rolling resistance
+        const bool keep = close || rolling;
         assert(!Fric || (h2 != 0) == (e.wx == B.pwx.data()));
         assert(!Fric || (h2 != 0) == (e.vx == B.px.data()));
         if (T <= 1) {
             // with Fric the free bodies' accelerations are reset in the
             // drift's pass (one pass less over B.acc a step)
-            if (!(kick_drift<Fric>(B, 0, nf, x0, y0, z0, h0, h1, e.dt, h2, g) <= limit_sq)) {
+            if (!(kick_drift<Fric>(B, 0, nf, x0, y0, z0, h0, h1, e.dt, h2, keep, g) <= limit_sq)) {
                 rebuild();
-                if constexpr (Fric) B.pack_kin(0, B.n, e.vx, e.vy, e.vz, e.wx, e.wy, e.wz);
+                if constexpr (Fric) B.pack_pos(0, B.n); // kin is permuted with a sort
             } else if constexpr (Fric) {
                 B.pack_kin(nf, B.n, e.vx, e.vy, e.vz, e.wx, e.wy, e.wz); // the fixed bodies
             }
@@ -207,8 +210,8 @@ struct ManySystem {
             const int t = thread_index(), nt = thread_count();
             const auto ut = static_cast<std::size_t>(t);
             moved[ut] = kick_drift(B, std::min(C.part[ut], nf), std::min(C.part[ut + 1], nf), x0,
-                                   y0, z0, h0, h1, e.dt, h2); // the bodies this thread owns
-            if constexpr (Fric)                               // and its fixed ones
+                                   y0, z0, h0, h1, e.dt, h2, keep); // the bodies this thread owns
+            if constexpr (Fric)                                     // and its fixed ones
                 B.pack_kin(std::max(C.part[ut], nf), std::max(C.part[ut + 1], nf), e.vx, e.vy, e.vz,
                            e.wx, e.wy, e.wz);
             DEMLAB_OMP(barrier)
@@ -220,7 +223,7 @@ struct ManySystem {
                 {
                     try {
                         rebuild();
-                        if constexpr (Fric) B.pack_kin(0, B.n, e.vx, e.vy, e.vz, e.wx, e.wy, e.wz);
+                        if constexpr (Fric) B.pack_pos(0, B.n);
                     } catch (...) {
                         failed = std::current_exception();
                     }
@@ -540,11 +543,10 @@ private:
     // scattered over the arrays, a dozen lines a body, so that without it
     // each pair waits on memory several times over.
     static constexpr std::size_t wall_ahead = 8;
-    static void prefetch_wall(const Bodies& B, const PairSet<WallCandidate>& S,
-                              const EvalContext& e, std::size_t k) {
+    static void prefetch_wall(const Bodies& B, const PairSet<WallCandidate>& S, std::size_t k) {
         const auto i = static_cast<std::size_t>(S.keys[k].body);
-        for (const double* p : {B.x.data(), B.y.data(), B.z.data(), B.r.data(), B.m.data(),
-                                B.inv_m.data(), e.vx, e.vy, e.vz})
+        for (const double* p :
+             {B.x.data(), B.y.data(), B.z.data(), B.r.data(), B.m.data(), B.inv_m.data()})
             __builtin_prefetch(p + i);
         const double* q = B.kin.data() + Bodies::kin_stride * i;
         __builtin_prefetch(q), __builtin_prefetch(q + 8);
@@ -563,7 +565,7 @@ private:
         for (std::size_t k = k0; k < k1; ++k) {
             const auto i = static_cast<std::size_t>(C.walls.keys[k].body);
             if constexpr (Fric) {
-                if (far && k + wall_ahead < k1) prefetch_wall(B, C.walls, e, k + wall_ahead);
+                if (far && k + wall_ahead < k1) prefetch_wall(B, C.walls, k + wall_ahead);
                 if (wall_force_friction<L, ForceEnd>(e, C.walls, k, walls, wall_law_of(C.walls, k),
                                                      wall_friction_of(C.walls, k), fx, fy, fz, cx,
                                                      cy, cz, mx, my, mz, wout)) {
@@ -660,9 +662,12 @@ private:
     // With Fric and the avx2 kernel, the bodies in whole groups of four go
     // through friction_kick_avx2 (the same bits), the rest through the loop
     // below.
+    // keep_p false lets it leave B.p* and B.pw* stale (they are then only
+    // in kin; the scalar loop writes them all the same).
     template <bool Reset = false>
     double kick_drift(Bodies& B, int b0, int b1, const double* x0, const double* y0,
                       const double* z0, double h0, double h1, double dt, double h2,
+                      [[maybe_unused]] bool keep_p,
                       [[maybe_unused]] const Vec3& g = Vec3::Zero()) const {
         double *x = B.x.data(), *y = B.y.data(), *z = B.z.data();
         double *vx = B.vx.data(), *vy = B.vy.data(), *vz = B.vz.data();
@@ -689,9 +694,10 @@ private:
             double *kin = B.kin.data(), *pos = B.pos.data(), *acc = B.acc.data();
             if (kernel == FrictionKernel::avx2 && b1 - b0 >= 4) {
                 const FrictionKick a{
-                    x,   y,   z,  vx, vy, vz, wx,    wy,    wz,    px,    py,
-                    pz,  qx,  qy, qz, x0, y0, z0,    r,     inv_I, inv_m, kin,
-                    pos, acc, h0, h1, dt, h2, Reset, g.x(), g.y(), g.z(), B.n >= far_bodies};
+                    x,     y,   z,  vx, vy, vz, wx,    wy,    wz,    px,    py,
+                    pz,    qx,  qy, qz, x0, y0, z0,    r,     inv_I, inv_m, kin,
+                    pos,   acc, h0, h1, dt, h2, Reset, g.x(), g.y(), g.z(), B.n >= far_bodies,
+                    keep_p};
                 const int groups = (b1 - b0) / 4;
                 m = friction_kick_avx2(a, static_cast<std::size_t>(b0),
                                        static_cast<std::size_t>(groups));
