@@ -23,8 +23,9 @@ foreach(law ${DEMLAB_MANY_LAWS})
 endforeach()
 add_library(demlab_dem STATIC ${DEMLAB_DEM_SOURCES})
 # The vector kernels of the frictional loop must round as the scalar loop:
-# no multiply-add contraction (granular_friction_simd.cpp, granular_kick_simd.cpp).
-set_source_files_properties(granular_friction_simd.cpp granular_kick_simd.cpp PROPERTIES
+# no multiply-add contraction (granular_friction_simd.cpp and its AVX-512 and kick kernels).
+set_source_files_properties(granular_friction_simd.cpp granular_friction_avx512.cpp
+                            granular_kick_simd.cpp PROPERTIES
                             COMPILE_OPTIONS -ffp-contract=off)
 target_link_libraries(demlab_dem PUBLIC demlab_common PRIVATE demlab_warnings)
 # OpenMP for the many-body loops (dem/omp.hpp): GCC's libgomp comes with the

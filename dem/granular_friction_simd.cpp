@@ -54,129 +54,25 @@ inline void kin_of(const double* kin, const std::int64_t (&idx)[4], V (&c)[14]) 
               _mm256_load_pd(r[3] + 12), c[12], c[13], c14, c15);
 }
 
-// u = (relative velocity) - a x n with its normal part removed (slip_velocity)
-inline void slip(V vx, V vy, V vz, V ax, V ay, V az, V nx, V ny, V nz, V& u0, V& u1, V& u2) {
-    const V ux = vx - (ay * nz - az * ny);
-    const V uy = vy - (az * nx - ax * nz);
-    const V uz = vz - (ax * ny - ay * nx);
-    const V un = ux * nx + uy * ny + uz * nz;
-    u0 = ux - un * nx, u1 = uy - un * ny, u2 = uz - un * nz;
+constexpr int W = 4; // lanes a vector
+inline bool any(M m) {
+    return _mm256_movemask_pd(m) != 0;
 }
-
-// spow15 and spow025 of laws.hpp, copysign(|x| sqrt|x|, x) and
-// copysign(sqrt sqrt|x|, x), from sq = sqrt|x| (computed once a pair)
-inline V spow15(V x, V sq) {
-    return copysign(vabs(x) * sq, x);
-}
-inline V spow025(V x, V sq) {
-    return copysign(vsqrt(sq), x);
-}
-
-// Every line mirrors the scalar loop (granular_forces.hpp pair_contact,
-// laws.hpp Tsuji::force, granular_friction.hpp slip_velocity and
-// tangential) operation for operation; its branches are selects, the
-// untaken side's lanes discarded, so each lane is the scalar loop's bits.
-void lanes(FrictionBatch& b, const FrictionBatchParams& p) {
-    const int n = b.n, nw = (n + 3) / 4 * 4;
-    for (int l = n; l < nw; ++l) { // padding lanes: copies of lane 0, results unused
-        b.i[l] = b.i[0], b.j[l] = b.j[0], b.slot[l] = b.slot[0];
-        b.dx[l] = b.dx[0], b.dy[l] = b.dy[0], b.dz[l] = b.dz[0];
-        b.d2[l] = b.d2[0], b.R[l] = b.R[0];
-    }
-    const V zero = set(0.0), one = set(1.0), half = set(0.5), eighth = set(0.125), tiny = set(1e-5);
-    const V k = set(p.k), a = set(p.a), fl = set(p.floor), mu = set(p.mu), kt0 = set(p.kt),
-            damping = set(p.damping), dt = set(p.dt);
+inline M andnot(M a, M b) {
+    return _mm256_andnot_pd(a, b);
+} // ~a & b
+// The springs at slots[0..3] (PairSet::spring, three doubles a slot) by
+// component (masked loads: the fourth double is not read).
+inline void springs_of(const double* spring, const std::int32_t* slots, V& sx, V& sy, V& sz) {
     const __m256i xyz = _mm256_set_epi64x(0, -1, -1, -1);
-    // the second bodies' kin records, lanes ahead (the first bodies' come
-    // in list order)
-    constexpr int ahead = 16;
-    const auto fetch = [&](int l) {
-        const double* q = p.kin + 16 * std::int64_t{b.j[l]};
-        __builtin_prefetch(q), __builtin_prefetch(q + 8);
-    };
-    for (int l = 0; l < std::min(n, ahead); ++l)
-        fetch(l);
-    for (int l = 0; l < nw; l += 4) {
-        for (int u = l + ahead; u < std::min(n, l + ahead + 4); ++u)
-            fetch(u);
-        std::int64_t ii[4], jj[4];
-        for (int u = 0; u < 4; ++u)
-            ii[u] = b.i[l + u], jj[u] = b.j[l + u];
-        // the normal contact (pair_contact)
-        const V dist = vsqrt(ld(b.d2 + l)), inv = one / dist;
-        const V nx = ld(b.dx + l) * inv, ny = ld(b.dy + l) * inv, nz = ld(b.dz + l) * inv;
-        const V ov = ld(b.R + l) - dist;
-        V ki[14], kj[14]; // kin: 0-2 v, 3-5 r w, 6-8 r pw, 9 r/I, 10-12 pv, 13 1/m
-        kin_of(p.kin, ii, ki);
-        kin_of(p.kin, jj, kj);
-        const V dvx = ki[10] - kj[10], dvy = ki[11] - kj[11], dvz = ki[12] - kj[12];
-        const V rate = neg(dvx * nx + dvy * ny + dvz * nz);
-        const V mi = ki[13], mj = kj[13];
-        const V m = one / (mi + mj);
-        const V sq = vsqrt(vabs(ov));
-        V F = k * spow15(ov, sq) + a * vsqrt(m * k) * spow025(ov, sq) * rate; // Tsuji::force
-        if (p.force_end) F = sel(lt(F, fl), fl, F);                           // std::max(F, floor)
-        V fx = F * nx, fy = F * ny, fz = F * nz;
-        // the slip velocities (pair_force_friction)
-        V d0, d1, d2, p0, p1, p2;
-        slip(ki[0] - kj[0], ki[1] - kj[1], ki[2] - kj[2], ki[3] + kj[3], ki[4] + kj[4],
-             ki[5] + kj[5], nx, ny, nz, d0, d1, d2);
-        slip(dvx, dvy, dvz, ki[6] + kj[6], ki[7] + kj[7], ki[8] + kj[8], nx, ny, nz, p0, p1, p2);
-        // the spring carried into the tangent plane and grown (tangential)
-        V sx, sy, sz, unused;
-        transpose(_mm256_maskload_pd(p.spring + 3 * std::int64_t{b.slot[l]}, xyz),
-                  _mm256_maskload_pd(p.spring + 3 * std::int64_t{b.slot[l + 1]}, xyz),
-                  _mm256_maskload_pd(p.spring + 3 * std::int64_t{b.slot[l + 2]}, xyz),
-                  _mm256_maskload_pd(p.spring + 3 * std::int64_t{b.slot[l + 3]}, xyz), sx, sy, sz,
-                  unused);
-        const V sn = sx * nx + sy * ny + sz * nz;
-        const M turned = ne(sn, zero);
-        const V px = sx - sn * nx, py = sy - sn * ny, pz = sz - sn * nz;
-        const V after = px * px + py * py + pz * pz;
-        const M rescale = mand(turned, gt(after, zero));
-        const V e2 = sn * sn / after;
-        // the series, or the root where a rescaled lane needs it (a normal
-        // turning by more than 3e-3 rad in a step: rare, so the root is
-        // taken only then; the other lanes' qs is unused)
-        const M series = lt(e2, tiny);
-        V qs = one + e2 * (half - eighth * e2);
-        if (_mm256_movemask_pd(_mm256_andnot_pd(series, rescale)) != 0)
-            qs = sel(series, qs, vsqrt(one + e2));
-        sx = sel(turned, px, sx), sy = sel(turned, py, sy), sz = sel(turned, pz, sz);
-        sx = sel(rescale, sx * qs, sx), sy = sel(rescale, sy * qs, sy),
-        sz = sel(rescale, sz * qs, sz);
-        sx = sx + dt * d0, sy = sy + dt * d1, sz = sz + dt * d2;
-        // the trial force, the Coulomb test and the slip branch
-        // Mindlin's kt0 sqrt(max(ov, 0)): sq where ov > 0, else max(ov, 0)
-        // itself (+0, -0 or NaN, each its own root)
-        const V kt = p.mindlin ? kt0 * sel(gt(ov, zero), sq, sel(lt(ov, zero), zero, ov)) : kt0;
-        const V g = p.damping != 0 ? damping * vsqrt(m * kt) : zero;
-        const V nkt = neg(kt);
-        V tx = nkt * sx - g * p0, ty = nkt * sy - g * p1, tz = nkt * sz - g * p2;
-        const V limit = mu * sel(lt(F, zero), zero, F);
-        const V t2 = tx * tx + ty * ty + tz * tz;
-        const M slips = gt(t2, limit * limit);
-        if (_mm256_movemask_pd(slips) != 0) { // the slip branch when a lane slips (its root and
-            const V qc = limit / vsqrt(t2);   // divisions skipped in a group that sticks)
-            tx = sel(slips, tx * qc, tx), ty = sel(slips, ty * qc, ty),
-            tz = sel(slips, tz * qc, tz);
-            const M share = mand(slips, gt(kt, zero));
-            const V ik = one / kt;
-            sx = sel(share, neg(tx) * ik, sx), sy = sel(share, neg(ty) * ik, sy),
-            sz = sel(share, neg(tz) * ik, sz);
-        }
-        fx = fx + tx, fy = fy + ty, fz = fz + tz;
-        // the scatter's products (add_friction_pair): m^-1 f, -(m^-1) f for
-        // j as -(x) * y, and (r/I) (n x Ft)
-        st(b.aix + l, mi * fx), st(b.aiy + l, mi * fy), st(b.aiz + l, mi * fz);
-        st(b.ajx + l, mj * neg(fx)), st(b.ajy + l, mj * neg(fy)), st(b.ajz + l, mj * neg(fz));
-        const V cx = ny * tz - nz * ty, cy = nz * tx - nx * tz, cz = nx * ty - ny * tx;
-        st(b.wix + l, ki[9] * cx), st(b.wiy + l, ki[9] * cy), st(b.wiz + l, ki[9] * cz);
-        st(b.wjx + l, kj[9] * cx), st(b.wjy + l, kj[9] * cy), st(b.wjz + l, kj[9] * cz);
-        st(b.sx + l, sx), st(b.sy + l, sy), st(b.sz + l, sz);
-        st(b.ov + l, ov);
-    }
+    V unused;
+    transpose(_mm256_maskload_pd(spring + 3 * std::int64_t{slots[0]}, xyz),
+              _mm256_maskload_pd(spring + 3 * std::int64_t{slots[1]}, xyz),
+              _mm256_maskload_pd(spring + 3 * std::int64_t{slots[2]}, xyz),
+              _mm256_maskload_pd(spring + 3 * std::int64_t{slots[3]}, xyz), sx, sy, sz, unused);
 }
+
+#include "dem/granular_friction_lanes.inc"
 
 // For each 4-bit mask of lanes: the int32 elements (two a double) that
 // move the masked lanes of a vector of four doubles to its front, in order.
@@ -324,7 +220,14 @@ std::size_t friction_scan_avx2(const FrictionScan&, std::size_t, std::size_t, Fr
 #endif
 
 const char* friction_kernel_name(FrictionKernel k) {
-    return k == FrictionKernel::avx2 ? "avx2" : "scalar";
+    switch (k) {
+    case FrictionKernel::avx2:
+        return "avx2";
+    case FrictionKernel::avx512:
+        return "avx512";
+    default:
+        return "scalar";
+    }
 }
 
 int pick_friction_far_bodies() {
@@ -340,21 +243,28 @@ int pick_friction_far_bodies() {
 }
 
 FrictionKernel pick_friction_kernel() {
-    bool avx2 = false;
+    bool avx2 = false, avx512 = false;
 #ifdef DEMLAB_FRICTION_SIMD
     __builtin_cpu_init();
     avx2 = __builtin_cpu_supports("avx2");
+    avx512 = avx2 && __builtin_cpu_supports("avx512f");
 #endif
     const char* env = std::getenv("DEMLAB_FRICTION_KERNEL");
     const std::string_view want = env ? env : "";
-    if (want.empty() || want == "auto") return avx2 ? FrictionKernel::avx2 : FrictionKernel::scalar;
+    if (want.empty() || want == "auto")
+        return avx512 ? FrictionKernel::avx512
+               : avx2 ? FrictionKernel::avx2
+                      : FrictionKernel::scalar;
     if (want == "scalar") return FrictionKernel::scalar;
-    if (want == "avx2" && avx2) return FrictionKernel::avx2;
-    if (want == "avx2")
-        throw InputError("DEMLAB_FRICTION_KERNEL=avx2: this CPU lacks AVX2 (auto or scalar run "
-                         "the scalar loop)");
+    if (want == "avx2" || want == "avx512") {
+        const bool has = want == "avx2" ? avx2 : avx512;
+        if (has) return want == "avx2" ? FrictionKernel::avx2 : FrictionKernel::avx512;
+        throw InputError("DEMLAB_FRICTION_KERNEL=" + std::string(want) + ": this CPU lacks " +
+                         (want == "avx2" ? "AVX2" : "AVX-512 F") +
+                         " (auto picks what it has; scalar runs the scalar loop)");
+    }
     throw InputError("DEMLAB_FRICTION_KERNEL=" + std::string(want) +
-                     ": expected scalar, avx2 or auto");
+                     ": expected scalar, avx2, avx512 or auto");
 }
 
 } // namespace demlab::dem

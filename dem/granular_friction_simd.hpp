@@ -1,16 +1,19 @@
 // The frictional Tsuji pair loop over vector lanes (AVX2: 4 pairs a
-// vector), for the splitting schemes' scatter (granular_system.hpp).
+// vector; phase B also on AVX-512: 8), for the splitting schemes' scatter
+// (granular_system.hpp), and the frictional kick and drift on AVX2 lanes.
 //
 // The loop runs in three phases over a chunk of the pair list:
-//   A (scalar, list order): each pair's separation and the touch test; a
+//   A (AVX2, list order): each pair's separation and the touch test; a
 //     pair that opens or ends an episode goes through the scalar loop
 //     (pair_force_friction) whole, as does every episode bookkeeping; a
 //     touching pair with an open episode joins the batch.
-//   B (vector, granular_friction_simd.cpp): the batch's normal contact,
-//     Tsuji force, slip velocities, spring carry, Coulomb test and torques,
-//     each lane the scalar loop's operations in the scalar loop's order
-//     (the file is compiled with -ffp-contract=off and its targets lack
-//     FMA, so nothing is contracted); branches become selects.
+//   B (vector, granular_friction_lanes.inc, compiled for AVX2 in
+//     granular_friction_simd.cpp and for AVX-512 in
+//     granular_friction_avx512.cpp): the batch's normal contact, Tsuji
+//     force, slip velocities, spring carry, Coulomb test and torques, each
+//     lane the scalar loop's operations in the scalar loop's order (no
+//     multiply-add is contracted: -ffp-contract=off, and for AVX-512, whose
+//     target brings FMA, the same again by pragma); branches become selects.
 //   C (scalar, list order): the springs written back, the episodes' largest
 //     overlaps, and the forces added to the bodies exactly as the scalar
 //     loop adds them.
@@ -18,11 +21,11 @@
 // (tests/dem/test_granular_simd.cpp compares whole runs).
 //
 // Which kernel a run uses is chosen once per run (pick_friction_kernel: the
-// CPU's features, or DEMLAB_FRICTION_KERNEL = scalar | avx2 | auto); the
-// released binary is plain x86-64 and runs the vector code only where the
-// CPU has it. (An AVX-512 build of the same kernel, 8 pairs a vector with
-// gathers, ran the bed slower than AVX2 on the AMD EPYC of the measurements:
-// docs/friction.md.)
+// widest the CPU has, or DEMLAB_FRICTION_KERNEL = scalar | avx2 | avx512 |
+// auto); the released binary is plain x86-64 and runs the vector code only
+// where the CPU has it. (Phase B on AVX-512 with the records transposed is
+// 10-20 % faster than on AVX2 on the AMD EPYC of the measurements; an
+// earlier AVX-512 build that gathered every value was slower: docs/friction.md.)
 #pragma once
 
 #include <cstddef>
@@ -30,7 +33,7 @@
 
 namespace demlab::dem {
 
-enum class FrictionKernel : std::uint8_t { scalar, avx2 };
+enum class FrictionKernel : std::uint8_t { scalar, avx2, avx512 };
 
 /// The kernel of this run: DEMLAB_FRICTION_KERNEL when set (InputError,
 /// exit 2, for an unknown name or a kernel this CPU lacks), else the widest
@@ -38,7 +41,7 @@ enum class FrictionKernel : std::uint8_t { scalar, avx2 };
 FrictionKernel pick_friction_kernel();
 const char* friction_kernel_name(FrictionKernel k);
 
-/// Lanes of one phase-B call (a multiple of 4).
+/// Lanes of one phase-B call (a multiple of 8).
 inline constexpr int friction_batch = 64;
 
 /// Touching pairs with an open episode: inputs from phase A, outputs of
@@ -76,6 +79,10 @@ struct FrictionBatchParams {
 /// Phase B on lanes [0, b.n) (lanes beyond n up to the next multiple of 4
 /// are filled from lane 0 first).
 void friction_batch_avx2(FrictionBatch& b, const FrictionBatchParams& p);
+/// The same eight pairs a vector (AVX-512 F; lanes up to the next multiple
+/// of 8 filled from lane 0): granular_friction_avx512.cpp. Phases A and C
+/// are the AVX2 kernel's.
+void friction_batch_avx512(FrictionBatch& b, const FrictionBatchParams& p);
 
 /// What phase A reads and writes of the bodies and the pair list. `keys`
 /// are PairSet<Candidate>::keys (i and j as int32, then the three image

@@ -419,7 +419,12 @@ private:
             if (far)
                 for (int l = 0; l < b.n; ++l)
                     __builtin_prefetch(B.acc_of(static_cast<std::size_t>(b.j[l])), 1);
-            if (b.n > 0) friction_batch_avx2(b, p);
+            if (b.n > 0) {
+                if (kernel == FrictionKernel::avx512)
+                    friction_batch_avx512(b, p);
+                else
+                    friction_batch_avx2(b, p);
+            }
             for (int u = 0; u < ni; ++u) {
                 const std::int32_t it = items[u];
                 if (it >= 0) {
@@ -692,7 +697,7 @@ private:
             const double *r = B.r.data(), *inv_I = B.inv_I.data();
             const double* inv_m = B.inv_m.data();
             double *kin = B.kin.data(), *pos = B.pos.data(), *acc = B.acc.data();
-            if (kernel == FrictionKernel::avx2 && b1 - b0 >= 4) {
+            if (kernel != FrictionKernel::scalar && b1 - b0 >= 4) {
                 const FrictionKick a{
                     x,     y,   z,  vx, vy, vz, wx,    wy,    wz,    px,    py,
                     pz,    qx,  qy, qz, x0, y0, z0,    r,     inv_I, inv_m, kin,

@@ -1,8 +1,8 @@
 #!/bin/sh
 # The frictional pair loop's vector kernel against the scalar loop, byte for
 # byte on a run's output files (dem/granular_friction_simd.hpp): each scene
-# runs with DEMLAB_FRICTION_KERNEL=scalar on one thread and with avx2 on one
-# and two threads; every file but summary.json (which holds wall times) must
+# runs with DEMLAB_FRICTION_KERNEL=scalar on one thread and with avx2 (and
+# avx512, where the CPU has AVX-512 F) on one and two threads; every file but summary.json (which holds wall times) must
 # be identical (trajectory.csv, energy.csv, events.csv and episodes.csv where
 # written, the VTK frames), and summary.json without its "cost" block.
 #
@@ -29,18 +29,21 @@ sed -e 's/^count = 80/count = 60/' "$root/tests/data/many/small_gas_friction.tom
 sed -e 's/^rolling_friction = 0.2/rolling_friction = 0.0/' -e 's/^end_time = 0.8/end_time = 0.1/' \
     "$root/data/scenes/pile.toml" > "$work/pile_sliding.toml"
 
+runs="avx2:1 avx2:2"
+grep -qw avx512f /proc/cpuinfo 2>/dev/null && runs="$runs avx512:1 avx512:2"
 status=0
 for scene in "$root/tests/data/many/small_gas_friction.toml" "$work/small_gas_friction_60.toml" \
              "$work/bed_friction.toml" \
              "$work/bed_friction_force.toml" "$work/pile_sliding.toml"; do
     name=$(basename "$scene" .toml)
-    for run in scalar:1 avx2:1 avx2:2; do
+    for run in scalar:1 $runs; do
         kernel=${run%:*} threads=${run#*:}
         DEMLAB_FRICTION_KERNEL=$kernel "$exe" run "$scene" --method verlet --dt 2e-6 \
             --threads "$threads" --trajectory csv --vtk -o "$work/$name-$kernel-$threads" > /dev/null
     done
     ref="$work/$name-scalar-1"
-    for other in "$work/$name-avx2-1" "$work/$name-avx2-2"; do
+    for run in $runs; do
+        other="$work/$name-${run%:*}-${run#*:}"
         for f in "$ref"/* "$ref"/particles/*; do
             b=${f#"$ref"/}
             [ -d "$f" ] && continue

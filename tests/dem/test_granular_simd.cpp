@@ -116,6 +116,7 @@ Outcome run(const Scene& s, const char* kernel, int threads, const char* far = n
 std::vector<const char*> vector_kernels() {
     std::vector<const char*> v;
     if (__builtin_cpu_supports("avx2")) v.push_back("avx2");
+    if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("avx512f")) v.push_back("avx512");
     return v;
 }
 
@@ -146,7 +147,7 @@ TEST_CASE("DEMLAB_FRICTION_KERNEL refuses a name it does not know", "[granular][
     REQUIRE_THROWS_AS(dem::pick_friction_kernel(), InputError);
     REQUIRE_THROWS_WITH(dem::pick_friction_kernel(),
                         Catch::Contains("DEMLAB_FRICTION_KERNEL=sse9") &&
-                            Catch::Contains("expected scalar, avx2 or auto"));
+                            Catch::Contains("expected scalar, avx2, avx512 or auto"));
 }
 
 TEST_CASE("DEMLAB_FRICTION_FAR_BODIES takes a count and refuses anything else",
