@@ -287,8 +287,9 @@ template <bool Kin>
 /// With Track, updates the pair's track and a completed episode goes to
 /// `ended`; without (the stages of the generic schemes, whose tracking is a
 /// pass of its own at the step's end) the track is untouched. With Kin (a
-/// frictional run) the velocities the forces see are read from Bodies::kin
-/// (its copy of e's, packed before every evaluation) instead of e.v*.
+/// frictional run) the velocities the forces see are read from Bodies::kin,
+/// packed before every evaluation, instead of e.v* (which the splitting's
+/// vector kick may leave stale: ManySystem::splitting_step).
 template <class L, bool ForceEnd, bool Periodic, bool Track, bool Kin = false, class Touched>
 [[gnu::always_inline]] inline bool pair_contact(const EvalContext& e, PairSet<Candidate>& S,
                                                 std::size_t k, const L& law, TrackLog& log,

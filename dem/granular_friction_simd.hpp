@@ -23,9 +23,10 @@
 // Which kernel a run uses is chosen once per run (pick_friction_kernel: the
 // widest the CPU has, or DEMLAB_FRICTION_KERNEL = scalar | avx2 | avx512 |
 // auto); the released binary is plain x86-64 and runs the vector code only
-// where the CPU has it. (Phase B on AVX-512 with the records transposed is
-// 10-20 % faster than on AVX2 on the AMD EPYC of the measurements; an
-// earlier AVX-512 build that gathered every value was slower: docs/friction.md.)
+// where the CPU has it. (With phase B on AVX-512, the records transposed, a
+// settled bed's whole step is 10-20 % faster than on AVX2 on the AMD EPYC
+// of the measurements, the only CPU it was measured on; an earlier AVX-512
+// build that gathered every value was slower: docs/friction.md.)
 #pragma once
 
 #include <cstddef>

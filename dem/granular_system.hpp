@@ -84,9 +84,10 @@ struct ManySystem {
     std::vector<double> moved;        // per thread: largest squared displacement of its bodies
     long pair_evals = 0;
     bool rolling = false; // with Fric: some rule has rolling resistance
-    // with Fric: the pair loop's kernel (granular_friction_simd.hpp), chosen
-    // once per run; the vector ones run a Tsuji law's single frictional rule
-    // without rolling resistance, every other case the scalar loop
+    // with Fric: the kernel (granular_friction_simd.hpp), chosen once per
+    // run; the vector pair loops run a Tsuji law's single frictional rule
+    // without rolling resistance, every other case the scalar loop; the
+    // vector kick runs for every frictional run on a vector kernel
     FrictionKernel kernel = FrictionKernel::scalar;
     long lane_pairs = 0; // with Fric: touching body pairs the vector kernel evaluated
     // with Fric: from this many bodies the records are taken to be beyond
@@ -192,10 +193,10 @@ struct ManySystem {
             // drift's pass (one pass less over B.acc a step)
             if (!(kick_drift<Fric>(B, 0, nf, x0, y0, z0, h0, h1, e.dt, h2, keep, g) <= limit_sq)) {
                 rebuild();
-                if constexpr (Fric) B.pack_pos(0, B.n); // kin is permuted with a sort
-            } else if constexpr (Fric) {
-                B.pack_kin(nf, B.n, e.vx, e.vy, e.vz, e.wx, e.wy, e.wz); // the fixed bodies
+                if constexpr (Fric) B.pack_pos(0, nf); // kin is permuted with a sort
             }
+            if constexpr (Fric) // the fixed bodies (whose p* and pw* no kick writes)
+                B.pack_kin(nf, B.n, e.vx, e.vy, e.vz, e.wx, e.wy, e.wz);
             forces<true>(B, C, e, Fric ? nf : 0);
             if (h2 != 0 && close) closing_kick(B, 0, nf, h2);
             return;
@@ -664,7 +665,7 @@ private:
     // B.pw* when h2 != 0, else B.v*, B.w*); returns their largest squared
     // displacement from (x0, y0, z0). With Reset, each body's
     // accelerations are then set as init_accel sets them (gravity g).
-    // With Fric and the avx2 kernel, the bodies in whole groups of four go
+    // With Fric and a vector kernel, the bodies in whole groups of four go
     // through friction_kick_avx2 (the same bits), the rest through the loop
     // below.
     // keep_p false lets it leave B.p* and B.pw* stale (they are then only

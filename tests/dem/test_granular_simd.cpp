@@ -82,17 +82,21 @@ struct Outcome {
     std::vector<double> state; // every sample: x, y, z, v, w per body in scene order
     std::vector<double> episodes;
     long lane_pairs = 0;
+    long sorts = 0;
 };
 
 // far: DEMLAB_FRICTION_FAR_BODIES (nullptr: the default threshold, which
 // these scenes are far below; "0": the prefetches and streamed stores of
 // beds beyond the caches)
-Outcome run(const Scene& s, const char* kernel, int threads, const char* far = nullptr) {
+// reorder: ManyOptions::reorder_every (0: no memory sorts)
+Outcome run(const Scene& s, const char* kernel, int threads, const char* far = nullptr,
+            long reorder = 0) {
     const EnvOverride use("DEMLAB_FRICTION_KERNEL", kernel);
     const EnvOverride far_from("DEMLAB_FRICTION_FAR_BODIES", far);
     dem::ManyOptions o;
     o.dt = 2e-6;
     o.threads = threads;
+    o.reorder_every = reorder;
     o.keep_episodes = true;
     Outcome out;
     const dem::ManyResult r = dem::run_many(s, o, [&](const dem::ManySample& m) {
@@ -110,6 +114,7 @@ Outcome run(const Scene& s, const char* kernel, int threads, const char* far = n
                              e.separation, e.impact_speed, e.rebound_speed, e.max_overlap,
                              e.t_max_overlap});
     out.lane_pairs = r.friction_lane_pairs;
+    out.sorts = r.sorts;
     return out;
 }
 
@@ -140,6 +145,34 @@ TEST_CASE("The vector friction kernels give the scalar loop's bits", "[granular]
                 CHECK(v.episodes == scalar.episodes);
             }
     }
+}
+
+TEST_CASE("The vector kick keeps the scalar bits with memory sorts, rolling resistance and fixed "
+          "bodies",
+          "[granular][friction]") {
+    // Rolling resistance sends the pairs to the scalar loop but not the
+    // kick, and makes it write the predicted angular velocities; the sorts
+    // permute kin between the kick and the forces; the fixed bodies' kin is
+    // packed apart from the kick's.
+    Scene s = agitated_bed(EndRule::overlap, Tangential::mindlin);
+    for (ContactRule& r : s.rules)
+        r.friction.rolling_mu = 0.05;
+    for (const std::size_t k : {3u, 50u, 101u}) {
+        s.bodies[k].mass = infinite_mass;
+        s.bodies[k].v = s.bodies[k].w = Vec3::Zero();
+    }
+    const Outcome scalar = run(s, "scalar", 1, nullptr, 50);
+    REQUIRE(scalar.episodes.size() > 50);
+    REQUIRE(scalar.sorts > 2);
+    for (const char* kernel : vector_kernels())
+        for (int threads : {1, 2})
+            for (const char* far : {static_cast<const char*>(nullptr), "0"}) {
+                INFO(kernel << ", " << threads << " threads, far bodies from "
+                            << (far ? far : "the default"));
+                const Outcome v = run(s, kernel, threads, far, 50);
+                CHECK(v.state == scalar.state);
+                CHECK(v.episodes == scalar.episodes);
+            }
 }
 
 TEST_CASE("DEMLAB_FRICTION_KERNEL refuses a name it does not know", "[granular][friction]") {
