@@ -102,8 +102,10 @@ inline void store_front(std::int32_t* p, __m128i v, __m128i idx) {
                      _mm_castps_si128(_mm_permutevar_ps(_mm_castsi128_ps(v), idx)));
 }
 
-// groups of four pairs between a pos prefetch and its use (FrictionScan::far)
-constexpr std::size_t scan_ahead = 4;
+// groups of four pairs between a pos prefetch and its use (FrictionScan::far):
+// 64 pairs, about a line's latency from memory at the scan's pace
+// (docs/friction.md)
+constexpr std::size_t scan_ahead = 16;
 
 template <bool Periodic>
 std::size_t scan(const FrictionScan& a, std::size_t k, std::size_t k1, FrictionBatch& b,
