@@ -95,17 +95,17 @@ struct Bodies {
             q[6] = rk * pwx_[u], q[7] = rk * pwy_[u], q[8] = rk * pwz_[u];
             q[9] = rk * inv_I[u];
             q[10] = pvx_[u], q[11] = pvy_[u], q[12] = pvz_[u], q[13] = inv_m[u];
-            double* o = pos.data() + pos_stride * u;
-            o[0] = x[u], o[1] = y[u], o[2] = z[u], o[3] = rk;
+            put_pos(u);
         }
     }
     /// pos of bodies [b0, b1) from the state.
     void pack_pos(int b0, int b1) {
-        for (int k = b0; k < b1; ++k) {
-            const auto u = static_cast<std::size_t>(k);
-            double* o = pos.data() + pos_stride * u;
-            o[0] = x[u], o[1] = y[u], o[2] = z[u], o[3] = r[u];
-        }
+        for (int k = b0; k < b1; ++k)
+            put_pos(static_cast<std::size_t>(k));
+    }
+    void put_pos(std::size_t u) {
+        double* o = pos.data() + pos_stride * u;
+        o[0] = x[u], o[1] = y[u], o[2] = z[u], o[3] = r[u];
     }
     /// Every per-body array of one double a body the run holds (rotation
     /// ones only when it rotates, and then not the accelerations, which are

@@ -103,10 +103,12 @@ struct FrictionScan {
     const double* kin = nullptr; // Bodies::kin (prefetched only)
 };
 
-/// Bodies from which a frictional run prefetches the second bodies' records
-/// at random (pos and kin from phase A, acc before phase B): their kin, pos and acc
-/// (224 bytes a body) are then beyond about 8 MB, more than the caches hold
-/// (docs/friction.md: the prefetches gain at 10^5 spheres and cost at 10^4).
+/// Bodies from which a frictional run takes its records to be beyond the
+/// caches: their kin, pos and acc (224 bytes a body) are then beyond about
+/// 8 MB. It then prefetches the second bodies' records at random (pos and
+/// kin from phase A, acc before phase B) and the wall pairs' bodies, and the
+/// kick streams kin and pos (docs/friction.md: the prefetches gain at 10^5
+/// spheres and cost at 10^4).
 inline constexpr int friction_far_bodies = 1 << 15;
 /// friction_far_bodies, or DEMLAB_FRICTION_FAR_BODIES when set (a count
 /// >= 0; InputError, exit 2, otherwise): the tests run the far paths on

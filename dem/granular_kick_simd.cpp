@@ -9,6 +9,7 @@
 
 #include <cstdint>
 #include <cstdlib>
+#include <type_traits>
 
 #if defined(__x86_64__) && defined(__GNUC__)
 #include <immintrin.h>
@@ -60,14 +61,12 @@ double kick(const FrictionKick& a, std::size_t b0, std::size_t groups) {
     __m256d m = _mm256_setzero_pd();
     for (std::size_t k = b0; k < b0 + 4 * groups; k += 4) {
         double* acc = a.acc + as * k;
-        const __m256d lo0 = _mm256_load_pd(acc), lo1 = _mm256_load_pd(acc + as);
-        const __m256d lo2 = _mm256_load_pd(acc + 2 * as), lo3 = _mm256_load_pd(acc + 3 * as);
-        const __m256d hi0 = _mm256_load_pd(acc + 4), hi1 = _mm256_load_pd(acc + as + 4);
-        const __m256d hi2 = _mm256_load_pd(acc + 2 * as + 4);
-        const __m256d hi3 = _mm256_load_pd(acc + 3 * as + 4);
+        __m256d lo[4], hi[4]; // each body's a, alpha and two unused doubles
+        for (std::size_t u = 0; u < 4; ++u)
+            lo[u] = _mm256_load_pd(acc + as * u), hi[u] = _mm256_load_pd(acc + as * u + 4);
         V a0, a1, a2, a3, a4, a5, a6, a7;
-        transpose(lo0, lo1, lo2, lo3, a0, a1, a2, a3);
-        transpose(hi0, hi1, hi2, hi3, a4, a5, a6, a7);
+        transpose(lo[0], lo[1], lo[2], lo[3], a0, a1, a2, a3);
+        transpose(hi[0], hi[1], hi[2], hi[3], a4, a5, a6, a7);
         V vx = ldu(a.vx + k), vy = ldu(a.vy + k), vz = ldu(a.vz + k);
         V wx = ldu(a.wx + k), wy = ldu(a.wy + k), wz = ldu(a.wz + k);
         if constexpr (H0) {
@@ -102,13 +101,13 @@ double kick(const FrictionKick& a, std::size_t b0, std::size_t groups) {
         if constexpr (Reset)
             for (std::size_t u = 0; u < 4; ++u) { // the unused a[6], a[7] kept
                 _mm256_store_pd(acc + as * u, g0);
-                const __m256d hi = u == 0 ? hi0 : u == 1 ? hi1 : u == 2 ? hi2 : hi3;
-                _mm256_store_pd(acc + as * u + 4, _mm256_blend_pd(_mm256_setzero_pd(), hi, 0xC));
+                _mm256_store_pd(acc + as * u + 4, _mm256_blend_pd(_mm256_setzero_pd(), hi[u], 0xC));
             }
         const V dx = x - ldu(a.x0 + k), dy = y - ldu(a.y0 + k), dz = z - ldu(a.z0 + k);
         const V d = dx * dx + dy * dy + dz * dz;
         m = _mm256_max_pd(d.v, m); // std::max(m, d): m where d is NaN, as the scalar pass
     }
+    if constexpr (Stream) _mm_sfence(); // the streamed records seen before the forces read them
     alignas(32) double lanes[4];
     _mm256_store_pd(lanes, m);
     double best = 0;
@@ -124,28 +123,26 @@ double kick(const FrictionKick& a, std::size_t b0, std::size_t groups) {
 #pragma GCC pop_options
 #endif
 
-template <bool H0, bool H2, bool Reset>
-double kick_stream(const FrictionKick& a, std::size_t b0, std::size_t groups) {
-    if (!a.stream) return kick<H0, H2, Reset, false>(a, b0, groups);
-    const double m = kick<H0, H2, Reset, true>(a, b0, groups);
-    _mm_sfence(); // the streamed records are seen before the forces read them
-    return m;
+namespace {
+// f(std::true_type) or f(std::false_type): a run-time flag as a template's
+// compile-time one
+template <class F>
+decltype(auto) with_flag(bool on, F&& f) {
+    return on ? f(std::true_type{}) : f(std::false_type{});
 }
+} // namespace
 
 double friction_kick_avx2(const FrictionKick& a, std::size_t b0, std::size_t groups) {
-    const bool h0 = a.h0 != 0, h2 = a.h2 != 0;
-    if (a.reset) {
-        if (h0)
-            return h2 ? kick_stream<true, true, true>(a, b0, groups)
-                      : kick_stream<true, false, true>(a, b0, groups);
-        return h2 ? kick_stream<false, true, true>(a, b0, groups)
-                  : kick_stream<false, false, true>(a, b0, groups);
-    }
-    if (h0)
-        return h2 ? kick_stream<true, true, false>(a, b0, groups)
-                  : kick_stream<true, false, false>(a, b0, groups);
-    return h2 ? kick_stream<false, true, false>(a, b0, groups)
-              : kick_stream<false, false, false>(a, b0, groups);
+    return with_flag(a.h0 != 0, [&](auto h0) {
+        return with_flag(a.h2 != 0, [&](auto h2) {
+            return with_flag(a.reset, [&](auto reset) {
+                return with_flag(a.stream, [&](auto stream) {
+                    return kick<decltype(h0)::value, decltype(h2)::value, decltype(reset)::value,
+                                decltype(stream)::value>(a, b0, groups);
+                });
+            });
+        });
+    });
 }
 
 #else // no vector kernel on this platform: pick_friction_kernel never picks one

@@ -542,7 +542,6 @@ private:
         a[3] += B.inv_I[i] * mx, a[4] += B.inv_I[i] * my, a[5] += B.inv_I[i] * mz;
     }
 
-    // Wall pairs [k0, k1), each force added to its body.
     // A frictional wall pair's reads of its body and contact, requested
     // wall_ahead pairs ahead when the bodies are beyond the caches
     // (friction_far_bodies): a wall's bodies (a bed's bottom layer) lie
@@ -562,6 +561,7 @@ private:
         __builtin_prefetch(S.spring.data() + slot, 1);
     }
 
+    // Wall pairs [k0, k1), each force added to its body.
     template <bool Track>
     [[gnu::noinline]] DEMLAB_HOT void scatter_walls(Bodies& B, ContactLayer& C,
                                                     const EvalContext& e, std::size_t k0,
@@ -699,11 +699,40 @@ private:
             const double* inv_m = B.inv_m.data();
             double *kin = B.kin.data(), *pos = B.pos.data(), *acc = B.acc.data();
             if (kernel != FrictionKernel::scalar && b1 - b0 >= 4) {
-                const FrictionKick a{
-                    x,     y,   z,  vx, vy, vz, wx,    wy,    wz,    px,    py,
-                    pz,    qx,  qy, qz, x0, y0, z0,    r,     inv_I, inv_m, kin,
-                    pos,   acc, h0, h1, dt, h2, Reset, g.x(), g.y(), g.z(), B.n >= far_bodies,
-                    keep_p};
+                const FrictionKick a{.x = x,
+                                     .y = y,
+                                     .z = z,
+                                     .vx = vx,
+                                     .vy = vy,
+                                     .vz = vz,
+                                     .wx = wx,
+                                     .wy = wy,
+                                     .wz = wz,
+                                     .px = px,
+                                     .py = py,
+                                     .pz = pz,
+                                     .qx = qx,
+                                     .qy = qy,
+                                     .qz = qz,
+                                     .x0 = x0,
+                                     .y0 = y0,
+                                     .z0 = z0,
+                                     .r = r,
+                                     .inv_I = inv_I,
+                                     .inv_m = inv_m,
+                                     .kin = kin,
+                                     .pos = pos,
+                                     .acc = acc,
+                                     .h0 = h0,
+                                     .h1 = h1,
+                                     .dt = dt,
+                                     .h2 = h2,
+                                     .reset = Reset,
+                                     .gx = g.x(),
+                                     .gy = g.y(),
+                                     .gz = g.z(),
+                                     .stream = B.n >= far_bodies,
+                                     .keep_p = keep_p};
                 const int groups = (b1 - b0) / 4;
                 m = friction_kick_avx2(a, static_cast<std::size_t>(b0),
                                        static_cast<std::size_t>(groups));
